@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(equibal VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+function(equibal_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+# The physics: Eigen and NLopt only.
+add_library(equibal_core
+  src/core/mechanism.cpp
+  src/core/equimomental.cpp
+  src/core/kinematics.cpp
+  src/core/davies.cpp
+  src/core/dynamics.cpp
+  src/core/objective.cpp
+  src/core/optimize.cpp
+  src/core/balance.cpp)
+target_include_directories(equibal_core PUBLIC src)
+target_link_libraries(equibal_core PUBLIC Eigen3::Eigen NLopt::nlopt)
+equibal_target_defaults(equibal_core)
+
+# Mechanism files in, results out. The paper's case is embedded from examples/paper.toml.
+file(READ ${CMAKE_SOURCE_DIR}/examples/paper.toml EQUIBAL_PAPER_TOML)
+configure_file(src/io/paper_toml.hpp.in ${CMAKE_BINARY_DIR}/generated/io/paper_toml.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml)
+add_library(equibal_io
+  src/io/mechanism_file.cpp
+  src/io/results.cpp)
+target_include_directories(equibal_io PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(equibal_io PUBLIC equibal_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(equibal_io PUBLIC EQUIBAL_VERSION="${PROJECT_VERSION}")
+equibal_target_defaults(equibal_io)
+
+add_executable(equibal src/cli/main.cpp)
+target_link_libraries(equibal PRIVATE equibal_io CLI11::CLI11 fmt::fmt)
+equibal_target_defaults(equibal)
+
+add_executable(equibal-bench src/bench/bench.cpp)
+target_link_libraries(equibal-bench PRIVATE equibal_core benchmark::benchmark)
+equibal_target_defaults(equibal-bench)
+
+enable_testing()
+include(Catch)
+file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
+target_link_libraries(equibal-tests PRIVATE equibal_io Catch2::Catch2)
+target_compile_definitions(equibal-tests PRIVATE
+  EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
+  EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(equibal-tests equibal)
+equibal_target_defaults(equibal-tests)
+catch_discover_tests(equibal-tests)

@@ -1,0 +1,98 @@
+#include "balance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace equibal {
+
+namespace {
+
+double peak(const std::vector<double>& curve) {
+    double p = 0.0;
+    for (double v : curve) p = std::max(p, std::abs(v));
+    return p;
+}
+
+double reduction(double initial, double balanced) {
+    return initial > 0.0 ? 100.0 * (1.0 - balanced / initial) : 0.0;
+}
+
+Peaks reductions(const Peaks& initial, const Peaks& balanced) {
+    return {reduction(initial.torque, balanced.torque), reduction(initial.force_x, balanced.force_x),
+            reduction(initial.force_y, balanced.force_y)};
+}
+
+}  // namespace
+
+PreparedProblem prepare(const Problem& problem) {
+    KinematicSweep kinematics = sweep(problem.mechanism, problem.settings.states);
+    ShakingModel model = shaking_model(problem.mechanism, kinematics);
+    return {problem, std::move(kinematics), std::move(model)};
+}
+
+Curves curves_at(const PreparedProblem& p, const DesignVector& z) {
+    const Mechanism& m = p.problem.mechanism;
+    const InertialParameters pi = inertial_parameters(m, z);
+    const int n = p.model.size();
+    Curves c;
+    for (auto* v : {&c.torque, &c.force_x, &c.force_y, &c.motor_torque}) v->reserve(n);
+    c.joint_actions.reserve(n);
+    c.coefficients.reserve(n);
+    double sum_force = 0.0, sum_torque = 0.0;
+    for (int j = 0; j < n; ++j) {
+        const Loads loads = p.model.loads(j, pi);
+        c.torque.push_back(loads.shaking(0));
+        c.force_x.push_back(loads.shaking(1));
+        c.force_y.push_back(loads.shaking(2));
+        c.motor_torque.push_back(loads.motor_torque);
+        c.joint_actions.push_back(loads.joint_actions);
+        const DimensionlessState d = dimensionless(m, p.kinematics, j, loads.shaking);
+        c.coefficients.push_back(d);
+        sum_force += d.Pi4 * d.Pi4;
+        sum_torque += d.Pi5 * d.Pi5;
+    }
+    c.peak = {peak(c.torque), peak(c.force_x), peak(c.force_y)};
+    c.rms_force_coefficient = std::sqrt(sum_force / n);
+    c.rms_torque_coefficient = std::sqrt(sum_torque / n);
+    return c;
+}
+
+BalancingResult balance(const PreparedProblem& p, double nu) {
+    const Mechanism& m = p.problem.mechanism;
+    const DesignSpace& space = p.problem.design;
+    const ObjectiveForm form = collapse_objective(p.model, nu, Scales::of(m));
+    const Optimum optimum = optimize(form, m, space);
+
+    BalancingResult r;
+    r.crank_angle_deg.reserve(p.model.size());
+    for (double phi : p.model.crank_angle) r.crank_angle_deg.push_back(phi * 180.0 / std::numbers::pi);
+    r.z_initial = space.initial;
+    r.z_balanced = optimum.z;
+    r.objective_initial = objective(form, m, space.initial);
+    r.objective_balanced = optimum.objective;
+    r.initial = curves_at(p, space.initial);
+    r.balanced = curves_at(p, optimum.z);
+    r.reduction_percent = reductions(r.initial.peak, r.balanced.peak);
+    r.no_effect = optimum.no_effect;
+    r.optimizer = optimum.report;
+    return r;
+}
+
+BalancingResult balance(const Problem& problem) { return balance(prepare(problem), problem.settings.nu); }
+
+std::vector<ParetoPoint> pareto_front(const PreparedProblem& p, int nu_steps) {
+    std::vector<ParetoPoint> front;
+    const Curves initial = curves_at(p, p.problem.design.initial);
+    for (int k = 0; k < nu_steps; ++k) {
+        const double nu = nu_steps == 1 ? p.problem.settings.nu : static_cast<double>(k) / (nu_steps - 1);
+        const ObjectiveForm form = collapse_objective(p.model, nu, Scales::of(p.problem.mechanism));
+        const Optimum optimum = optimize(form, p.problem.mechanism, p.problem.design);
+        const Curves balanced = curves_at(p, optimum.z);
+        front.push_back({nu, optimum.objective, balanced.rms_force_coefficient, balanced.rms_torque_coefficient,
+                         reductions(initial.peak, balanced.peak), optimum.z});
+    }
+    return front;
+}
+
+}  // namespace equibal

@@ -1,0 +1,61 @@
+#pragma once
+// The whole procedure for one problem: kinematics once, the regressor once, the collapsed objective, the
+// optimum, and the curves of the initial and the balanced mechanism.
+#include <vector>
+
+#include "dynamics.hpp"
+#include "mechanism.hpp"
+#include "objective.hpp"
+#include "optimize.hpp"
+
+namespace equibal {
+
+struct Peaks {
+    double torque, force_x, force_y;  // largest absolute value over the states [N m, N, N]
+};
+
+struct Curves {
+    std::vector<double> torque, force_x, force_y;  // the shaking screw on the base (Eq. 5) [N m, N, N]
+    std::vector<double> motor_torque;              // [N m]
+    std::vector<JointActions> joint_actions;       // every coupling's unknowns (see Loads)
+    std::vector<DimensionlessState> coefficients;  // Pi1..Pi5
+    Peaks peak;
+    double rms_force_coefficient;   // sqrt(mean Pi4^2)
+    double rms_torque_coefficient;  // sqrt(mean Pi5^2)
+};
+
+struct BalancingResult {
+    std::vector<double> crank_angle_deg;
+    DesignVector z_initial, z_balanced;
+    double objective_initial, objective_balanced;
+    Curves initial, balanced;
+    Peaks reduction_percent;  // 100 (1 - peak_balanced / peak_initial)
+    std::vector<int> no_effect;
+    OptimizerReport optimizer;
+};
+
+// The pieces that do not depend on nu or z, built once per mechanism.
+struct PreparedProblem {
+    Problem problem;
+    KinematicSweep kinematics;
+    ShakingModel model;
+};
+PreparedProblem prepare(const Problem& problem);
+
+BalancingResult balance(const PreparedProblem& prepared, double nu);
+BalancingResult balance(const Problem& problem);
+
+// The curves of the mechanism at design z (through the regressor).
+Curves curves_at(const PreparedProblem& prepared, const DesignVector& z);
+
+struct ParetoPoint {
+    double nu;
+    double objective;
+    double rms_force_coefficient, rms_torque_coefficient;
+    Peaks reduction_percent;
+    DesignVector z;
+};
+// The optimum for nu = 0, 1/(steps-1), ..., 1: the force-moment trade-off.
+std::vector<ParetoPoint> pareto_front(const PreparedProblem& prepared, int nu_steps);
+
+}  // namespace equibal

@@ -1,0 +1,120 @@
+#include "dynamics.hpp"
+
+namespace equibal {
+
+const CouplingNetwork& slider_crank_network() {
+    static const CouplingNetwork network(4, {
+        {"O", CouplingKind::Revolute, kGround, kCrank, kPointO},
+        {"B", CouplingKind::Revolute, kCrank, kCoupler, kPointB},
+        {"C", CouplingKind::Revolute, kCoupler, kSlider, kPointC},
+        {"P", CouplingKind::Prismatic, kGround, kSlider, kPointC, 0},
+        {"M", CouplingKind::Couple, kGround, kCrank},
+    });
+    return network;
+}
+
+int motor_unknown() {
+    static const int index = slider_crank_network().first_unknown(slider_crank_network().coupling_index("M"));
+    return index;
+}
+
+SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kinematics, int j) {
+    using L = SliderCrankLinkage;
+    const auto& q = kinematics.q[j];
+    const auto& ddq = kinematics.ddq[j];
+    const Vector2d O = mechanism.crank_pivot, B = L::B(q), C = L::C(q);
+    const Vector2d ddB = L::B(ddq), ddC = L::C(ddq);
+    SliderCrankState s;
+    s.points = {O, B, C};
+    s.directions = {mechanism.slide_unit()};
+    s.crank = {O, B - O, Vector2d::Zero(), ddB, mechanism.crank_length};
+    s.coupler = {B, C - B, ddB, ddC - ddB, mechanism.coupler_length};
+    s.slider_acceleration = ddC;
+    return s;
+}
+
+namespace {
+
+// The point-mass triangle of link `block` of z: [r, xC, yC].
+std::array<PointMass, 3> link_masses(double mass, const DesignVector& z, int block, double orientation) {
+    return equimomental_triangle({mass, Vector2d(z(block + 1), z(block + 2)), z(block)}, orientation);
+}
+
+Screw slider_inertial_screw(double mass, const SliderCrankState& s) {
+    return -mass * force_screw(s.points[kPointC], s.slider_acceleration);
+}
+
+Loads loads_from_joint_actions(const JointActions& psi, const GroundLoadMap& ground) {
+    return {ground * psi, psi(motor_unknown()), psi};
+}
+
+}  // namespace
+
+Loads loads_direct(const Mechanism& m, const SliderCrankState& s, const DesignVector& z) {
+    const auto& network = slider_crank_network();
+    // D'Alembert: the inertial screws are known actions on each moving body, in cut order.
+    Eigen::Matrix<double, 9, 1> external;
+    external << inertial_screw(link_masses(m.crank_mass, z, kCrankBlock, m.triangle_orientation), s.crank),
+        inertial_screw(link_masses(m.coupler_mass, z, kCouplerBlock, m.triangle_orientation), s.coupler),
+        slider_inertial_screw(m.slider_mass, s);
+    const JointActions psi = solve_network(network, s.pose(), external);
+    return loads_from_joint_actions(psi, network.ground_load_map(s.pose()));
+}
+
+InertialParameters inertial_parameters(const Mechanism& m, const DesignVector& z) {
+    InertialParameters pi;
+    pi << equibal::inertial_parameters({m.crank_mass, Vector2d(z(1), z(2)), z(0)}),
+        equibal::inertial_parameters({m.coupler_mass, Vector2d(z(4), z(5)), z(3)});
+    return pi;
+}
+
+Eigen::Matrix<double, 6, 6> inertial_parameters_jacobian(const Mechanism& m, const DesignVector& z) {
+    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
+    for (const auto& [block, mass] : {std::pair{kCrankBlock, m.crank_mass}, std::pair{kCouplerBlock, m.coupler_mass}}) {
+        const double r = z(block), x = z(block + 1), y = z(block + 2);
+        // rows (m x, m y, m (r^2 + x^2 + y^2)), columns (r, x, y)
+        J.block<3, 3>(block, block) << 0.0, mass, 0.0,
+                                       0.0, 0.0, mass,
+                                       2 * mass * r, 2 * mass * x, 2 * mass * y;
+    }
+    return J;
+}
+
+Loads ShakingModel::loads(int j, const InertialParameters& pi) const {
+    const StateRegressor& s = states[j];
+    const JointActions psi = s.joints * pi + s.joints0;
+    return {s.shaking * pi + s.shaking0, psi(motor_unknown()), psi};
+}
+
+ShakingModel shaking_model(const Mechanism& m, const KinematicSweep& kinematics) {
+    const auto& network = slider_crank_network();
+    ShakingModel model;
+    model.states.reserve(kinematics.size());
+    for (int j = 0; j < kinematics.size(); ++j) {
+        const SliderCrankState s = state_at(m, kinematics, j);
+        // The known actions as columns: one per inertial parameter (crank, coupler), and the part that does
+        // not depend on z (the masses at the links' first joints and the slider) last.
+        const Eigen::Matrix<double, 3, 4> W1 = inertial_screw_regressor(s.crank);
+        const Eigen::Matrix<double, 3, 4> W2 = inertial_screw_regressor(s.coupler);
+        Eigen::Matrix<double, 9, 7> external = Eigen::Matrix<double, 9, 7>::Zero();
+        external.block<3, 3>(0, 0) = W1.rightCols<3>();
+        external.block<3, 3>(3, 3) = W2.rightCols<3>();
+        external.block<3, 1>(0, 6) = m.crank_mass * W1.col(0);
+        external.block<3, 1>(3, 6) = m.coupler_mass * W2.col(0);
+        external.block<3, 1>(6, 6) = slider_inertial_screw(m.slider_mass, s);
+
+        const Eigen::Matrix<double, 9, 7> psi = solve_network(network, s.pose(), external);
+        const GroundLoadMap ground = network.ground_load_map(s.pose());
+        StateRegressor r;
+        r.joints = psi.leftCols<6>();
+        r.joints0 = psi.col(6);
+        r.shaking = ground * r.joints;
+        r.shaking0 = ground * r.joints0;
+        model.states.push_back(r);
+        model.crank_angle.push_back(kinematics.crank_angle[j]);
+        model.slider_distance.push_back((s.points[kPointC] - s.points[kPointO]).norm());
+    }
+    return model;
+}
+
+}  // namespace equibal

@@ -1,0 +1,55 @@
+#include "objective.hpp"
+
+#include <cassert>
+
+namespace equibal {
+
+DimensionlessState dimensionless(const Mechanism& m, const KinematicSweep& k, int j, const Screw& shaking) {
+    using L = SliderCrankLinkage;
+    const Vector2d u = m.slide_unit();
+    const Vector2d OC = L::C(k.q[j]) - m.crank_pivot;
+    const Vector2d d = L::C(k.q[j]) - L::B(k.q[j]);
+    const Vector2d dd = L::C(k.ddq[j]) - L::B(k.ddq[j]);
+    const double x = OC.norm(), w = k.omega, mass = m.total_mass();
+    // |d| is constant, so the coupler's angular acceleration is (d x dd) / |d|^2.
+    const double alpha = cross(d, dd) / d.squaredNorm();
+    return {u.dot(L::C(k.dq[j])) / (x * w), u.dot(L::C(k.ddq[j])) / (x * w * w), alpha / (w * w),
+            shaking.tail<2>().norm() / (mass * x * w * w), shaking(0) / (mass * x * x * w * w)};
+}
+
+Eigen::Vector3d state_weights(double nu, const Scales& s, double x) {
+    const double force_scale = s.mass * x * s.omega * s.omega;       // Eq. 6
+    const double torque_scale = s.mass * x * x * s.omega * s.omega;  // Eq. 7
+    const double wF = (1.0 - nu) / (force_scale * force_scale);
+    return {nu / (torque_scale * torque_scale), wF, wF};
+}
+
+double objective_from_shaking(std::span<const Screw> shaking, std::span<const double> x, double nu, const Scales& s) {
+    assert(shaking.size() == x.size());
+    double f = 0.0;
+    for (std::size_t j = 0; j < shaking.size(); ++j)
+        f += shaking[j].cwiseAbs2().dot(state_weights(nu, s, x[j]));
+    return f;
+}
+
+ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Scales& s) {
+    ObjectiveForm form{Eigen::Matrix<double, 6, 6>::Zero(), Eigen::Matrix<double, 6, 1>::Zero(), 0.0};
+    for (int j = 0; j < model.size(); ++j) {
+        const StateRegressor& r = model.states[j];
+        const Eigen::Vector3d w = state_weights(nu, s, model.slider_distance[j]);
+        const Eigen::Matrix<double, 3, 6> WY = w.asDiagonal() * r.shaking;
+        form.H.noalias() += r.shaking.transpose() * WY;
+        form.g.noalias() += WY.transpose() * r.shaking0;
+        form.c += r.shaking0.dot(w.asDiagonal() * r.shaking0);
+    }
+    return form;
+}
+
+double objective(const ObjectiveForm& form, const Mechanism& m, const DesignVector& z, DesignVector* gradient) {
+    const InertialParameters pi = inertial_parameters(m, z);
+    const InertialParameters Hpi = form.H * pi;
+    if (gradient) *gradient = inertial_parameters_jacobian(m, z).transpose() * (2.0 * (Hpi + form.g));
+    return pi.dot(Hpi) + 2.0 * form.g.dot(pi) + form.c;
+}
+
+}  // namespace equibal

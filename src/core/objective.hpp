@@ -1,0 +1,50 @@
+#pragma once
+// Dimensionless coefficients (Sec. 3.1, Eq. 6-7) and the objective of Eq. 8.
+#include <span>
+
+#include <Eigen/Core>
+
+#include "dynamics.hpp"
+#include "kinematics.hpp"
+#include "mechanism.hpp"
+
+namespace equibal {
+
+// The repeating variables of the Buckingham-pi analysis: m (total moving mass), omega; x is per state.
+struct Scales {
+    double mass;   // m = m1 + m2 + m3 [kg]
+    double omega;  // [rad/s]
+    static Scales of(const Mechanism& m) { return {m.total_mass(), m.omega()}; }
+};
+
+struct DimensionlessState {
+    double Pi1;  // v / (x omega): the slider's velocity along u_AC
+    double Pi2;  // a / (x omega^2): the slider's acceleration along u_AC
+    double Pi3;  // alpha / omega^2: the coupler's angular acceleration
+    double Pi4;  // F / (m x omega^2), F = |F_sh| (Eq. 6, force coefficient)
+    double Pi5;  // tau / (m x^2 omega^2), tau = tau_sh (Eq. 7, torque coefficient)
+};
+DimensionlessState dimensionless(const Mechanism& mechanism, const KinematicSweep& kinematics, int j,
+                                 const Screw& shaking);
+
+// The weights of one state in Eq. 8: f_j = s^T diag(w_tau, w_F, w_F) s for the shaking screw s.
+Eigen::Vector3d state_weights(double nu, const Scales& scales, double slider_distance);
+
+// Eq. 8 summed state by state from the shaking screws.
+double objective_from_shaking(std::span<const Screw> shaking, std::span<const double> slider_distance, double nu,
+                              const Scales& scales);
+
+// With shaking_j = Y_j pi + y0_j, Eq. 8 collapses to f = pi^T H pi + 2 g^T pi + c, built once.
+struct ObjectiveForm {
+    Eigen::Matrix<double, 6, 6> H;
+    Eigen::Matrix<double, 6, 1> g;
+    double c;
+    double operator()(const InertialParameters& pi) const { return pi.dot(H * pi) + 2.0 * g.dot(pi) + c; }
+};
+ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Scales& scales);
+
+// f(z) and, where asked, its exact gradient df/dz.
+double objective(const ObjectiveForm& form, const Mechanism& mechanism, const DesignVector& z,
+                 DesignVector* gradient = nullptr);
+
+}  // namespace equibal

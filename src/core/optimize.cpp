@@ -1,0 +1,195 @@
+#include "optimize.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include <nlopt.h>
+
+namespace equibal {
+
+namespace {
+
+constexpr nlopt_algorithm kLocalAlgorithm = NLOPT_LD_LBFGS;
+
+std::string result_name(nlopt_result r) {
+    switch (r) {
+        case NLOPT_SUCCESS: return "NLOPT_SUCCESS";
+        case NLOPT_STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
+        case NLOPT_FTOL_REACHED: return "NLOPT_FTOL_REACHED";
+        case NLOPT_XTOL_REACHED: return "NLOPT_XTOL_REACHED";
+        case NLOPT_MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
+        case NLOPT_MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
+        case NLOPT_FAILURE: return "NLOPT_FAILURE";
+        case NLOPT_INVALID_ARGS: return "NLOPT_INVALID_ARGS";
+        case NLOPT_OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
+        case NLOPT_ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
+        case NLOPT_FORCED_STOP: return "NLOPT_FORCED_STOP";
+        default: return "NLOPT_UNKNOWN";
+    }
+}
+
+// Index k of the Halton sequence in a prime base: deterministic, well spread starts.
+double halton(int k, int base) {
+    double f = 1.0, value = 0.0;
+    for (int i = k; i > 0; i /= base) {
+        f /= base;
+        value += f * (i % base);
+    }
+    return value;
+}
+
+bool is_radius(int i) { return i == kCrankBlock || i == kCouplerBlock; }
+
+// The optimiser works on the free variables with each radius r replaced by s = r^2. f depends on r only
+// through r^2 (pi_3 = m (r^2 + xC^2 + yC^2)), so this is the same problem on a box, without the spurious
+// stationary point that r = 0 is in z (df/dr = 2 r df/ds vanishes there whatever df/ds is).
+struct Search {
+    const ObjectiveForm& form;
+    const Mechanism& mechanism;
+    std::vector<int> free;
+    DesignVector z;  // the fixed variables keep their values here
+    int evaluations = 0;
+    std::exception_ptr error;
+
+    void to_z(const double* w) {
+        for (std::size_t k = 0; k < free.size(); ++k)
+            z(free[k]) = is_radius(free[k]) ? std::sqrt(std::max(w[k], 0.0)) : w[k];
+    }
+    double to_w(int i, double value) const { return is_radius(i) ? value * value : value; }
+
+    static double callback(unsigned n, const double* w, double* grad, void* data) {
+        auto* self = static_cast<Search*>(data);
+        try {
+            ++self->evaluations;
+            self->to_z(w);
+            const InertialParameters pi = inertial_parameters(self->mechanism, self->z);
+            const InertialParameters Hpi = self->form.H * pi;
+            if (grad) {
+                // df/dpi = 2 (H pi + g); d pi / d w is d pi / d z with the r column taken per s = r^2.
+                const InertialParameters dfdpi = 2.0 * (Hpi + self->form.g);
+                const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(self->mechanism, self->z);
+                for (unsigned k = 0; k < n; ++k) {
+                    const int i = self->free[k];
+                    if (is_radius(i)) {
+                        const double mass = i == kCrankBlock ? self->mechanism.crank_mass : self->mechanism.coupler_mass;
+                        grad[k] = mass * dfdpi(i + 2);  // d pi_3 / d s = m
+                    } else {
+                        grad[k] = J.col(i).dot(dfdpi);
+                    }
+                }
+            }
+            return pi.dot(Hpi) + 2.0 * self->form.g.dot(pi) + self->form.c;
+        } catch (...) {
+            self->error = std::current_exception();
+            return std::numeric_limits<double>::quiet_NaN();
+        }
+    }
+};
+
+}  // namespace
+
+std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& m) {
+    // Compare the diagonal of H in dimensionless parameters: pi_x, pi_y scaled by m l, pi_3 by m l^2.
+    Eigen::Matrix<double, 6, 1> scale;
+    const double l1 = m.crank_length, l2 = m.coupler_length;
+    scale << m.crank_mass * l1, m.crank_mass * l1, m.crank_mass * l1 * l1,
+             m.coupler_mass * l2, m.coupler_mass * l2, m.coupler_mass * l2 * l2;
+    const Eigen::Matrix<double, 6, 1> influence = form.H.diagonal().cwiseProduct(scale.cwiseAbs2());
+    const double tolerance = 1e-12 * influence.maxCoeff();
+    auto negligible = [&](int k) { return !(influence(k) > tolerance); };
+    std::vector<int> none;
+    for (int block : {kCrankBlock, kCouplerBlock}) {
+        // z block (r, xC, yC) feeds pi (., ., pi_3), (pi_x, ., pi_3), (., pi_y, pi_3).
+        const bool moment_free = negligible(block + 2);
+        if (moment_free) none.push_back(block);
+        if (moment_free && negligible(block)) none.push_back(block + 1);
+        if (moment_free && negligible(block + 1)) none.push_back(block + 2);
+    }
+    return none;
+}
+
+double projected_gradient_norm(const DesignVector& gradient, const DesignVector& z, const DesignSpace& space,
+                               const std::vector<int>& free_variables) {
+    double sum = 0.0;
+    for (int i : free_variables) {
+        const double span = space.upper(i) - space.lower(i);
+        const bool at_lower = z(i) <= space.lower(i) + 1e-12 * span;
+        const bool at_upper = z(i) >= space.upper(i) - 1e-12 * span;
+        double g = gradient(i);
+        if ((at_lower && g > 0.0) || (at_upper && g < 0.0)) g = 0.0;
+        sum += g * g;
+    }
+    return std::sqrt(sum);
+}
+
+Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
+                 const OptimizeOptions& options) {
+    const auto started = std::chrono::steady_clock::now();
+    Optimum best{space.initial, std::numeric_limits<double>::infinity(), variables_without_effect(form, mechanism), {}};
+
+    Search search{form, mechanism, {}, space.initial};
+    for (int i = 0; i < kDesignSize; ++i)
+        if (std::find(best.no_effect.begin(), best.no_effect.end(), i) == best.no_effect.end() &&
+            space.lower(i) < space.upper(i))
+            search.free.push_back(i);
+    const unsigned n = static_cast<unsigned>(search.free.size());
+
+    std::vector<double> lower(n), upper(n), w(n);
+    for (unsigned k = 0; k < n; ++k) {
+        lower[k] = search.to_w(search.free[k], space.lower(search.free[k]));
+        upper[k] = search.to_w(search.free[k], space.upper(search.free[k]));
+    }
+    constexpr int kPrimes[] = {2, 3, 5, 7, 11, 13};
+
+    if (n > 0) {
+        nlopt_opt opt = nlopt_create(kLocalAlgorithm, n);
+        nlopt_set_lower_bounds(opt, lower.data());
+        nlopt_set_upper_bounds(opt, upper.data());
+        nlopt_set_min_objective(opt, &Search::callback, &search);
+        nlopt_set_xtol_rel(opt, 1e-13);
+        nlopt_set_ftol_rel(opt, 1e-15);
+        nlopt_set_maxeval(opt, 5000);
+        best.report.algorithm = nlopt_algorithm_name(kLocalAlgorithm);
+
+        for (int start = 0; start <= options.extra_starts; ++start) {
+            for (unsigned k = 0; k < n; ++k) {
+                const int i = search.free[k];
+                // Start 0 is z0; the others are Halton points strictly inside the box.
+                w[k] = start == 0 ? search.to_w(i, space.initial(i))
+                                  : lower[k] + (upper[k] - lower[k]) * halton(start, kPrimes[k]);
+            }
+            double f = 0.0;
+            const nlopt_result result = nlopt_optimize(opt, w.data(), &f);
+            ++best.report.starts;
+            if (search.error) {
+                nlopt_destroy(opt);
+                std::rethrow_exception(search.error);
+            }
+            if (result > 0 || result == NLOPT_ROUNDOFF_LIMITED) {
+                if (f < best.objective) {
+                    search.to_z(w.data());
+                    best.z = search.z;
+                    best.objective = f;
+                    best.report.status = result_name(result);
+                }
+            }
+        }
+        nlopt_destroy(opt);
+    }
+    if (!std::isfinite(best.objective)) {  // nothing to optimise, or no start succeeded: z0 stands
+        best.z = space.initial;
+        if (best.report.status.empty()) best.report.status = n == 0 ? "no free variables" : "NLOPT_FAILURE";
+    }
+
+    DesignVector gradient;
+    best.objective = objective(form, mechanism, best.z, &gradient);
+    best.report.evaluations = search.evaluations;
+    best.report.objective = best.objective;
+    best.report.projected_gradient_norm = projected_gradient_norm(gradient, best.z, space, search.free);
+    best.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return best;
+}
+
+}  // namespace equibal

@@ -1,0 +1,43 @@
+#pragma once
+// Eq. 8 minimised within the box of Table 2 with NLopt, exact gradients and a multi-start.
+#include <string>
+#include <vector>
+
+#include "mechanism.hpp"
+#include "objective.hpp"
+
+namespace equibal {
+
+struct OptimizerReport {
+    std::string algorithm;           // NLopt's name of the local algorithm
+    std::string status;              // NLopt's result code of the best start, e.g. "NLOPT_XTOL_REACHED"
+    int evaluations = 0;             // objective and gradient evaluations, all starts
+    int starts = 0;                  // local runs
+    double seconds = 0.0;            // wall time of the whole optimisation
+    double objective = 0.0;          // f at the reported optimum
+    double projected_gradient_norm = 0.0;  // |P(grad f)| in z over the free variables, bounds taken into account
+};
+
+struct Optimum {
+    DesignVector z;
+    double objective;
+    std::vector<int> no_effect;  // indices of z without effect on f; kept at their initial values
+    OptimizerReport report;
+};
+
+// The design variables on which f does not depend at all: their inertial parameters have a zero column in
+// the collapsed quadratic form (at constant crank speed the crank's radius r1; with nu = 0 both radii).
+std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& mechanism);
+
+struct OptimizeOptions {
+    int extra_starts = 12;  // quasi-random starts in the box besides z0
+};
+
+Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
+                 const OptimizeOptions& options = {});
+
+// The norm of the gradient projected on the box: components pushing against an active bound are dropped.
+double projected_gradient_norm(const DesignVector& gradient, const DesignVector& z, const DesignSpace& space,
+                               const std::vector<int>& free_variables);
+
+}  // namespace equibal
