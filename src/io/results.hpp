@@ -1,0 +1,55 @@
+#pragma once
+// Results out: results.json (everything a report or a plot needs), curves.csv and pareto.csv (for
+// pgfplots), and a writer that replaces a folder's files only once all of them were written.
+// Numbers are written so that they read back to the same double (shortest round-trip form).
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/balance.hpp"
+
+namespace equibal::io {
+
+// The results could not be written (the folder is a file, no permission, disk full). One line naming the path.
+class OutputError : public std::runtime_error {
+public:
+    explicit OutputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+// name, design_variables, nu, states, initial and balanced ({z, objective, peak, rms coefficients}), bounds,
+// reduction_percent, no_effect (names), optimizer, mechanism (inputs, units in the key names), units,
+// equibal_version and curves (per state: shaking screw, motor torque, Pi4, Pi5, joint actions; Pi1..Pi3).
+nlohmann::json results_json(const Problem& problem, const BalancingResult& result);
+
+// One row per state: crank angle and the shaking screw and motor torque, initial and balanced.
+inline constexpr std::string_view kCurvesHeader =
+    "crank_angle_deg,torque_initial,torque_balanced,force_x_initial,force_x_balanced,force_y_initial,"
+    "force_y_balanced,motor_torque_initial,motor_torque_balanced";
+std::string curves_csv(const BalancingResult& result);
+
+// One row per nu of the sweep.
+inline constexpr std::string_view kParetoHeader =
+    "nu,objective,rms_force_coefficient,rms_torque_coefficient,reduction_torque_percent,"
+    "reduction_force_x_percent,reduction_force_y_percent,r1,xC1,yC1,r2,xC2,yC2";
+std::string pareto_csv(const std::vector<ParetoPoint>& front);
+
+struct OutputFile {
+    std::string name;  // a plain file name inside the folder
+    std::string content;
+};
+
+// Writes every file to a temporary file in `folder`, then renames each into place once all were written:
+// a failure (OutputError) leaves the files already there untouched and removes the temporaries. The folder
+// (and its parents) is created here, so call this only once the results exist.
+void write_files(const std::filesystem::path& folder, const std::vector<OutputFile>& files);
+
+// Fails early (OutputError) when `folder` exists and is not a folder, so a run does not compute for nothing.
+void check_output_folder(const std::filesystem::path& folder);
+
+// output/<name>/, relative to the current directory.
+std::filesystem::path default_output_folder(const Problem& problem);
+
+}  // namespace equibal::io
