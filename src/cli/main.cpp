@@ -1,0 +1,227 @@
+// equibal: the command line. Reads a mechanism (or takes the paper's case), balances it, prints the
+// paper's Table 2 and writes the results. The only place that catches and prints errors:
+//   exit 0 success (and --help, --version), 2 bad input or unwritable output (nothing written),
+//   1 anything else (a bug or a mechanism the solver cannot handle).
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "core/balance.hpp"
+#include "io/mechanism_file.hpp"
+#include "io/results.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace equibal;
+
+constexpr int kExitInputError = 2;
+constexpr int kExitFailure = 1;
+
+struct SolveOptions {
+    std::string file;  // empty: the paper's case
+    std::string out;   // empty: output/<name>/
+    std::optional<double> nu;
+    std::optional<int> states;
+};
+
+struct SweepOptions {
+    std::string file;
+    std::string out;
+    std::optional<int> states;
+    int nu_steps = 11;
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// Input and output locations
+
+Problem load_problem(const std::string& file) { return file.empty() ? io::paper_problem() : io::read_problem(file); }
+
+std::string source_label(const std::string& file) { return file.empty() ? "the paper's case (embedded)" : file; }
+
+fs::path output_folder(const std::string& out, const Problem& problem) {
+    return out.empty() ? io::default_output_folder(problem) : fs::path(out);
+}
+
+void print_written(const fs::path& folder, const std::vector<io::OutputFile>& files) {
+    std::string names;
+    for (const io::OutputFile& f : files) names += fmt::format("{}{}", names.empty() ? "" : ", ", f.name);
+    fmt::print("\nwrote {} to {}\n", names, folder.string());
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// solve
+
+bool has_no_effect(const BalancingResult& r, int i) {
+    return std::find(r.no_effect.begin(), r.no_effect.end(), i) != r.no_effect.end();
+}
+
+// The paper's Table 2: bounds, initial guess and optimum of every design variable.
+void print_design_table(const Problem& problem, const BalancingResult& r) {
+    const DesignSpace& space = problem.design;
+    fmt::print("{:<9}{:>19}{:>19}{:>19}{:>19}  {}\n", "Variable", "lower", "upper", "z0", "optimum", "units");
+    for (int i = 0; i < kDesignSize; ++i) {
+        fmt::print("{:<9}{:>19.15f}{:>19.15f}{:>19.15f}{:>19.15f}  [m]{}\n", kDesignNames[static_cast<std::size_t>(i)],
+                   space.lower(i), space.upper(i), r.z_initial(i), r.z_balanced(i),
+                   has_no_effect(r, i) ? "  (no effect: kept at z0)" : "");
+    }
+}
+
+void print_peaks(const BalancingResult& r) {
+    fmt::print("\n{:<22}{:>14}{:>14}{:>12}\n", "peak shaking", "initial", "balanced", "reduction");
+    auto row = [](const char* label, double initial, double balanced, double reduction) {
+        fmt::print("{:<22}{:>14.6g}{:>14.6g}{:>10.2f} %\n", label, initial, balanced, reduction);
+    };
+    row("  torque [N m]", r.initial.peak.torque, r.balanced.peak.torque, r.reduction_percent.torque);
+    row("  force x [N]", r.initial.peak.force_x, r.balanced.peak.force_x, r.reduction_percent.force_x);
+    row("  force y [N]", r.initial.peak.force_y, r.balanced.peak.force_y, r.reduction_percent.force_y);
+}
+
+void print_optimizer(const OptimizerReport& o) {
+    fmt::print("\noptimizer: {}, {}, {} starts, {} evaluations, {:.3f} s, projected gradient norm {:.3g}\n",
+               o.algorithm, o.status, o.starts, o.evaluations, o.seconds, o.projected_gradient_norm);
+}
+
+void print_solve_report(const Problem& problem, const BalancingResult& r) {
+    fmt::print("\n");
+    print_design_table(problem, r);
+    fmt::print("\nobjective (Eq. 8): {:.6g} -> {:.6g}\n", r.objective_initial, r.objective_balanced);
+    print_peaks(r);
+    print_optimizer(r.optimizer);
+}
+
+int run_solve(const SolveOptions& options) {
+    Problem problem = load_problem(options.file);
+    io::apply_overrides(problem, options.nu, options.states);
+    const fs::path folder = output_folder(options.out, problem);
+    io::check_output_folder(folder);
+    fmt::print("equibal {}: balancing {} from {} (nu = {}, {} states)\n", EQUIBAL_VERSION, problem.mechanism.name,
+               source_label(options.file), problem.settings.nu, problem.settings.states);
+    std::fflush(stdout);
+
+    const BalancingResult result = balance(prepare(problem), problem.settings.nu);
+    print_solve_report(problem, result);
+
+    const std::vector<io::OutputFile> files = {{"results.json", io::results_json(problem, result).dump(2) + "\n"},
+                                               {"curves.csv", io::curves_csv(result)}};
+    io::write_files(folder, files);
+    print_written(folder, files);
+    return 0;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// sweep
+
+void print_front(const std::vector<ParetoPoint>& front) {
+    fmt::print("\n{:>6}{:>14}{:>14}{:>14}{:>11}{:>11}{:>11}\n", "nu", "objective", "rms Pi4", "rms Pi5", "torque %",
+               "force x %", "force y %");
+    for (const ParetoPoint& p : front)
+        fmt::print("{:>6.3f}{:>14.6g}{:>14.6g}{:>14.6g}{:>11.2f}{:>11.2f}{:>11.2f}\n", p.nu, p.objective,
+                   p.rms_force_coefficient, p.rms_torque_coefficient, p.reduction_percent.torque,
+                   p.reduction_percent.force_x, p.reduction_percent.force_y);
+}
+
+int run_sweep(const SweepOptions& options) {
+    Problem problem = load_problem(options.file);
+    io::apply_overrides(problem, std::nullopt, options.states);
+    io::check_nu_steps(options.nu_steps);
+    const fs::path folder = output_folder(options.out, problem);
+    io::check_output_folder(folder);
+    fmt::print("equibal {}: force-moment trade-off of {} from {} ({} values of nu, {} states)\n", EQUIBAL_VERSION,
+               problem.mechanism.name, source_label(options.file), options.nu_steps, problem.settings.states);
+    std::fflush(stdout);
+
+    const std::vector<ParetoPoint> front = pareto_front(prepare(problem), options.nu_steps);
+    print_front(front);
+
+    const std::vector<io::OutputFile> files = {{"pareto.csv", io::pareto_csv(front)}};
+    io::write_files(folder, files);
+    print_written(folder, files);
+    return 0;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The command line
+
+// Error messages are one line, whatever they quote.
+std::string one_line(std::string text) {
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    return text;
+}
+
+void print_error(const std::string& message) { fmt::print(stderr, "equibal: error: {}\n", one_line(message)); }
+
+// Lets an option left out stay "not given" (std::nullopt) rather than take a default.
+template <class T>
+void set_if_given(const CLI::Option* option, const T& value, std::optional<T>& target) {
+    if (option->count() > 0) target = value;
+}
+
+int run(int argc, char** argv) {
+    CLI::App app{"equibal: dimensionally consistent dynamic balancing of slider-crank mechanisms"};
+    app.set_version_flag("--version", std::string("equibal ") + EQUIBAL_VERSION);
+    app.require_subcommand(1);
+
+    SolveOptions solve;
+    double nu = 0.0;
+    int states = 0;
+    CLI::App* solve_app = app.add_subcommand("solve", "balance one mechanism and write results.json and curves.csv");
+    solve_app->add_option("file", solve.file, "mechanism file (TOML); default: the paper's case");
+    solve_app->add_option("-o,--out", solve.out, "output folder; default: output/<name>/");
+    const CLI::Option* nu_option = solve_app->add_option("--nu", nu, "weight of the shaking moment in Eq. 8, in [0, 1]");
+    const CLI::Option* states_option = solve_app->add_option("--states", states, "crank angles over one turn, >= 3");
+
+    SweepOptions sweep;
+    int sweep_states = 0;
+    CLI::App* sweep_app = app.add_subcommand("sweep", "optimum for nu = 0 ... 1: write pareto.csv");
+    sweep_app->add_option("file", sweep.file, "mechanism file (TOML); default: the paper's case");
+    sweep_app->add_option("-o,--out", sweep.out, "output folder; default: output/<name>/");
+    sweep_app->add_option("--nu-steps", sweep.nu_steps, "number of values of nu, >= 2")->capture_default_str();
+    const CLI::Option* sweep_states_option =
+        sweep_app->add_option("--states", sweep_states, "crank angles over one turn, >= 3");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {  // --help, --version
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        print_error(fmt::format("{} (see equibal --help)", e.what()));
+        return kExitInputError;
+    }
+
+    if (solve_app->parsed()) {
+        set_if_given(nu_option, nu, solve.nu);
+        set_if_given(states_option, states, solve.states);
+        return run_solve(solve);
+    }
+    set_if_given(sweep_states_option, sweep_states, sweep.states);
+    return run_sweep(sweep);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const io::InputError& e) {
+        print_error(e.what());
+        return kExitInputError;
+    } catch (const io::OutputError& e) {
+        print_error(e.what());
+        return kExitInputError;
+    } catch (const std::exception& e) {
+        print_error(e.what());
+        return kExitFailure;
+    } catch (...) {
+        print_error("unknown failure");
+        return kExitFailure;
+    }
+}
