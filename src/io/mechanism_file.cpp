@@ -451,14 +451,13 @@ Problem read_problem(const std::filesystem::path& path) {
 Problem paper_problem() { return parse_problem(kPaperToml, "paper.toml (embedded)"); }
 
 void apply_overrides(Problem& problem, std::optional<double> nu, std::optional<int> states) {
-    if (nu) {
+    // Both are checked before either is applied: a rejected override leaves the problem as it was.
+    if (nu)
         if (const Complaint p = nu_out_of_range(*nu)) throw InputError(fmt::format("--nu: {}", *p));
-        problem.settings.nu = *nu;
-    }
-    if (states) {
+    if (states)
         if (const Complaint p = states_out_of_range(*states)) throw InputError(fmt::format("--states: {}", *p));
-        problem.settings.states = *states;
-    }
+    if (nu) problem.settings.nu = *nu;
+    if (states) problem.settings.states = *states;
 }
 
 void check_nu_steps(int nu_steps) {
