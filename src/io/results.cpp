@@ -203,6 +203,14 @@ void write_files(const fs::path& folder, const std::vector<OutputFile>& files) {
         clean_up();
         throw;
     }
+    // A rename onto a folder would fail half-way through, after earlier files were replaced: refuse first.
+    for (const OutputFile& file : files) {
+        const fs::path target = folder / file.name;
+        if (fs::is_directory(fs::symlink_status(target, ec))) {
+            clean_up();
+            throw OutputError(fmt::format("cannot write {}: a folder of that name is in the way", target.string()));
+        }
+    }
     for (std::size_t k = 0; k < files.size(); ++k) {
         const fs::path target = folder / files[k].name;
         fs::rename(temporaries[k], target, ec);
