@@ -312,7 +312,7 @@ TEST_CASE("sweep --nu-steps 5 writes pareto.csv with nu = 0, 0.25, ..., 1", "[cl
           "nu,objective,rms_force_coefficient,rms_torque_coefficient,reduction_torque_percent,"
           "reduction_force_x_percent,reduction_force_y_percent,r1,xC1,yC1,r2,xC2,yC2");
     const char* nus[] = {"0,", "0.25,", "0.5,", "0.75,", "1,"};
-    for (int k = 0; k < 5; ++k) CHECK_THAT(lines[k + 1], StartsWith(nus[k]));
+    for (std::size_t k = 0; k < 5; ++k) CHECK_THAT(lines[k + 1], StartsWith(nus[k]));
     // The middle point is the solve of nu = 0.5: the same objective as the paper's case.
     std::istringstream row(lines[3]);
     std::string nu, objective;

@@ -441,10 +441,11 @@ TEST_CASE("results_json holds the required keys and round-trips every number", "
     }
 
     // Exact round trips, not approximations.
-    for (int i = 0; i < equibal::kDesignSize; ++i) {
-        CHECK(j["balanced"]["z"][i].get<double>() == r.z_balanced(i));
-        CHECK(j["initial"]["z"][i].get<double>() == r.z_initial(i));
-        CHECK(j["bounds"]["upper"][i].get<double>() == problem.design.upper(i));
+    for (std::size_t i = 0; i < equibal::kDesignSize; ++i) {
+        const auto k = static_cast<Eigen::Index>(i);
+        CHECK(j["balanced"]["z"][i].get<double>() == r.z_balanced(k));
+        CHECK(j["initial"]["z"][i].get<double>() == r.z_initial(k));
+        CHECK(j["bounds"]["upper"][i].get<double>() == problem.design.upper(k));
     }
     CHECK(j["balanced"]["objective"].get<double>() == r.objective_balanced);
     CHECK(j["initial"]["rms_torque_coefficient"].get<double>() == r.initial.rms_torque_coefficient);

@@ -43,7 +43,7 @@ public:
     explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
-inline constexpr int kMaxStates = 1'000'000;  // beyond this a run is a typo, not a finer sweep
+inline constexpr int kMaxStates = 100'000;  // 0.0036 deg steps; beyond, a typo (and results.json of GBs)
 inline constexpr int kMaxNuSteps = 1001;
 
 // Parses and validates a mechanism file held in memory. `source` names it in messages (usually its
