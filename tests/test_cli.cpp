@@ -161,7 +161,11 @@ TEST_CASE("solve prints Table 2, the objective, the peaks and the optimizer", "[
     CHECK_THAT(line_starting("objective"), Contains("78.031 -> 3.34996"));
     CHECK_THAT(line_starting("  force x"), Contains("65.93 %"));
     CHECK_THAT(line_starting("  force y"), Contains("98.70 %"));
-    CHECK_THAT(line_starting("optimizer:"), Contains("13 starts") && Contains("evaluations"));
+    const nlohmann::json optimizer = read_json(box.path("output/paper/results.json"))["optimizer"];
+    CHECK_THAT(line_starting("optimizer:"),
+               Contains(optimizer["algorithm"].get<std::string>()) && Contains(optimizer["status"].get<std::string>()) &&
+                   Contains(fmt::format("{} starts", optimizer["starts"].get<int>())) &&
+                   Contains(fmt::format("{} evaluations", optimizer["evaluations"].get<int>())));
     CHECK_THAT(line_starting("wrote"), Contains("results.json") && Contains("curves.csv") && Contains("output/paper"));
 }
 
