@@ -2,6 +2,7 @@
 // paper's Table 2 and writes the results. The only place that catches and prints errors:
 //   exit 0 success (and --help, --version), 2 bad input or unwritable output (nothing written),
 //   1 anything else (a bug or a mechanism the solver cannot handle).
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
