@@ -2,7 +2,9 @@
 // Davies' method for the statics of a planar coupling network (METHOD.md). The network is data: bodies,
 // couplings between them, and the cut-set matrix. With D'Alembert's inertial actions as known external
 // actions on each moving body, one linear solve per state gives every unknown coupling action.
+#include <array>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -79,5 +81,99 @@ auto solve_network(const CouplingNetwork& network, const NetworkPose& pose, cons
     const NetworkMatrix A = network.action_matrix(pose);
     return Eigen::PartialPivLU<NetworkMatrix>(A).solve(-external).eval();
 }
+
+}  // namespace equibal
+
+namespace equibal {
+
+// The same equilibrium, solved faster for networks whose slide directions do not move (prismatic joints on
+// the ground, or none). Then every unit action screw is [p x f + c; f] with f and c the same at every pose and
+// p the coupling's point, so the force rows F of the action matrix never change and only the moment rows T do.
+// F is split once into 2 cuts independent columns F_B and the rest F_N; eliminating
+// psi_B = -F_B^-1 (e_F + F_N psi_N) leaves, per pose, the cuts x cuts Schur complement T_N - T_B F_B^-1 F_N.
+template <int Cuts>
+class FixedDirectionSolver {
+public:
+    static constexpr int kUnknowns = 3 * Cuts;
+
+    FixedDirectionSolver(const CouplingNetwork& network, std::span<const Vector2d> directions) {
+        if (network.cuts() != Cuts) throw std::logic_error("FixedDirectionSolver: wrong number of cuts");
+        // With every point at the origin a unit screw reads [c; f].
+        const std::vector<Vector2d> origin(kMaxNetworkRows, Vector2d::Zero());
+        const NetworkPose at_origin{origin, directions};
+        for (int c = 0; c < static_cast<int>(network.couplings().size()); ++c) {
+            const Coupling& coupling = network.couplings()[c];
+            const UnitScrews s = network.unit_action_screws(c, at_origin);
+            for (int i = 0; i < coupling.unknowns(); ++i) {
+                const int k = network.first_unknown(c) + i;
+                unit_[k] = {std::max(coupling.point, 0), s.col(i).tail<2>(), s(0, i)};
+                for (int cut = 0; cut < Cuts; ++cut) sign_(cut, k) = network.cut_set()(cut, c);
+                ground_sign_[k] = coupling.from == 0 ? -1.0 : coupling.to == 0 ? 1.0 : 0.0;
+            }
+        }
+        Eigen::Matrix<double, 2 * Cuts, kUnknowns> F;
+        for (int k = 0; k < kUnknowns; ++k)
+            for (int cut = 0; cut < Cuts; ++cut) F.col(k).template segment<2>(2 * cut) = sign_(cut, k) * unit_[k].force;
+        // Column pivoting picks the basic columns: the best conditioned F_B.
+        const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 2 * Cuts, kUnknowns>> qr(F);
+        if (qr.rank() != 2 * Cuts) throw std::logic_error("FixedDirectionSolver: force equations are singular");
+        Eigen::Matrix<double, 2 * Cuts, kUnknowns> F_ordered;  // [F_B F_N]
+        for (int k = 0; k < kUnknowns; ++k) {
+            order_[k] = qr.colsPermutation().indices()(k);
+            F_ordered.col(k) = F.col(order_[k]);
+        }
+        FB_inverse_ = F_ordered.template leftCols<2 * Cuts>().inverse();
+        K_ = FB_inverse_ * F_ordered.template rightCols<Cuts>();
+    }
+
+    // psi for each column of `external` (3 rows per cut, as for solve_network), at the pose with these points.
+    template <class External>
+    Eigen::Matrix<double, kUnknowns, External::ColsAtCompileTime> solve(std::span<const Vector2d> points,
+                                                                      const External& external) const {
+        constexpr int Cols = External::ColsAtCompileTime;
+        Eigen::Matrix<double, Cuts, kUnknowns> T;  // moment rows, columns in [B N] order
+        for (int k = 0; k < kUnknowns; ++k) T.col(k) = sign_.col(order_[k]).template cast<double>() * moment(order_[k], points);
+        Eigen::Matrix<double, 2 * Cuts, Cols> eF;
+        Eigen::Matrix<double, Cuts, Cols> eT;
+        for (int cut = 0; cut < Cuts; ++cut) {
+            eT.row(cut) = external.row(3 * cut);
+            eF.template middleRows<2>(2 * cut) = external.template middleRows<2>(3 * cut + 1);
+        }
+        const auto TB = T.template leftCols<2 * Cuts>();
+        const Eigen::Matrix<double, 2 * Cuts, Cols> FBe = FB_inverse_ * eF;
+        const Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>() - TB * K_;
+        const Eigen::Matrix<double, Cuts, Cols> psiN = S.inverse() * (TB * FBe - eT);
+        const Eigen::Matrix<double, 2 * Cuts, Cols> psiB = -FBe - K_ * psiN;
+        Eigen::Matrix<double, kUnknowns, Cols> psi;
+        for (int k = 0; k < 2 * Cuts; ++k) psi.row(order_[k]) = psiB.row(k);
+        for (int k = 0; k < Cuts; ++k) psi.row(order_[2 * Cuts + k]) = psiN.row(k);
+        return psi;
+    }
+
+    // The same map as CouplingNetwork::ground_load_map, at the pose with these points.
+    Eigen::Matrix<double, 3, kUnknowns> ground_load_map(std::span<const Vector2d> points) const {
+        Eigen::Matrix<double, 3, kUnknowns> G;
+        for (int k = 0; k < kUnknowns; ++k)
+            G.col(k) << ground_sign_[k] * moment(k, points), ground_sign_[k] * unit_[k].force;
+        return G;
+    }
+
+private:
+    struct UnitScrew {
+        int point;       // where the force acts
+        Vector2d force;  // f
+        double couple;   // c
+    };
+    double moment(int k, std::span<const Vector2d> points) const {
+        return cross(points[unit_[k].point], unit_[k].force) + unit_[k].couple;
+    }
+
+    std::array<UnitScrew, kUnknowns> unit_;
+    Eigen::Matrix<int, Cuts, kUnknowns> sign_;  // the cut-set matrix, one column per unknown
+    std::array<double, kUnknowns> ground_sign_;
+    std::array<int, kUnknowns> order_;          // basic columns first, then the rest
+    Eigen::Matrix<double, 2 * Cuts, 2 * Cuts> FB_inverse_;
+    Eigen::Matrix<double, 2 * Cuts, Cuts> K_;
+};
 
 }  // namespace equibal

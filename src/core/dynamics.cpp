@@ -88,6 +88,8 @@ Loads ShakingModel::loads(int j, const InertialParameters& pi) const {
 
 ShakingModel shaking_model(const Mechanism& m, const KinematicSweep& kinematics) {
     const auto& network = slider_crank_network();
+    const std::array<Vector2d, 1> directions = {m.slide_unit()};
+    const FixedDirectionSolver<3> solver(network, directions);
     ShakingModel model;
     model.states.reserve(kinematics.size());
     for (int j = 0; j < kinematics.size(); ++j) {
@@ -103,8 +105,8 @@ ShakingModel shaking_model(const Mechanism& m, const KinematicSweep& kinematics)
         external.block<3, 1>(3, 6) = m.coupler_mass * W2.col(0);
         external.block<3, 1>(6, 6) = slider_inertial_screw(m.slider_mass, s);
 
-        const Eigen::Matrix<double, 9, 7> psi = solve_network(network, s.pose(), external);
-        const GroundLoadMap ground = network.ground_load_map(s.pose());
+        const Eigen::Matrix<double, 9, 7> psi = solver.solve(s.points, external);
+        const Eigen::Matrix<double, 3, 9> ground = solver.ground_load_map(s.points);
         StateRegressor r;
         r.joints = psi.leftCols<6>();
         r.joints0 = psi.col(6);

@@ -5,25 +5,25 @@ namespace equibal {
 SliderCrankLinkage::SliderCrankLinkage(const Mechanism& m)
     : l1_(m.crank_length), l2_(m.coupler_length), O_(m.crank_pivot), A_(m.slider_line_point), u_(m.slide_unit()) {}
 
-SliderCrankLinkage::Residual SliderCrankLinkage::constraints(const Coordinates& q) const {
+void SliderCrankLinkage::evaluate(const Coordinates& q, Residual& Phi, Jacobian& Phi_q) const {
+    evaluate(q, Phi_q);
     const Vector2d d = C(q) - B(q);
     const Vector2d c = C(q) - A_;
-    const double phi = q(4);
-    return {d.squaredNorm() - l2_ * l2_,                   // |BC| = l2
-            c.x() * u_.y() - c.y() * u_.x(),               // C on the slide line through A along u
-            q(0) - O_.x() - l1_ * std::cos(phi),           // B on the crank circle
-            q(1) - O_.y() - l1_ * std::sin(phi)};
+    // Phi_q's last column holds l1 (sin phi, -cos phi) in rows 3 and 4.
+    const double l1_cos = -Phi_q(3, 4), l1_sin = Phi_q(2, 4);
+    Phi << d.squaredNorm() - l2_ * l2_,        // |BC| = l2
+           c.x() * u_.y() - c.y() * u_.x(),    // C on the slide line through A along u
+           q(0) - O_.x() - l1_cos,             // B on the crank circle
+           q(1) - O_.y() - l1_sin;
 }
 
-SliderCrankLinkage::Jacobian SliderCrankLinkage::jacobian(const Coordinates& q) const {
+void SliderCrankLinkage::evaluate(const Coordinates& q, Jacobian& J) const {
     const Vector2d d = C(q) - B(q);
     const double phi = q(4);
-    Jacobian J;
     J << -2 * d.x(), -2 * d.y(), 2 * d.x(), 2 * d.y(), 0.0,
          0.0, 0.0, u_.y(), -u_.x(), 0.0,
          1.0, 0.0, 0.0, 0.0, l1_ * std::sin(phi),
          0.0, 1.0, 0.0, 0.0, -l1_ * std::cos(phi);
-    return J;
 }
 
 SliderCrankLinkage::Residual SliderCrankLinkage::jacobian_rate_times_velocity(const Coordinates& q,

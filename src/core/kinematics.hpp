@@ -26,8 +26,9 @@ public:
 
     explicit SliderCrankLinkage(const Mechanism& mechanism);
 
-    Residual constraints(const Coordinates& q) const;  // Phi (Eq. 3)
-    Jacobian jacobian(const Coordinates& q) const;     // Phi_q
+    // Phi (Eq. 3) and Phi_q at q; the second form gives Phi_q alone.
+    void evaluate(const Coordinates& q, Residual& Phi, Jacobian& Phi_q) const;
+    void evaluate(const Coordinates& q, Jacobian& Phi_q) const;
     // dPhi_q/dt * dq: the velocity-dependent term of Eq. 4.
     Residual jacobian_rate_times_velocity(const Coordinates& q, const Coordinates& dq) const;
     // A start for Newton-Raphson at crank angle phi: the slider ahead of B along u_AC.
@@ -55,14 +56,28 @@ struct KinematicSweepOf {
 using KinematicSweep = KinematicSweepOf<SliderCrankLinkage::kCoordinates>;
 
 // States are `states` crank angles equally spaced from 0 to 2 pi inclusive. Newton-Raphson on the constraints
-// plus the driving equation; each state starts from a Taylor prediction off the previous one.
+// for the dependent coordinates (the driver is prescribed); each state starts from a Taylor prediction off the
+// previous one, so two iterations reach rounding.
 template <class Linkage>
 KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states, double omega) {
     constexpr int N = Linkage::kCoordinates;
     constexpr int M = Linkage::kConstraints;
+    constexpr int D = Linkage::kDriver;
     static_assert(M == N - 1, "one driving coordinate");
     using Vec = Eigen::Matrix<double, N, 1>;
-    using Mat = Eigen::Matrix<double, N, N>;
+    using Dependent = Eigen::Matrix<double, M, 1>;
+    using Square = Eigen::Matrix<double, M, M>;
+    // Phi_q without the driver's column, and that column: Phi_q dq = Phi_d dq_d + Phi_phi dphi.
+    auto dependent_block = [](const typename Linkage::Jacobian& J) {
+        Square Jd;
+        Jd << J.leftCols(D), J.rightCols(N - 1 - D);
+        return Jd;
+    };
+    auto scatter = [](const Dependent& d, double driver) {
+        Vec v;
+        v << d.head(D), driver, d.tail(M - D);
+        return v;
+    };
 
     KinematicSweepOf<N> out{omega, {}, {}, {}, {}};
     out.crank_angle.reserve(states);
@@ -71,41 +86,40 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
     out.ddq.reserve(states);
 
     const double step = 2.0 * std::numbers::pi / (states - 1);
-    const double tolerance = 1e-14 * linkage.length_scale();
+    const double dt = step / omega;
+    // Newton's error after a step of size |delta| is about |delta|^2 / l: stop once that is below rounding.
+    const double scale = linkage.length_scale();
+    const double converged_step = std::sqrt(1e-16) * scale;
     Vec q = linkage.initial_guess(0.0);
-    Mat J = Mat::Zero();
-    J(N - 1, Linkage::kDriver) = 1.0;  // the driving equation q[driver] - phi = 0
-    Eigen::PartialPivLU<Mat> lu;
 
     for (int j = 0; j < states; ++j) {
         const double phi = step * j;
-        if (j > 0) {  // Taylor prediction over the time of one step
-            const double dt = step / omega;
-            q += out.dq.back() * dt + 0.5 * out.ddq.back() * dt * dt;
-        }
-        q(Linkage::kDriver) = phi;
+        if (j > 0) q += out.dq.back() * dt + 0.5 * out.ddq.back() * dt * dt;  // Taylor prediction
+        q(D) = phi;
+        Square inverse;
+        typename Linkage::Jacobian J;
         bool converged = false;
+        double last_step = 0.0;
         for (int iteration = 0; iteration < 50 && !converged; ++iteration) {
-            Vec residual;
-            residual.template head<M>() = linkage.constraints(q);
-            residual(N - 1) = 0.0;
-            J.template topRows<M>() = linkage.jacobian(q);
-            lu.compute(J);
-            const Vec delta = lu.solve(-residual);
-            q += delta;
-            converged = delta.template lpNorm<Eigen::Infinity>() < tolerance;
+            typename Linkage::Residual residual;
+            linkage.evaluate(q, residual, J);
+            inverse = dependent_block(J).inverse();
+            const Dependent delta = -inverse * residual;
+            q += scatter(delta, 0.0);
+            last_step = delta.template lpNorm<Eigen::Infinity>();
+            converged = last_step < converged_step;
         }
-        if (!converged || !q.allFinite())
+        if (!converged || !q.allFinite() || !inverse.allFinite())
             throw std::runtime_error("the position analysis did not converge at crank angle " +
                                      std::to_string(phi * 180.0 / std::numbers::pi) + " deg");
-        // The last factorisation is of Phi_q at q - delta, |delta| < 1e-14 l: the same to rounding.
-        // Velocities: Phi_q dq = 0 with the driver at speed omega; accelerations from Eq. 4.
-        Vec rhs = Vec::Zero();
-        rhs(N - 1) = omega;
-        const Vec dq = lu.solve(rhs);
-        rhs.template head<M>() = -linkage.jacobian_rate_times_velocity(q, dq);
-        rhs(N - 1) = 0.0;  // constant crank speed
-        const Vec ddq = lu.solve(rhs);
+        // Phi_q at q - delta equals Phi_q at q to 1e-11 relative; only a larger last step needs a new one.
+        if (last_step > 1e-11 * scale) {
+            linkage.evaluate(q, J);
+            inverse = dependent_block(J).inverse();
+        }
+        // Velocities: Phi_q dq = 0 with the driver at speed omega; accelerations from Eq. 4, dd(phi) = 0.
+        const Vec dq = scatter(-inverse * (J.col(D) * omega), omega);
+        const Vec ddq = scatter(-inverse * linkage.jacobian_rate_times_velocity(q, dq), 0.0);
 
         out.crank_angle.push_back(phi);
         out.q.push_back(q);

@@ -1,5 +1,6 @@
 #include "optimize.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -11,7 +12,9 @@ namespace equibal {
 
 namespace {
 
-constexpr nlopt_algorithm kLocalAlgorithm = NLOPT_LD_LBFGS;
+// Preconditioned truncated Newton: on this problem the fewest evaluations and the smallest final projected
+// gradient among NLopt's bound-constrained gradient methods (L-BFGS, SLSQP, MMA, CCSAQ, VAR2 tried).
+constexpr nlopt_algorithm kLocalAlgorithm = NLOPT_LD_TNEWTON_PRECOND_RESTART;
 
 std::string result_name(nlopt_result r) {
     switch (r) {
@@ -129,7 +132,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
     const auto started = std::chrono::steady_clock::now();
     Optimum best{space.initial, std::numeric_limits<double>::infinity(), variables_without_effect(form, mechanism), {}};
 
-    Search search{form, mechanism, {}, space.initial};
+    Search search{form, mechanism, {}, space.initial, 0, nullptr};
     for (int i = 0; i < kDesignSize; ++i)
         if (std::find(best.no_effect.begin(), best.no_effect.end(), i) == best.no_effect.end() &&
             space.lower(i) < space.upper(i))
@@ -148,11 +151,27 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
         nlopt_set_lower_bounds(opt, lower.data());
         nlopt_set_upper_bounds(opt, upper.data());
         nlopt_set_min_objective(opt, &Search::callback, &search);
-        nlopt_set_xtol_rel(opt, 1e-13);
-        nlopt_set_ftol_rel(opt, 1e-15);
         nlopt_set_maxeval(opt, 5000);
         best.report.algorithm = nlopt_algorithm_name(kLocalAlgorithm);
 
+        // One local run from w; keeps it if it is the best so far.
+        std::vector<double> best_w = w;
+        auto run = [&](std::vector<double> start) {
+            double f = 0.0;
+            const nlopt_result result = nlopt_optimize(opt, start.data(), &f);
+            ++best.report.starts;
+            if (search.error) {
+                nlopt_destroy(opt);
+                std::rethrow_exception(search.error);
+            }
+            if ((result > 0 || result == NLOPT_ROUNDOFF_LIMITED) && f <= best.objective) {
+                best_w = start;
+                best.objective = f;
+                best.report.status = result_name(result);
+            }
+        };
+        // Explore: z0 and quasi-random starts, each to a loose tolerance.
+        nlopt_set_xtol_rel(opt, options.explore_xtol);
         for (int start = 0; start <= options.extra_starts; ++start) {
             for (unsigned k = 0; k < n; ++k) {
                 const int i = search.free[k];
@@ -160,23 +179,17 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
                 w[k] = start == 0 ? search.to_w(i, space.initial(i))
                                   : lower[k] + (upper[k] - lower[k]) * halton(start, kPrimes[k]);
             }
-            double f = 0.0;
-            const nlopt_result result = nlopt_optimize(opt, w.data(), &f);
-            ++best.report.starts;
-            if (search.error) {
-                nlopt_destroy(opt);
-                std::rethrow_exception(search.error);
-            }
-            if (result > 0 || result == NLOPT_ROUNDOFF_LIMITED) {
-                if (f < best.objective) {
-                    search.to_z(w.data());
-                    best.z = search.z;
-                    best.objective = f;
-                    best.report.status = result_name(result);
-                }
-            }
+            run(w);
         }
+        // Polish the best to rounding.
+        nlopt_set_xtol_rel(opt, 1e-14);
+        nlopt_set_ftol_rel(opt, 1e-15);
+        run(best_w);
         nlopt_destroy(opt);
+        if (std::isfinite(best.objective)) {
+            search.to_z(best_w.data());
+            best.z = search.z;
+        }
     }
     if (!std::isfinite(best.objective)) {  // nothing to optimise, or no start succeeded: z0 stands
         best.z = space.initial;

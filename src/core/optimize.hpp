@@ -30,7 +30,8 @@ struct Optimum {
 std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& mechanism);
 
 struct OptimizeOptions {
-    int extra_starts = 12;  // quasi-random starts in the box besides z0
+    int extra_starts = 6;        // quasi-random starts in the box besides z0
+    double explore_xtol = 1e-6;  // relative step tolerance of the starts; the best is then polished to 1e-14
 };
 
 Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,

@@ -1,0 +1,76 @@
+// equibal-bench: the speed of the pieces of `equibal solve` on the paper's case.
+#include <benchmark/benchmark.h>
+
+#include "core/balance.hpp"
+
+using namespace equibal;
+
+namespace {
+
+const PreparedProblem& paper() {
+    static const PreparedProblem prepared = prepare(Problem{});
+    return prepared;
+}
+
+// Eq. 8 over 361 states and its exact gradient, as the optimiser calls it (collapsed quadratic form).
+void BM_Objective_Paper(benchmark::State& state) {
+    const Problem& problem = paper().problem;
+    const ObjectiveForm form = collapse_objective(paper().model, problem.settings.nu, Scales::of(problem.mechanism));
+    DesignVector z = problem.design.initial, gradient;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(z);
+        benchmark::DoNotOptimize(objective(form, problem.mechanism, z, &gradient));
+        benchmark::DoNotOptimize(gradient);
+    }
+}
+BENCHMARK(BM_Objective_Paper);
+
+// The same objective the long way: point masses, Eq. 2 and Davies' solve at each of the 361 states.
+void BM_Objective_Direct_Paper(benchmark::State& state) {
+    const PreparedProblem& p = paper();
+    const Mechanism& m = p.problem.mechanism;
+    std::vector<Screw> shaking(p.kinematics.size());
+    for (auto _ : state) {
+        for (int j = 0; j < p.kinematics.size(); ++j)
+            shaking[j] = loads_direct(m, state_at(m, p.kinematics, j), p.problem.design.initial).shaking;
+        benchmark::DoNotOptimize(
+            objective_from_shaking(shaking, p.model.slider_distance, p.problem.settings.nu, Scales::of(m)));
+    }
+}
+BENCHMARK(BM_Objective_Direct_Paper)->Unit(benchmark::kMicrosecond);
+
+void BM_Kinematics_Paper(benchmark::State& state) {
+    const Mechanism m;
+    for (auto _ : state) benchmark::DoNotOptimize(sweep(m, 361));
+}
+BENCHMARK(BM_Kinematics_Paper)->Unit(benchmark::kMicrosecond);
+
+void BM_ShakingModel_Paper(benchmark::State& state) {
+    const PreparedProblem& p = paper();
+    for (auto _ : state) benchmark::DoNotOptimize(shaking_model(p.problem.mechanism, p.kinematics));
+}
+BENCHMARK(BM_ShakingModel_Paper)->Unit(benchmark::kMicrosecond);
+
+void BM_MultiStart_Paper(benchmark::State& state) {
+    const Problem& problem = paper().problem;
+    const ObjectiveForm form = collapse_objective(paper().model, problem.settings.nu, Scales::of(problem.mechanism));
+    for (auto _ : state) benchmark::DoNotOptimize(optimize(form, problem.mechanism, problem.design));
+}
+BENCHMARK(BM_MultiStart_Paper)->Unit(benchmark::kMicrosecond);
+
+void BM_Curves_Paper(benchmark::State& state) {
+    for (auto _ : state) benchmark::DoNotOptimize(curves_at(paper(), paper().problem.design.initial));
+}
+BENCHMARK(BM_Curves_Paper)->Unit(benchmark::kMicrosecond);
+
+// Everything `equibal solve` computes for the paper's case, file reading and writing aside: kinematics,
+// regressor, collapsed objective, multi-start optimisation, initial and balanced curves.
+void BM_Optimize_Paper(benchmark::State& state) {
+    const Problem problem;
+    for (auto _ : state) benchmark::DoNotOptimize(balance(problem));
+}
+BENCHMARK(BM_Optimize_Paper)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
