@@ -28,12 +28,17 @@ Peaks reductions(const Peaks& initial, const Peaks& balanced) {
 PreparedProblem prepare(const Problem& problem) {
     KinematicSweep kinematics = sweep(problem.mechanism, problem.settings.states);
     ShakingModel model = shaking_model(problem.mechanism, kinematics);
-    return {problem, std::move(kinematics), std::move(model)};
+    std::vector<DimensionlessState> coefficients;
+    coefficients.reserve(kinematics.size());
+    for (int j = 0; j < kinematics.size(); ++j)
+        coefficients.push_back(dimensionless(problem.mechanism, kinematics, j, Screw::Zero()));
+    return {problem, std::move(kinematics), std::move(model), std::move(coefficients)};
 }
 
 Curves curves_at(const PreparedProblem& p, const DesignVector& z) {
     const Mechanism& m = p.problem.mechanism;
     const InertialParameters pi = inertial_parameters(m, z);
+    const Scales scales = Scales::of(m);
     const int n = p.model.size();
     Curves c;
     for (auto* v : {&c.torque, &c.force_x, &c.force_y, &c.motor_torque}) v->reserve(n);
@@ -47,7 +52,9 @@ Curves curves_at(const PreparedProblem& p, const DesignVector& z) {
         c.force_y.push_back(loads.shaking(2));
         c.motor_torque.push_back(loads.motor_torque);
         c.joint_actions.push_back(loads.joint_actions);
-        const DimensionlessState d = dimensionless(m, p.kinematics, j, loads.shaking);
+        DimensionlessState d = p.kinematic_coefficients[j];
+        d.Pi4 = force_coefficient(loads.shaking, p.model.slider_distance[j], scales);
+        d.Pi5 = torque_coefficient(loads.shaking, p.model.slider_distance[j], scales);
         c.coefficients.push_back(d);
         sum_force += d.Pi4 * d.Pi4;
         sum_torque += d.Pi5 * d.Pi5;

@@ -39,6 +39,7 @@ struct PreparedProblem {
     Problem problem;
     KinematicSweep kinematics;
     ShakingModel model;
+    std::vector<DimensionlessState> kinematic_coefficients;  // Pi1..Pi3 per state (Pi4 = Pi5 = 0 here)
 };
 PreparedProblem prepare(const Problem& problem);
 

@@ -140,7 +140,12 @@ public:
             eF.template middleRows<2>(2 * cut) = external.template middleRows<2>(3 * cut + 1);
         }
         const auto TB = T.template leftCols<2 * Cuts>();
-        const Eigen::Matrix<double, 2 * Cuts, Cols> FBe = FB_inverse_ * eF;
+        // F_B^-1 e_F column by column: known actions are sparse (a link's parameters load only its own cut,
+        // and a polar moment no force), so skipping zeros saves most of this product.
+        Eigen::Matrix<double, 2 * Cuts, Cols> FBe = Eigen::Matrix<double, 2 * Cuts, Cols>::Zero();
+        for (int c = 0; c < Cols; ++c)
+            for (int r = 0; r < 2 * Cuts; ++r)
+                if (eF(r, c) != 0.0) FBe.col(c) += FB_inverse_.col(r) * eF(r, c);
         const Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>() - TB * K_;
         const Eigen::Matrix<double, Cuts, Cols> psiN = S.inverse() * (TB * FBe - eT);
         const Eigen::Matrix<double, 2 * Cuts, Cols> psiB = -FBe - K_ * psiN;
@@ -150,12 +155,16 @@ public:
         return psi;
     }
 
-    // The same map as CouplingNetwork::ground_load_map, at the pose with these points.
-    Eigen::Matrix<double, 3, kUnknowns> ground_load_map(std::span<const Vector2d> points) const {
-        Eigen::Matrix<double, 3, kUnknowns> G;
-        for (int k = 0; k < kUnknowns; ++k)
-            G.col(k) << ground_sign_[k] * moment(k, points), ground_sign_[k] * unit_[k].force;
-        return G;
+    // The load on the ground (CouplingNetwork::ground_load_map times psi) at the pose with these points.
+    template <class Psi>
+    Eigen::Matrix<double, 3, Psi::ColsAtCompileTime> ground_load(std::span<const Vector2d> points, const Psi& psi) const {
+        Eigen::Matrix<double, 3, Psi::ColsAtCompileTime> load = Eigen::Matrix<double, 3, Psi::ColsAtCompileTime>::Zero();
+        for (int k = 0; k < kUnknowns; ++k) {
+            if (ground_sign_[k] == 0.0) continue;  // couplings between moving bodies do not load the ground
+            const Screw unit(moment(k, points), unit_[k].force.x(), unit_[k].force.y());
+            load.noalias() += (ground_sign_[k] * unit) * psi.row(k);
+        }
+        return load;
     }
 
 private:

@@ -106,12 +106,12 @@ ShakingModel shaking_model(const Mechanism& m, const KinematicSweep& kinematics)
         external.block<3, 1>(6, 6) = slider_inertial_screw(m.slider_mass, s);
 
         const Eigen::Matrix<double, 9, 7> psi = solver.solve(s.points, external);
-        const Eigen::Matrix<double, 3, 9> ground = solver.ground_load_map(s.points);
+        const Eigen::Matrix<double, 3, 7> shaking = solver.ground_load(s.points, psi);
         StateRegressor r;
         r.joints = psi.leftCols<6>();
         r.joints0 = psi.col(6);
-        r.shaking = ground * r.joints;
-        r.shaking0 = ground * r.joints0;
+        r.shaking = shaking.leftCols<6>();
+        r.shaking0 = shaking.col(6);
         model.states.push_back(r);
         model.crank_angle.push_back(kinematics.crank_angle[j]);
         model.slider_distance.push_back((s.points[kPointC] - s.points[kPointO]).norm());

@@ -22,15 +22,24 @@ void SliderCrankLinkage::evaluate(const Coordinates& q, Jacobian& J) const {
     const double phi = q(4);
     J << -2 * d.x(), -2 * d.y(), 2 * d.x(), 2 * d.y(), 0.0,
          0.0, 0.0, u_.y(), -u_.x(), 0.0,
-         1.0, 0.0, 0.0, 0.0, l1_ * std::sin(phi),
-         0.0, 1.0, 0.0, 0.0, -l1_ * std::cos(phi);
+         1.0, 0.0, 0.0, 0.0, l1_ * crank_direction(phi).y(),
+         0.0, 1.0, 0.0, 0.0, -l1_ * crank_direction(phi).x();
 }
 
 SliderCrankLinkage::Residual SliderCrankLinkage::jacobian_rate_times_velocity(const Coordinates& q,
                                                                               const Coordinates& dq) const {
     const Vector2d dd = C(dq) - B(dq);
     const double phi = q(4), dphi = dq(4);
-    return {2.0 * dd.squaredNorm(), 0.0, l1_ * std::cos(phi) * dphi * dphi, l1_ * std::sin(phi) * dphi * dphi};
+    const Vector2d e = crank_direction(phi);
+    return {2.0 * dd.squaredNorm(), 0.0, l1_ * e.x() * dphi * dphi, l1_ * e.y() * dphi * dphi};
+}
+
+const Vector2d& SliderCrankLinkage::crank_direction(double phi) const {
+    if (phi != cached_phi_) {
+        cached_phi_ = phi;
+        cached_direction_ = {std::cos(phi), std::sin(phi)};
+    }
+    return cached_direction_;
 }
 
 SliderCrankLinkage::Coordinates SliderCrankLinkage::initial_guess(double phi) const {

@@ -3,6 +3,7 @@
 // coordinate turned at constant speed; the solver below knows nothing else about it, so another planar
 // linkage (a four-bar) is a new constraint class, not new solver code.
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -19,7 +20,7 @@ class SliderCrankLinkage {
 public:
     static constexpr int kCoordinates = 5;
     static constexpr int kConstraints = 4;
-    static constexpr int kDriver = 4;  // phi, the crank angle
+    static constexpr int kDriver = 4;  // phi, the crank angle: the driver comes last
     using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;
     using Residual = Eigen::Matrix<double, kConstraints, 1>;
     using Jacobian = Eigen::Matrix<double, kConstraints, kCoordinates>;
@@ -40,8 +41,14 @@ public:
     static Vector2d C(const Coordinates& q) { return q.segment<2>(2); }
 
 private:
+    // (cos phi, sin phi). The solver asks for the same angle several times per state, and the trigonometry
+    // would otherwise cost as much as the rest of the state; so the last one is kept (one linkage per sweep).
+    const Vector2d& crank_direction(double phi) const;
+
     double l1_, l2_;
     Vector2d O_, A_, u_;
+    mutable double cached_phi_ = std::numeric_limits<double>::quiet_NaN();
+    mutable Vector2d cached_direction_;
 };
 
 // q, dq, ddq at every state of one crank turn at constant speed.
@@ -63,19 +70,14 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
     constexpr int N = Linkage::kCoordinates;
     constexpr int M = Linkage::kConstraints;
     constexpr int D = Linkage::kDriver;
-    static_assert(M == N - 1, "one driving coordinate");
+    static_assert(M == N - 1 && D == N - 1, "one driving coordinate, the last one");
     using Vec = Eigen::Matrix<double, N, 1>;
     using Dependent = Eigen::Matrix<double, M, 1>;
     using Square = Eigen::Matrix<double, M, M>;
-    // Phi_q without the driver's column, and that column: Phi_q dq = Phi_d dq_d + Phi_phi dphi.
-    auto dependent_block = [](const typename Linkage::Jacobian& J) {
-        Square Jd;
-        Jd << J.leftCols(D), J.rightCols(N - 1 - D);
-        return Jd;
-    };
-    auto scatter = [](const Dependent& d, double driver) {
+    // q = [dependent coordinates; driver], so Phi_q = [Phi_d  Phi_phi].
+    auto with_driver = [](const Dependent& d, double driver) {
         Vec v;
-        v << d.head(D), driver, d.tail(M - D);
+        v << d, driver;
         return v;
     };
 
@@ -103,9 +105,9 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
         for (int iteration = 0; iteration < 50 && !converged; ++iteration) {
             typename Linkage::Residual residual;
             linkage.evaluate(q, residual, J);
-            inverse = dependent_block(J).inverse();
+            inverse = J.template leftCols<M>().inverse();
             const Dependent delta = -inverse * residual;
-            q += scatter(delta, 0.0);
+            q.template head<M>() += delta;
             last_step = delta.template lpNorm<Eigen::Infinity>();
             converged = last_step < converged_step;
         }
@@ -115,11 +117,11 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
         // Phi_q at q - delta equals Phi_q at q to 1e-11 relative; only a larger last step needs a new one.
         if (last_step > 1e-11 * scale) {
             linkage.evaluate(q, J);
-            inverse = dependent_block(J).inverse();
+            inverse = J.template leftCols<M>().inverse();
         }
         // Velocities: Phi_q dq = 0 with the driver at speed omega; accelerations from Eq. 4, dd(phi) = 0.
-        const Vec dq = scatter(-inverse * (J.col(D) * omega), omega);
-        const Vec ddq = scatter(-inverse * linkage.jacobian_rate_times_velocity(q, dq), 0.0);
+        const Vec dq = with_driver(-inverse * (J.col(D) * omega), omega);
+        const Vec ddq = with_driver(-inverse * linkage.jacobian_rate_times_velocity(q, dq), 0.0);
 
         out.crank_angle.push_back(phi);
         out.q.push_back(q);

@@ -10,11 +10,20 @@ DimensionlessState dimensionless(const Mechanism& m, const KinematicSweep& k, in
     const Vector2d OC = L::C(k.q[j]) - m.crank_pivot;
     const Vector2d d = L::C(k.q[j]) - L::B(k.q[j]);
     const Vector2d dd = L::C(k.ddq[j]) - L::B(k.ddq[j]);
-    const double x = OC.norm(), w = k.omega, mass = m.total_mass();
+    const double x = OC.norm(), w = k.omega;
     // |d| is constant, so the coupler's angular acceleration is (d x dd) / |d|^2.
     const double alpha = cross(d, dd) / d.squaredNorm();
+    const Scales scales = Scales::of(m);
     return {u.dot(L::C(k.dq[j])) / (x * w), u.dot(L::C(k.ddq[j])) / (x * w * w), alpha / (w * w),
-            shaking.tail<2>().norm() / (mass * x * w * w), shaking(0) / (mass * x * x * w * w)};
+            force_coefficient(shaking, x, scales), torque_coefficient(shaking, x, scales)};
+}
+
+double force_coefficient(const Screw& shaking, double x, const Scales& s) {
+    return shaking.tail<2>().norm() / (s.mass * x * s.omega * s.omega);
+}
+
+double torque_coefficient(const Screw& shaking, double x, const Scales& s) {
+    return shaking(0) / (s.mass * x * x * s.omega * s.omega);
 }
 
 Eigen::Vector3d state_weights(double nu, const Scales& s, double x) {

@@ -43,6 +43,8 @@ double halton(int k, int base) {
     return value;
 }
 
+constexpr double kPolishXtol = 1e-14;
+
 bool is_radius(int i) { return i == kCrankBlock || i == kCouplerBlock; }
 
 // The optimiser works on the free variables with each radius r replaced by s = r^2. f depends on r only
@@ -153,9 +155,13 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
         nlopt_set_min_objective(opt, &Search::callback, &search);
         nlopt_set_maxeval(opt, 5000);
         best.report.algorithm = nlopt_algorithm_name(kLocalAlgorithm);
+        auto set_tolerance = [&](double xtol_rel) {
+            nlopt_set_xtol_rel(opt, xtol_rel);
+            nlopt_set_ftol_rel(opt, xtol_rel < 1e-10 ? 1e-15 : 0.0);
+        };
 
-        // One local run from w; keeps it if it is the best so far.
-        std::vector<double> best_w = w;
+        // One local run from `start`; keeps it if it is the best so far.
+        std::vector<double> best_w;
         auto run = [&](std::vector<double> start) {
             double f = 0.0;
             const nlopt_result result = nlopt_optimize(opt, start.data(), &f);
@@ -164,32 +170,55 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
                 nlopt_destroy(opt);
                 std::rethrow_exception(search.error);
             }
-            if ((result > 0 || result == NLOPT_ROUNDOFF_LIMITED) && f <= best.objective) {
+            const bool converged = result > 0 || result == NLOPT_ROUNDOFF_LIMITED;
+            if (converged && f <= best.objective) {
                 best_w = start;
                 best.objective = f;
                 best.report.status = result_name(result);
             }
+            return converged;
         };
-        // Explore: z0 and quasi-random starts, each to a loose tolerance.
-        nlopt_set_xtol_rel(opt, options.explore_xtol);
-        for (int start = 0; start <= options.extra_starts; ++start) {
-            for (unsigned k = 0; k < n; ++k) {
-                const int i = search.free[k];
-                // Start 0 is z0; the others are Halton points strictly inside the box.
-                w[k] = start == 0 ? search.to_w(i, space.initial(i))
-                                  : lower[k] + (upper[k] - lower[k]) * halton(start, kPrimes[k]);
+
+        for (unsigned k = 0; k < n; ++k) w[k] = search.to_w(search.free[k], space.initial(search.free[k]));
+        set_tolerance(kPolishXtol);
+        const bool converged = run(w);
+        // With pi = m (xC, yC, t), t = r^2 + xC^2 + yC^2, f is a convex quadratic in (xC, yC, t), and the box
+        // is convex in those variables but for r <= upper. Without that bound the problem is convex, so a
+        // KKT point at which no radius presses on its upper bound is the minimum of a problem whose feasible
+        // set contains ours: the global optimum. Otherwise search the box from more starts.
+        auto radius_at_upper_bound = [&] {
+            for (unsigned k = 0; k < n; ++k)
+                if (is_radius(search.free[k]) && w[k] >= upper[k] - 1e-9 * (upper[k] - lower[k])) return true;
+            return false;
+        };
+        w = best_w.empty() ? w : best_w;
+        auto is_kkt_point = [&] {
+            search.to_z(w.data());
+            DesignVector gradient;
+            const double f = objective(form, mechanism, search.z, &gradient);
+            const double length = mechanism.coupler_length;  // makes the gradient dimensionless
+            return projected_gradient_norm(gradient, search.z, space, search.free) * length <= 1e-7 * f;
+        };
+        if (converged && !radius_at_upper_bound() && is_kkt_point()) {
+            best.report.global = "certified: KKT point with no radius at its upper bound (convex relaxation)";
+        } else {
+            set_tolerance(options.explore_xtol);
+            for (int start = 1; start <= options.extra_starts; ++start) {
+                // Halton points strictly inside the box.
+                for (unsigned k = 0; k < n; ++k) w[k] = lower[k] + (upper[k] - lower[k]) * halton(start, kPrimes[k]);
+                run(w);
             }
-            run(w);
+            set_tolerance(kPolishXtol);
+            if (!best_w.empty()) run(best_w);
+            best.report.global = "best of " + std::to_string(best.report.starts) + " local runs (not certified)";
         }
-        // Polish the best to rounding.
-        nlopt_set_xtol_rel(opt, 1e-14);
-        nlopt_set_ftol_rel(opt, 1e-15);
-        run(best_w);
         nlopt_destroy(opt);
-        if (std::isfinite(best.objective)) {
+        if (!best_w.empty()) {
             search.to_z(best_w.data());
             best.z = search.z;
         }
+    } else {
+        best.report.global = "certified: no design variable has an effect";
     }
     if (!std::isfinite(best.objective)) {  // nothing to optimise, or no start succeeded: z0 stands
         best.z = space.initial;

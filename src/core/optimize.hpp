@@ -16,6 +16,7 @@ struct OptimizerReport {
     double seconds = 0.0;            // wall time of the whole optimisation
     double objective = 0.0;          // f at the reported optimum
     double projected_gradient_norm = 0.0;  // |P(grad f)| in z over the free variables, bounds taken into account
+    std::string global;              // why the optimum is global ("certified: ..."), or how it was searched
 };
 
 struct Optimum {
@@ -29,9 +30,11 @@ struct Optimum {
 // the collapsed quadratic form (at constant crank speed the crank's radius r1; with nu = 0 both radii).
 std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& mechanism);
 
+// The run from z0 goes to rounding. Only when it cannot be certified global (a radius at its upper bound)
+// do quasi-random starts explore the box, each to a loose tolerance, and the best is polished to rounding.
 struct OptimizeOptions {
-    int extra_starts = 6;        // quasi-random starts in the box besides z0
-    double explore_xtol = 1e-6;  // relative step tolerance of the starts; the best is then polished to 1e-14
+    int extra_starts = 12;       // quasi-random starts besides z0, when they are needed
+    double explore_xtol = 1e-4;  // relative step tolerance of those starts
 };
 
 Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
