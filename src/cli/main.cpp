@@ -87,6 +87,7 @@ void print_peaks(const BalancingResult& r) {
 void print_optimizer(const OptimizerReport& o) {
     fmt::print("\noptimizer: {}, {}, {} starts, {} evaluations, {:.3f} s, projected gradient norm {:.3g}\n",
                o.algorithm, o.status, o.starts, o.evaluations, o.seconds, o.projected_gradient_norm);
+    fmt::print("global optimum: {}\n", o.global);
 }
 
 void print_solve_report(const Problem& problem, const BalancingResult& r) {

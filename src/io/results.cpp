@@ -94,7 +94,8 @@ json optimizer_json(const OptimizerReport& r) {
             {"starts", r.starts},
             {"seconds", r.seconds},
             {"objective", r.objective},
-            {"projected_gradient_norm", r.projected_gradient_norm}};
+            {"projected_gradient_norm", r.projected_gradient_norm},
+            {"global", r.global}};
 }
 
 json design_names_json() {

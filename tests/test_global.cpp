@@ -1,0 +1,72 @@
+// The optimizer's global-optimality certificate and its fall-back multi-start, against random sampling.
+#include <random>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "core/balance.hpp"
+
+using namespace equibal;
+
+namespace {
+
+// The smallest objective of `samples` uniform random designs in the box.
+double best_random_objective(const Problem& problem, int samples) {
+    const PreparedProblem prepared = prepare(problem);
+    const ObjectiveForm form =
+        collapse_objective(prepared.model, problem.settings.nu, Scales::of(problem.mechanism));
+    std::mt19937 rng(12345);
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < samples; ++k) {
+        DesignVector z;
+        for (int i = 0; i < kDesignSize; ++i)
+            z(i) = std::uniform_real_distribution<double>(problem.design.lower(i), problem.design.upper(i))(rng);
+        best = std::min(best, objective(form, problem.mechanism, z));
+    }
+    return best;
+}
+
+bool starts_with(const std::string& text, const std::string& prefix) { return text.rfind(prefix, 0) == 0; }
+
+}  // namespace
+
+TEST_CASE("the paper's optimum is certified global from a single run", "[optimize][global]") {
+    const BalancingResult r = balance(Problem{});
+    CHECK(starts_with(r.optimizer.global, "certified"));
+    CHECK(r.optimizer.starts == 1);
+    CHECK(r.objective_balanced <= best_random_objective(Problem{}, 5000));
+}
+
+TEST_CASE("a radius pressed on its upper bound makes the optimizer search the box", "[optimize][global]") {
+    Problem problem;
+    problem.design.upper(3) = 0.1;    // r2 below its unconstrained optimum 0.189
+    problem.design.initial(3) = 0.05;
+    const BalancingResult r = balance(problem);
+    CHECK(starts_with(r.optimizer.global, "best of"));
+    CHECK(r.optimizer.starts > 1);
+    CHECK(r.z_balanced(3) == Approx(0.1).margin(1e-9));
+    // Nothing in the box does better, and the result is within the bounds.
+    CHECK(r.objective_balanced <= best_random_objective(problem, 5000) + 1e-12);
+    for (int i = 0; i < kDesignSize; ++i) {
+        CHECK(r.z_balanced(i) >= problem.design.lower(i));
+        CHECK(r.z_balanced(i) <= problem.design.upper(i));
+    }
+    CHECK(r.optimizer.projected_gradient_norm < 1e-6);
+}
+
+TEST_CASE("force-only balancing is convex once the radii drop out, and is certified", "[optimize][global]") {
+    Problem problem;
+    problem.settings.nu = 0.0;
+    const BalancingResult r = balance(problem);
+    CHECK(starts_with(r.optimizer.global, "certified"));
+    CHECK(r.objective_balanced <= best_random_objective(problem, 5000));
+}
+
+TEST_CASE("the reported objectives are Eq. 8 summed over the curves and never negative", "[objective]") {
+    Problem problem;
+    problem.settings.nu = 1.0;  // the moment can be balanced exactly: f* is zero to rounding
+    const BalancingResult r = balance(problem);
+    CHECK(r.objective_balanced >= 0.0);
+    CHECK(r.objective_balanced < 1e-12);
+    CHECK(r.objective_initial > 1.0);
+}
