@@ -18,12 +18,12 @@ double reduction(double initial, double balanced) {
     return initial > 0.0 ? 100.0 * (1.0 - balanced / initial) : 0.0;
 }
 
-// Eq. 8 summed state by state from the curves: a sum of squares, so never negative, unlike the collapsed
-// quadratic form near a perfect balance, where its terms cancel to rounding.
-double objective_of(const Curves& c, const PreparedProblem& p, double nu) {
-    std::vector<Screw> shaking(c.torque.size());
-    for (std::size_t j = 0; j < shaking.size(); ++j) shaking[j] = {c.torque[j], c.force_x[j], c.force_y[j]};
-    return objective_from_shaking(shaking, p.model.slider_distance, nu, Scales::of(p.problem.mechanism));
+// Eq. 8 literally, from the curves' force and torque coefficients: a sum of squares, so never negative,
+// unlike the collapsed quadratic form near a perfect balance, where its terms cancel to rounding.
+double objective_of(const Curves& c, double nu) {
+    double f = 0.0;
+    for (const DimensionlessState& d : c.coefficients) f += (1.0 - nu) * d.Pi4 * d.Pi4 + nu * d.Pi5 * d.Pi5;
+    return f;
 }
 
 Peaks reductions(const Peaks& initial, const Peaks& balanced) {
@@ -86,8 +86,8 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
     r.z_balanced = optimum.z;
     r.initial = curves_at(p, space.initial);
     r.balanced = curves_at(p, optimum.z);
-    r.objective_initial = objective_of(r.initial, p, nu);
-    r.objective_balanced = objective_of(r.balanced, p, nu);
+    r.objective_initial = objective_of(r.initial, nu);
+    r.objective_balanced = objective_of(r.balanced, nu);
     r.reduction_percent = reductions(r.initial.peak, r.balanced.peak);
     r.no_effect = optimum.no_effect;
     r.optimizer = optimum.report;
@@ -104,7 +104,7 @@ std::vector<ParetoPoint> pareto_front(const PreparedProblem& p, int nu_steps) {
         const ObjectiveForm form = collapse_objective(p.model, nu, Scales::of(p.problem.mechanism));
         const Optimum optimum = optimize(form, p.problem.mechanism, p.problem.design);
         const Curves balanced = curves_at(p, optimum.z);
-        front.push_back({nu, objective_of(balanced, p, nu), balanced.rms_force_coefficient, balanced.rms_torque_coefficient,
+        front.push_back({nu, objective_of(balanced, nu), balanced.rms_force_coefficient, balanced.rms_torque_coefficient,
                          reductions(initial.peak, balanced.peak), optimum.z});
     }
     return front;

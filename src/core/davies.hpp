@@ -122,6 +122,7 @@ public:
             order_[k] = qr.colsPermutation().indices()(k);
             F_ordered.col(k) = F.col(order_[k]);
         }
+        for (int k = 0; k < kUnknowns; ++k) ordered_sign_.col(k) = sign_.col(order_[k]).template cast<double>();
         FB_inverse_ = F_ordered.template leftCols<2 * Cuts>().inverse();
         K_ = FB_inverse_ * F_ordered.template rightCols<Cuts>();
     }
@@ -132,7 +133,7 @@ public:
                                                                       const External& external) const {
         constexpr int Cols = External::ColsAtCompileTime;
         Eigen::Matrix<double, Cuts, kUnknowns> T;  // moment rows, columns in [B N] order
-        for (int k = 0; k < kUnknowns; ++k) T.col(k) = sign_.col(order_[k]).template cast<double>() * moment(order_[k], points);
+        for (int k = 0; k < kUnknowns; ++k) T.col(k) = ordered_sign_.col(k) * moment(order_[k], points);
         Eigen::Matrix<double, 2 * Cuts, Cols> eF;
         Eigen::Matrix<double, Cuts, Cols> eT;
         for (int cut = 0; cut < Cuts; ++cut) {
@@ -181,6 +182,7 @@ private:
     Eigen::Matrix<int, Cuts, kUnknowns> sign_;  // the cut-set matrix, one column per unknown
     std::array<double, kUnknowns> ground_sign_;
     std::array<int, kUnknowns> order_;          // basic columns first, then the rest
+    Eigen::Matrix<double, Cuts, kUnknowns> ordered_sign_;  // sign_ with its columns in that order
     Eigen::Matrix<double, 2 * Cuts, 2 * Cuts> FB_inverse_;
     Eigen::Matrix<double, 2 * Cuts, Cuts> K_;
 };

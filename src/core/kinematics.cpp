@@ -37,7 +37,7 @@ SliderCrankLinkage::Residual SliderCrankLinkage::jacobian_rate_times_velocity(co
 const Vector2d& SliderCrankLinkage::crank_direction(double phi) const {
     if (phi != cached_phi_) {
         cached_phi_ = phi;
-        cached_direction_ = {std::cos(phi), std::sin(phi)};
+        ::sincos(phi, &cached_direction_.y(), &cached_direction_.x());  // glibc: both at the cost of one
     }
     return cached_direction_;
 }

@@ -64,7 +64,10 @@ using KinematicSweep = KinematicSweepOf<SliderCrankLinkage::kCoordinates>;
 
 // States are `states` crank angles equally spaced from 0 to 2 pi inclusive. Newton-Raphson on the constraints
 // for the dependent coordinates (the driver is prescribed); each state starts from a Taylor prediction off the
-// previous one, so two iterations reach rounding.
+// previous one, so two iterations reach rounding (or, for steps over 10 degrees, from the linkage's guess).
+// Beyond this crank step [rad] a Taylor prediction is no longer trusted to stay on the assembly branch.
+inline constexpr double kMaxPredictedStep = 10.0 * std::numbers::pi / 180.0;
+
 template <class Linkage>
 KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states, double omega) {
     constexpr int N = Linkage::kCoordinates;
@@ -96,7 +99,10 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
 
     for (int j = 0; j < states; ++j) {
         const double phi = step * j;
-        if (j > 0) q += out.dq.back() * dt + 0.5 * out.ddq.back() * dt * dt;  // Taylor prediction
+        if (j > 0 && step <= kMaxPredictedStep)
+            q += out.dq.back() * dt + 0.5 * out.ddq.back() * dt * dt;  // Taylor prediction
+        else if (j > 0)
+            q = linkage.initial_guess(phi);  // a coarse step could land the prediction on the other assembly
         q(D) = phi;
         Square inverse;
         typename Linkage::Jacobian J;

@@ -18,14 +18,6 @@ DimensionlessState dimensionless(const Mechanism& m, const KinematicSweep& k, in
             force_coefficient(shaking, x, scales), torque_coefficient(shaking, x, scales)};
 }
 
-double force_coefficient(const Screw& shaking, double x, const Scales& s) {
-    return shaking.tail<2>().norm() / (s.mass * x * s.omega * s.omega);
-}
-
-double torque_coefficient(const Screw& shaking, double x, const Scales& s) {
-    return shaking(0) / (s.mass * x * x * s.omega * s.omega);
-}
-
 Eigen::Vector3d state_weights(double nu, const Scales& s, double x) {
     const double force_scale = s.mass * x * s.omega * s.omega;       // Eq. 6
     const double torque_scale = s.mass * x * x * s.omega * s.omega;  // Eq. 7

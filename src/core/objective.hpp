@@ -27,8 +27,12 @@ struct DimensionlessState {
 DimensionlessState dimensionless(const Mechanism& mechanism, const KinematicSweep& kinematics, int j,
                                  const Screw& shaking);
 // Eq. 6 and Eq. 7 for one state's shaking screw, x = |OC| at that state.
-double force_coefficient(const Screw& shaking, double slider_distance, const Scales& scales);
-double torque_coefficient(const Screw& shaking, double slider_distance, const Scales& scales);
+inline double force_coefficient(const Screw& shaking, double x, const Scales& s) {
+    return shaking.tail<2>().norm() / (s.mass * x * s.omega * s.omega);
+}
+inline double torque_coefficient(const Screw& shaking, double x, const Scales& s) {
+    return shaking(0) / (s.mass * x * x * s.omega * s.omega);
+}
 
 // The weights of one state in Eq. 8: f_j = s^T diag(w_tau, w_F, w_F) s for the shaking screw s.
 Eigen::Vector3d state_weights(double nu, const Scales& scales, double slider_distance);
