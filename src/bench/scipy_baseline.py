@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """The paper's balancing as a user would script it in NumPy/SciPy, to time against equibal-bench.
 
-Vectorised over the 361 states: closed-form in-line slider-crank kinematics, Newton-Euler shaking screw
-written linear in each link's inertial parameters, Eq. 8 with its exact gradient, L-BFGS-B from z0 (one start).
+Vectorised over the 361 states with closed-form in-line slider-crank kinematics, two ways, both L-BFGS-B from
+z0 (one start):
+  tuned: the shaking screw written linear in each link's inertial parameters, Eq. 8 with its exact gradient;
+  plain: Newton-Euler on whole links at every evaluation, gradient by SciPy's finite differences.
 Run: python3 src/bench/scipy_baseline.py   (Debian: apt-get install python3-numpy python3-scipy)
 """
 import statistics
@@ -28,7 +30,7 @@ def rot90(v):
     return np.stack([-v[..., 1], v[..., 0]], axis=-1)
 
 
-def solve():
+def solve(plain=False):
     phi = np.deg2rad(np.arange(361.0))
     B = L1 * np.stack([np.cos(phi), np.sin(phi)], axis=-1)
     dB = OMEGA * rot90(B)
@@ -73,16 +75,33 @@ def solve():
             J[b : b + 3, b : b + 3] = [[0, m, 0], [0, 0, m], [2 * m * r, 2 * m * xx, 2 * m * yy]]
         return value, J.T @ dpi
 
-    return minimize(f, Z0, jac=True, method="L-BFGS-B", bounds=list(zip(LOWER, UPPER)),
-                    options=dict(ftol=1e-15, gtol=1e-12))
+    def f_plain(z):
+        r1, x1, y1, r2, x2, y2 = z
+        G1 = x1 * e + y1 * rot90(e)
+        aG1 = -OMEGA**2 * G1
+        e2 = d / L2
+        G2 = B + x2 * e2 + y2 * rot90(e2)
+        aG2 = ddB + (x2 * add + y2 * rot90(add)) / L2
+        alpha2 = cross(d, add) / L2**2
+        F = -(M1 * aG1 + M2 * aG2 + M3 * ddC)
+        tau = -(M1 * cross(G1, aG1) + M2 * cross(G2, aG2) + M2 * r2**2 * alpha2)
+        return np.sum((1 - NU) * (np.hypot(F[:, 0], F[:, 1]) / (M * x * OMEGA**2)) ** 2
+                      + NU * (tau / (M * x**2 * OMEGA**2)) ** 2)
+
+    bounds = list(zip(LOWER, UPPER))
+    if plain:
+        return minimize(f_plain, Z0, method="L-BFGS-B", bounds=bounds)
+    return minimize(f, Z0, jac=True, method="L-BFGS-B", bounds=bounds, options=dict(ftol=1e-15, gtol=1e-12))
 
 
 if __name__ == "__main__":
-    result = solve()
-    times = []
-    for _ in range(200):
-        t = time.perf_counter()
-        solve()
-        times.append(time.perf_counter() - t)
-    print(f"objective {result.fun:.6f} at z = {np.array2string(result.x, precision=6)}")
-    print(f"NumPy/SciPy L-BFGS-B, one start: median {statistics.median(times) * 1e3:.2f} ms over {len(times)} runs")
+    for plain in (False, True):
+        result = solve(plain)
+        times = []
+        for _ in range(100):
+            t = time.perf_counter()
+            solve(plain)
+            times.append(time.perf_counter() - t)
+        label = "plain (Newton-Euler each call, finite-difference gradient)" if plain else "tuned (regressor, exact gradient)"
+        print(f"{label}: objective {result.fun:.6f}, {result.nfev} evaluations, "
+              f"median {statistics.median(times) * 1e3:.2f} ms over {len(times)} runs")
