@@ -34,6 +34,8 @@ public:
     Residual jacobian_rate_times_velocity(const Coordinates& q, const Coordinates& dq) const;
     // A start for Newton-Raphson at crank angle phi: the slider ahead of B along u_AC.
     Coordinates initial_guess(double phi) const;
+    // Which of the two assemblies q is in: +1 with the slider ahead of B along u_AC, -1 behind it.
+    int assembly(const Coordinates& q) const { return u_.dot(C(q) - B(q)) >= 0.0 ? 1 : -1; }
     // A length that sets the scale of the convergence test [m].
     double length_scale() const { return l1_ + l2_; }
 
@@ -64,8 +66,10 @@ using KinematicSweep = KinematicSweepOf<SliderCrankLinkage::kCoordinates>;
 
 // States are `states` crank angles equally spaced from 0 to 2 pi inclusive. Newton-Raphson on the constraints
 // for the dependent coordinates (the driver is prescribed); each state starts from a Taylor prediction off the
-// previous one, so two iterations reach rounding (or, for steps over 10 degrees, from the linkage's guess).
-// Beyond this crank step [rad] a Taylor prediction is no longer trusted to stay on the assembly branch.
+// previous one, so two iterations reach rounding. A prediction that crosses to the other assembly (a coarse
+// step, or a step past a near-locked position) is caught by the linkage's assembly label, and that state is
+// solved again from the linkage's own guess.
+// Beyond this crank step [rad] a Taylor prediction is not even tried.
 inline constexpr double kMaxPredictedStep = 10.0 * std::numbers::pi / 180.0;
 
 template <class Linkage>
@@ -95,36 +99,45 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
     // Newton's error after a step of size |delta| is about |delta|^2 / l: stop once that is below rounding.
     const double scale = linkage.length_scale();
     const double converged_step = std::sqrt(1e-16) * scale;
-    Vec q = linkage.initial_guess(0.0);
+    typename Linkage::Jacobian J;
+    Square inverse;  // of Phi_d at the solution
 
-    for (int j = 0; j < states; ++j) {
-        const double phi = step * j;
-        if (j > 0 && step <= kMaxPredictedStep)
-            q += out.dq.back() * dt + 0.5 * out.ddq.back() * dt * dt;  // Taylor prediction
-        else if (j > 0)
-            q = linkage.initial_guess(phi);  // a coarse step could land the prediction on the other assembly
-        q(D) = phi;
-        Square inverse;
-        typename Linkage::Jacobian J;
-        bool converged = false;
+    // Newton-Raphson from q at the driver's value in q; true when converged.
+    auto newton = [&](Vec& q) {
         double last_step = 0.0;
-        for (int iteration = 0; iteration < 50 && !converged; ++iteration) {
+        for (int iteration = 0; iteration < 50; ++iteration) {
             typename Linkage::Residual residual;
             linkage.evaluate(q, residual, J);
             inverse = J.template leftCols<M>().inverse();
             const Dependent delta = -inverse * residual;
             q.template head<M>() += delta;
             last_step = delta.template lpNorm<Eigen::Infinity>();
-            converged = last_step < converged_step;
+            if (last_step < converged_step) break;
         }
-        if (!converged || !q.allFinite() || !inverse.allFinite())
-            throw std::runtime_error("the position analysis did not converge at crank angle " +
-                                     std::to_string(phi * 180.0 / std::numbers::pi) + " deg");
+        if (!(last_step < converged_step) || !q.allFinite() || !inverse.allFinite()) return false;
         // Phi_q at q - delta equals Phi_q at q to 1e-11 relative; only a larger last step needs a new one.
         if (last_step > 1e-11 * scale) {
             linkage.evaluate(q, J);
             inverse = J.template leftCols<M>().inverse();
         }
+        return true;
+    };
+
+    const int assembly = linkage.assembly(linkage.initial_guess(0.0));
+    for (int j = 0; j < states; ++j) {
+        const double phi = step * j;
+        const bool predict = j > 0 && step <= kMaxPredictedStep;
+        Vec q = predict ? Vec(out.q.back() + out.dq.back() * dt + 0.5 * out.ddq.back() * dt * dt)
+                        : linkage.initial_guess(phi);
+        q(D) = phi;
+        bool solved = newton(q) && linkage.assembly(q) == assembly;
+        if (!solved) {
+            q = linkage.initial_guess(phi);
+            solved = newton(q) && linkage.assembly(q) == assembly;
+        }
+        if (!solved)
+            throw std::runtime_error("the position analysis did not converge at crank angle " +
+                                     std::to_string(phi * 180.0 / std::numbers::pi) + " deg");
         // Velocities: Phi_q dq = 0 with the driver at speed omega; accelerations from Eq. 4, dd(phi) = 0.
         const Vec dq = with_driver(-inverse * (J.col(D) * omega), omega);
         const Vec ddq = with_driver(-inverse * linkage.jacobian_rate_times_velocity(q, dq), 0.0);
