@@ -70,3 +70,15 @@ TEST_CASE("the reported objectives are Eq. 8 summed over the curves and never ne
     CHECK(r.objective_balanced < 1e-12);
     CHECK(r.objective_initial > 1.0);
 }
+
+TEST_CASE("a peak at rounding level has nothing to reduce and reports 0 %", "[balance]") {
+    Problem problem;
+    problem.settings.states = 3;  // 0, 180 and 360 degrees: no shaking torque, no y-force at any state
+    const BalancingResult r = balance(problem);
+    CHECK(r.initial.peak.torque < 1e-9);
+    CHECK(r.reduction_percent.torque == 0.0);
+    CHECK(r.reduction_percent.force_y == 0.0);
+    // The x-force is real, and its reduction follows from the peaks.
+    CHECK(r.reduction_percent.force_x ==
+          Approx(100.0 * (1.0 - r.balanced.peak.force_x / r.initial.peak.force_x)).epsilon(1e-12));
+}

@@ -14,8 +14,10 @@ double peak(const std::vector<double>& curve) {
     return p;
 }
 
-double reduction(double initial, double balanced) {
-    return initial > 0.0 ? 100.0 * (1.0 - balanced / initial) : 0.0;
+// 100 (1 - balanced / initial). A peak below 1e-9 of its scale is rounding (the torque of 3 states at 0, 180
+// and 360 degrees, say): there is nothing to reduce, and the ratio of two such peaks means nothing, so 0.
+double reduction(double initial, double balanced, double scale) {
+    return initial > 1e-9 * scale ? 100.0 * (1.0 - balanced / initial) : 0.0;
 }
 
 // Eq. 8 literally, from the curves' force and torque coefficients: a sum of squares, so never negative,
@@ -26,9 +28,12 @@ double objective_of(const Curves& c, double nu) {
     return f;
 }
 
-Peaks reductions(const Peaks& initial, const Peaks& balanced) {
-    return {reduction(initial.torque, balanced.torque), reduction(initial.force_x, balanced.force_x),
-            reduction(initial.force_y, balanced.force_y)};
+Peaks reductions(const Peaks& initial, const Peaks& balanced, const Mechanism& m) {
+    // The scales of Eq. 6-7 with the coupler's length for x.
+    const double force = m.total_mass() * m.coupler_length * m.omega() * m.omega();
+    const double torque = force * m.coupler_length;
+    return {reduction(initial.torque, balanced.torque, torque), reduction(initial.force_x, balanced.force_x, force),
+            reduction(initial.force_y, balanced.force_y, force)};
 }
 
 }  // namespace
@@ -88,7 +93,7 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
     r.balanced = curves_at(p, optimum.z);
     r.objective_initial = objective_of(r.initial, nu);
     r.objective_balanced = objective_of(r.balanced, nu);
-    r.reduction_percent = reductions(r.initial.peak, r.balanced.peak);
+    r.reduction_percent = reductions(r.initial.peak, r.balanced.peak, m);
     r.no_effect = optimum.no_effect;
     r.optimizer = optimum.report;
     return r;
@@ -105,7 +110,7 @@ std::vector<ParetoPoint> pareto_front(const PreparedProblem& p, int nu_steps) {
         const Optimum optimum = optimize(form, p.problem.mechanism, p.problem.design);
         const Curves balanced = curves_at(p, optimum.z);
         front.push_back({nu, objective_of(balanced, nu), balanced.rms_force_coefficient, balanced.rms_torque_coefficient,
-                         reductions(initial.peak, balanced.peak), optimum.z});
+                         reductions(initial.peak, balanced.peak, p.problem.mechanism), optimum.z});
     }
     return front;
 }
