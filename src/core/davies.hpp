@@ -39,7 +39,6 @@ struct NetworkPose {
 
 inline constexpr int kMaxNetworkRows = 24;  // 8 moving bodies; the storage below never allocates
 using NetworkMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxNetworkRows, kMaxNetworkRows>;
-using NetworkVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxNetworkRows, 1>;
 using UnitScrews = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 2>;
 using GroundLoadMap = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxNetworkRows>;
 

@@ -35,17 +35,13 @@ SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kine
 
 namespace {
 
-// The point-mass triangle of link `block` of z: [r, xC, yC].
-std::array<PointMass, 3> link_masses(double mass, const DesignVector& z, int block, double orientation) {
-    return equimomental_triangle({mass, Vector2d(z(block + 1), z(block + 2)), z(block)}, orientation);
+// The link whose block of z ([r, xC, yC]) starts at `block`.
+LinkInertia link_inertia(double mass, const DesignVector& z, int block) {
+    return {mass, Vector2d(z(block + 1), z(block + 2)), z(block)};
 }
 
 Screw slider_inertial_screw(double mass, const SliderCrankState& s) {
     return -mass * force_screw(s.points[kPointC], s.slider_acceleration);
-}
-
-Loads loads_from_joint_actions(const JointActions& psi, const GroundLoadMap& ground) {
-    return {ground * psi, psi(motor_unknown()), psi};
 }
 
 }  // namespace
@@ -54,17 +50,19 @@ Loads loads_direct(const Mechanism& m, const SliderCrankState& s, const DesignVe
     const auto& network = slider_crank_network();
     // D'Alembert: the inertial screws are known actions on each moving body, in cut order.
     Eigen::Matrix<double, 9, 1> external;
-    external << inertial_screw(link_masses(m.crank_mass, z, kCrankBlock, m.triangle_orientation), s.crank),
-        inertial_screw(link_masses(m.coupler_mass, z, kCouplerBlock, m.triangle_orientation), s.coupler),
+    external << inertial_screw(equimomental_triangle(link_inertia(m.crank_mass, z, kCrankBlock), m.triangle_orientation),
+                               s.crank),
+        inertial_screw(equimomental_triangle(link_inertia(m.coupler_mass, z, kCouplerBlock), m.triangle_orientation),
+                       s.coupler),
         slider_inertial_screw(m.slider_mass, s);
     const JointActions psi = solve_network(network, s.pose(), external);
-    return loads_from_joint_actions(psi, network.ground_load_map(s.pose()));
+    return {network.ground_load_map(s.pose()) * psi, psi(motor_unknown()), psi};
 }
 
 InertialParameters inertial_parameters(const Mechanism& m, const DesignVector& z) {
     InertialParameters pi;
-    pi << equibal::inertial_parameters({m.crank_mass, Vector2d(z(1), z(2)), z(0)}),
-        equibal::inertial_parameters({m.coupler_mass, Vector2d(z(4), z(5)), z(3)});
+    pi << equibal::inertial_parameters(link_inertia(m.crank_mass, z, kCrankBlock)),
+        equibal::inertial_parameters(link_inertia(m.coupler_mass, z, kCouplerBlock));
     return pi;
 }
 
