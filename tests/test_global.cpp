@@ -82,3 +82,16 @@ TEST_CASE("a peak at rounding level has nothing to reduce and reports 0 %", "[ba
     CHECK(r.reduction_percent.force_x ==
           Approx(100.0 * (1.0 - r.balanced.peak.force_x / r.initial.peak.force_x)).epsilon(1e-12));
 }
+
+TEST_CASE("an optimum that is one of a family says so; a unique one does not", "[optimize][global]") {
+    // nu = 1: any coupler with r2^2 = xC2 (l2 - xC2), yC2 = 0 cancels the moment exactly (masses at B and C).
+    Problem moment_only;
+    moment_only.settings.nu = 1.0;
+    const BalancingResult family = balance(moment_only);
+    CHECK(family.optimizer.flat_directions >= 1);
+    CHECK(starts_with(family.optimizer.global, "certified"));
+    const double r2 = family.z_balanced(3), x2 = family.z_balanced(4), l2 = moment_only.mechanism.coupler_length;
+    CHECK(r2 * r2 == Approx(x2 * (l2 - x2)).epsilon(1e-6));
+
+    CHECK(balance(Problem{}).optimizer.flat_directions == 0);
+}

@@ -88,6 +88,10 @@ void print_optimizer(const OptimizerReport& o) {
     fmt::print("\noptimizer: {}, {}, {} starts, {} evaluations, {:.3f} s, projected gradient norm {:.3g}\n",
                o.algorithm, o.status, o.starts, o.evaluations, o.seconds, o.projected_gradient_norm);
     fmt::print("global optimum: {}\n", o.global);
+    if (o.flat_directions > 0)
+        fmt::print("not unique: f is flat along {} direction(s) of the variables inside their bounds; this optimum "
+                   "is one of a family of equally good designs\n",
+                   o.flat_directions);
 }
 
 void print_solve_report(const Problem& problem, const BalancingResult& r) {

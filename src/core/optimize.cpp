@@ -5,6 +5,9 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <tuple>
+
+#include <Eigen/Eigenvalues>
 
 #include <nlopt.h>
 
@@ -115,6 +118,40 @@ std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mecha
     return none;
 }
 
+int flat_directions(const ObjectiveForm& form, const Mechanism& m, const DesignSpace& space, const DesignVector& z,
+                    const std::vector<int>& free_variables) {
+    // The Hessian of f in w = (s = r^2, xC, yC) per link: J^T (2 H) J plus the curvature of pi_3 = m (s + x^2
+    // + y^2), 2 m in x and y, times df/dpi_3. Scaled by l^2 for s and l for x, y, so that it is dimensionless.
+    const InertialParameters pi = inertial_parameters(m, z);
+    const InertialParameters dfdpi = 2.0 * (form.H * pi + form.g);
+    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 6> curvature = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> scale;
+    for (const auto& [block, mass, length] : {std::tuple{kCrankBlock, m.crank_mass, m.crank_length},
+                                              std::tuple{kCouplerBlock, m.coupler_mass, m.coupler_length}}) {
+        J.block<3, 3>(block, block) << 0.0, mass, 0.0,
+                                       0.0, 0.0, mass,
+                                       mass, 2 * mass * z(block + 1), 2 * mass * z(block + 2);
+        curvature(block + 1, block + 1) = curvature(block + 2, block + 2) = 2 * mass * dfdpi(block + 2);
+        scale.segment<3>(block) << length * length, length, length;
+    }
+    const Eigen::Matrix<double, 6, 6> hessian =
+        scale.asDiagonal() * (J.transpose() * (2.0 * form.H) * J + curvature) * scale.asDiagonal();
+
+    std::vector<int> inside;  // the free variables strictly inside their bounds
+    for (int i : free_variables) {
+        const double margin = 1e-9 * (space.upper(i) - space.lower(i));
+        if (z(i) > space.lower(i) + margin && z(i) < space.upper(i) - margin) inside.push_back(i);
+    }
+    if (inside.empty()) return 0;
+    Eigen::MatrixXd reduced(inside.size(), inside.size());
+    for (std::size_t a = 0; a < inside.size(); ++a)
+        for (std::size_t b = 0; b < inside.size(); ++b) reduced(a, b) = hessian(inside[a], inside[b]);
+    const Eigen::VectorXd eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(reduced).eigenvalues();
+    const double largest = eigenvalues.cwiseAbs().maxCoeff();
+    return static_cast<int>((eigenvalues.array() <= 1e-9 * largest).count());
+}
+
 double projected_gradient_norm(const DesignVector& gradient, const DesignVector& z, const DesignSpace& space,
                                const std::vector<int>& free_variables) {
     double sum = 0.0;
@@ -192,6 +229,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             return false;
         };
         w = best_w.empty() ? w : best_w;
+        const double f_initial = objective(form, mechanism, space.initial);
         auto is_kkt_point = [&] {
             search.to_z(w.data());
             DesignVector gradient;
@@ -199,7 +237,9 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             const double length = mechanism.coupler_length;  // makes the gradient dimensionless
             return projected_gradient_norm(gradient, search.z, space, search.free) * length <= 1e-7 * f;
         };
-        if (converged && !radius_at_upper_bound() && is_kkt_point()) {
+        if (converged && best.objective <= 1e-14 * f_initial) {
+            best.report.global = "certified: f is zero to rounding, and f >= 0";
+        } else if (converged && !radius_at_upper_bound() && is_kkt_point()) {
             best.report.global = "certified: KKT point with no radius at its upper bound (convex relaxation)";
         } else {
             set_tolerance(options.explore_xtol);
@@ -230,6 +270,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
     best.report.evaluations = search.evaluations;
     best.report.objective = best.objective;
     best.report.projected_gradient_norm = projected_gradient_norm(gradient, best.z, space, search.free);
+    best.report.flat_directions = flat_directions(form, mechanism, space, best.z, search.free);
     best.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return best;
 }

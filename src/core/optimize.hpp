@@ -17,6 +17,7 @@ struct OptimizerReport {
     double objective = 0.0;          // f at the reported optimum
     double projected_gradient_norm = 0.0;  // |P(grad f)| in z over the free variables, bounds taken into account
     std::string global;              // why the optimum is global ("certified: ..."), or how it was searched
+    int flat_directions = 0;         // > 0: the optimum is one point of a family of equally good designs
 };
 
 struct Optimum {
@@ -39,6 +40,12 @@ struct OptimizeOptions {
 
 Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
                  const OptimizeOptions& options = {});
+
+// The number of independent directions, among the free variables strictly inside their bounds, along which
+// f is flat to second order at z (Hessian eigenvalues below 1e-9 of the largest): the optimum is then one
+// point of a family of equally good designs, as every r1 is at constant crank speed.
+int flat_directions(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
+                    const DesignVector& z, const std::vector<int>& free_variables);
 
 // The norm of the gradient projected on the box: components pushing against an active bound are dropped.
 double projected_gradient_norm(const DesignVector& gradient, const DesignVector& z, const DesignSpace& space,

@@ -95,7 +95,8 @@ json optimizer_json(const OptimizerReport& r) {
             {"seconds", r.seconds},
             {"objective", r.objective},
             {"projected_gradient_norm", r.projected_gradient_norm},
-            {"global", r.global}};
+            {"global", r.global},
+            {"flat_directions", r.flat_directions}};
 }
 
 json design_names_json() {
