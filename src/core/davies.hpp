@@ -124,6 +124,7 @@ public:
         for (int k = 0; k < kUnknowns; ++k) ordered_sign_.col(k) = sign_.col(order_[k]).template cast<double>();
         FB_inverse_ = F_ordered.template leftCols<2 * Cuts>().inverse();
         K_ = FB_inverse_ * F_ordered.template rightCols<Cuts>();
+        for (int c = 0; c < Cuts; ++c) K_loaded_[c] = !K_.col(c).isZero(0.0);
     }
 
     // psi for each column of `external` (3 rows per cut, as for solve_network), at the pose with these points.
@@ -146,9 +147,14 @@ public:
         for (int c = 0; c < Cols; ++c)
             for (int r = 0; r < 2 * Cuts; ++r)
                 if (eF(r, c) != 0.0) FBe.col(c) += FB_inverse_.col(r) * eF(r, c);
-        const Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>() - TB * K_;
+        // Columns of K for unknowns that carry no force (couples) are zero and skipped.
+        Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>();
+        for (int c = 0; c < Cuts; ++c)
+            if (K_loaded_[c]) S.col(c).noalias() -= TB * K_.col(c);
         const Eigen::Matrix<double, Cuts, Cols> psiN = S.inverse() * (TB * FBe - eT);
-        const Eigen::Matrix<double, 2 * Cuts, Cols> psiB = -FBe - K_ * psiN;
+        Eigen::Matrix<double, 2 * Cuts, Cols> psiB = -FBe;
+        for (int c = 0; c < Cuts; ++c)
+            if (K_loaded_[c]) psiB.noalias() -= K_.col(c) * psiN.row(c);
         Eigen::Matrix<double, kUnknowns, Cols> psi;
         for (int k = 0; k < 2 * Cuts; ++k) psi.row(order_[k]) = psiB.row(k);
         for (int k = 0; k < Cuts; ++k) psi.row(order_[2 * Cuts + k]) = psiN.row(k);
@@ -184,6 +190,7 @@ private:
     Eigen::Matrix<double, Cuts, kUnknowns> ordered_sign_;  // sign_ with its columns in that order
     Eigen::Matrix<double, 2 * Cuts, 2 * Cuts> FB_inverse_;
     Eigen::Matrix<double, 2 * Cuts, Cuts> K_;
+    std::array<bool, Cuts> K_loaded_;  // which columns of K_ are not zero
 };
 
 }  // namespace equibal
