@@ -100,19 +100,20 @@ public:
         // With every point at the origin a unit screw reads [c; f].
         const std::vector<Vector2d> origin(kMaxNetworkRows, Vector2d::Zero());
         const NetworkPose at_origin{origin, directions};
+        Eigen::Matrix<double, Cuts, kUnknowns> sign;  // the cut-set matrix, one column per unknown
         for (int c = 0; c < static_cast<int>(network.couplings().size()); ++c) {
             const Coupling& coupling = network.couplings()[c];
             const UnitScrews s = network.unit_action_screws(c, at_origin);
             for (int i = 0; i < coupling.unknowns(); ++i) {
                 const int k = network.first_unknown(c) + i;
                 unit_[k] = {std::max(coupling.point, 0), s.col(i).tail<2>(), s(0, i)};
-                for (int cut = 0; cut < Cuts; ++cut) sign_(cut, k) = network.cut_set()(cut, c);
+                for (int cut = 0; cut < Cuts; ++cut) sign(cut, k) = network.cut_set()(cut, c);
                 ground_sign_[k] = coupling.from == 0 ? -1.0 : coupling.to == 0 ? 1.0 : 0.0;
             }
         }
         Eigen::Matrix<double, 2 * Cuts, kUnknowns> F;
         for (int k = 0; k < kUnknowns; ++k)
-            for (int cut = 0; cut < Cuts; ++cut) F.col(k).template segment<2>(2 * cut) = sign_(cut, k) * unit_[k].force;
+            for (int cut = 0; cut < Cuts; ++cut) F.col(k).template segment<2>(2 * cut) = sign(cut, k) * unit_[k].force;
         // Column pivoting picks the basic columns: the best conditioned F_B.
         const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 2 * Cuts, kUnknowns>> qr(F);
         if (qr.rank() != 2 * Cuts) throw std::logic_error("FixedDirectionSolver: force equations are singular");
@@ -120,8 +121,8 @@ public:
         for (int k = 0; k < kUnknowns; ++k) {
             order_[k] = qr.colsPermutation().indices()(k);
             F_ordered.col(k) = F.col(order_[k]);
+            ordered_sign_.col(k) = sign.col(order_[k]);
         }
-        for (int k = 0; k < kUnknowns; ++k) ordered_sign_.col(k) = sign_.col(order_[k]).template cast<double>();
         FB_inverse_ = F_ordered.template leftCols<2 * Cuts>().inverse();
         K_ = FB_inverse_ * F_ordered.template rightCols<Cuts>();
         for (int c = 0; c < Cuts; ++c) K_loaded_[c] = !K_.col(c).isZero(0.0);
@@ -184,10 +185,9 @@ private:
     }
 
     std::array<UnitScrew, kUnknowns> unit_;
-    Eigen::Matrix<int, Cuts, kUnknowns> sign_;  // the cut-set matrix, one column per unknown
     std::array<double, kUnknowns> ground_sign_;
     std::array<int, kUnknowns> order_;          // basic columns first, then the rest
-    Eigen::Matrix<double, Cuts, kUnknowns> ordered_sign_;  // sign_ with its columns in that order
+    Eigen::Matrix<double, Cuts, kUnknowns> ordered_sign_;  // the cut-set matrix per unknown, in that order
     Eigen::Matrix<double, 2 * Cuts, 2 * Cuts> FB_inverse_;
     Eigen::Matrix<double, 2 * Cuts, Cuts> K_;
     std::array<bool, Cuts> K_loaded_;  // which columns of K_ are not zero
