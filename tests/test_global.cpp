@@ -1,4 +1,5 @@
 // The optimizer's global-optimality certificate and its fall-back multi-start, against random sampling.
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -94,4 +95,20 @@ TEST_CASE("an optimum that is one of a family says so; a unique one does not", "
     CHECK(r2 * r2 == Approx(x2 * (l2 - x2)).epsilon(1e-6));
 
     CHECK(balance(Problem{}).optimizer.flat_directions == 0);
+}
+
+TEST_CASE("a mechanism that can be balanced completely is certified at f = 0", "[optimize][global]") {
+    // Equal link masses, no slider: the crank's centre at -l1 balances the coupler's mass put at B.
+    Problem problem;
+    problem.mechanism.coupler_length = 0.26;
+    problem.mechanism.crank_mass = 1.0;
+    problem.mechanism.coupler_mass = 1.0;
+    problem.design.initial << 0.1, 0.1, 0.0, 0.1, 0.1, 0.0;
+    problem.design.upper << 0.7, 0.25, 0.25, 0.6, 0.4, 0.4;
+    const BalancingResult r = balance(problem);
+    CHECK(r.objective_balanced < 1e-12 * r.objective_initial);
+    CHECK(starts_with(r.optimizer.global, "certified: f is zero"));
+    CHECK(r.z_balanced(1) == Approx(-0.25).margin(1e-9));  // xC1 at its bound
+    CHECK(r.z_balanced(3) < 1e-6);                          // the coupler's mass at B: r2 = 0, xC2 = 0
+    CHECK(std::abs(r.z_balanced(4)) < 1e-6);
 }

@@ -237,11 +237,15 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             const double length = mechanism.coupler_length;  // makes the gradient dimensionless
             return projected_gradient_norm(gradient, search.z, space, search.free) * length <= 1e-7 * f;
         };
-        if (converged && best.objective <= 1e-14 * f_initial) {
-            best.report.global = "certified: f is zero to rounding, and f >= 0";
-        } else if (converged && !radius_at_upper_bound() && is_kkt_point()) {
-            best.report.global = "certified: KKT point with no radius at its upper bound (convex relaxation)";
-        } else {
+        // Why the best point so far is the global optimum, or "" if that cannot be shown.
+        auto certificate = [&]() -> std::string {
+            if (best.objective <= 1e-14 * f_initial) return "certified: f is zero to rounding, and f >= 0";
+            if (!radius_at_upper_bound() && is_kkt_point())
+                return "certified: KKT point with no radius at its upper bound (convex relaxation)";
+            return "";
+        };
+        best.report.global = converged ? certificate() : "";
+        if (best.report.global.empty()) {
             set_tolerance(options.explore_xtol);
             for (int start = 1; start <= options.extra_starts; ++start) {
                 // Halton points strictly inside the box.
@@ -249,8 +253,13 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
                 run(w);
             }
             set_tolerance(kPolishXtol);
-            if (!best_w.empty()) run(best_w);
-            best.report.global = "best of " + std::to_string(best.report.starts) + " local runs (not certified)";
+            if (!best_w.empty()) {
+                run(best_w);
+                w = best_w;
+                best.report.global = certificate();
+            }
+            if (best.report.global.empty())
+                best.report.global = "best of " + std::to_string(best.report.starts) + " local runs (not certified)";
         }
         nlopt_destroy(opt);
         if (!best_w.empty()) {
