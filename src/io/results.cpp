@@ -27,12 +27,18 @@ json design_point_json(const DesignVector& z, double objective, const Curves& c)
             {"rms_torque_coefficient", c.rms_torque_coefficient}};
 }
 
+// One number per state, read off each state's value with `get`.
+template <class T, class Get>
+std::vector<double> per_state(const std::vector<T>& states, Get get) {
+    std::vector<double> out;
+    out.reserve(states.size());
+    for (const T& state : states) out.push_back(get(state));
+    return out;
+}
+
 // One component of psi at every state.
 std::vector<double> joint_component(const Curves& c, int index) {
-    std::vector<double> out;
-    out.reserve(c.joint_actions.size());
-    for (const JointActions& psi : c.joint_actions) out.push_back(psi(index));
-    return out;
+    return per_state(c.joint_actions, [index](const JointActions& psi) { return psi(index); });
 }
 
 // The joints' unknowns by name, with their places in psi taken from the network itself.
@@ -47,29 +53,22 @@ json joints_json(const Curves& c) {
 }
 
 json curves_json(const Curves& c) {
-    std::vector<double> pi4, pi5;
-    for (const DimensionlessState& d : c.coefficients) {
-        pi4.push_back(d.Pi4);
-        pi5.push_back(d.Pi5);
-    }
+    const auto& d = c.coefficients;
     return {{"torque", c.torque},
             {"force_x", c.force_x},
             {"force_y", c.force_y},
             {"motor_torque", c.motor_torque},
-            {"force_coefficient", pi4},
-            {"torque_coefficient", pi5},
+            {"force_coefficient", per_state(d, [](const DimensionlessState& s) { return s.Pi4; })},
+            {"torque_coefficient", per_state(d, [](const DimensionlessState& s) { return s.Pi5; })},
             {"joints", joints_json(c)}};
 }
 
 // Pi1..Pi3 depend on the kinematics only: the same for the initial and the balanced mechanism.
 json kinematic_coefficients_json(const Curves& c) {
-    std::vector<double> pi1, pi2, pi3;
-    for (const DimensionlessState& d : c.coefficients) {
-        pi1.push_back(d.Pi1);
-        pi2.push_back(d.Pi2);
-        pi3.push_back(d.Pi3);
-    }
-    return {{"Pi1", pi1}, {"Pi2", pi2}, {"Pi3", pi3}};
+    const auto& d = c.coefficients;
+    return {{"Pi1", per_state(d, [](const DimensionlessState& s) { return s.Pi1; })},
+            {"Pi2", per_state(d, [](const DimensionlessState& s) { return s.Pi2; })},
+            {"Pi3", per_state(d, [](const DimensionlessState& s) { return s.Pi3; })}};
 }
 
 json mechanism_json(const Mechanism& m) {
