@@ -169,14 +169,15 @@ TEST_CASE("the fixed-direction Schur solver and the plain LU solve give the same
             Eigen::Matrix<double, 9, 4> external;
             for (int i = 0; i < external.size(); ++i) external.data()[i] = load(rng);
             const Eigen::MatrixXd lu = equibal::solve_network(network, s.pose(), external);
-            const Eigen::MatrixXd schur = solver.solve(s.points, external);
+            const Eigen::Matrix<double, 4, 9> cases = external.transpose();
+            const Eigen::MatrixXd schur = solver.solve(s.points, cases).transpose();
             REQUIRE(lu.rows() == 9);
             REQUIRE(lu.cols() == 4);
             CHECK_THAT(schur, AllClose(lu, 1e-10 * lu.cwiseAbs().maxCoeff(), 1e-10));
             // The load on the ground from the same psi.
             const Eigen::MatrixXd load_plain = network.ground_load_map(s.pose()) * lu;
-            const Eigen::Matrix<double, 9, 4> psi = lu;
-            const Eigen::MatrixXd load_fixed = solver.ground_load(s.points, psi);
+            const Eigen::Matrix<double, 4, 9> psi = lu.transpose();
+            const Eigen::MatrixXd load_fixed = solver.ground_load(s.points, psi).transpose();
             CHECK_THAT(load_fixed, AllClose(load_plain, 1e-12 * load_plain.cwiseAbs().maxCoeff()));
         }
     }

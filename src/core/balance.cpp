@@ -1,8 +1,10 @@
 #include "balance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace equibal {
 
@@ -48,35 +50,53 @@ PreparedProblem prepare(const Problem& problem) {
     return {problem, std::move(kinematics), std::move(model), std::move(coefficients)};
 }
 
-Curves curves_at(const PreparedProblem& p, const DesignVector& z) {
+namespace {
+
+// The curves of N designs, from one pass over the states (one Davies solve per state serves all N).
+template <std::size_t N>
+std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<DesignVector, N>& z) {
     const Mechanism& m = p.problem.mechanism;
-    const InertialParameters pi = inertial_parameters(m, z);
     const Scales scales = Scales::of(m);
     const int n = p.model.size();
-    Curves c;
-    for (auto* v : {&c.torque, &c.force_x, &c.force_y, &c.motor_torque}) v->reserve(n);
-    c.joint_actions.reserve(n);
-    c.coefficients.reserve(n);
-    double sum_force = 0.0, sum_torque = 0.0;
-    for (int j = 0; j < n; ++j) {
-        const Loads loads = p.model.loads(j, pi);
-        c.torque.push_back(loads.shaking(0));
-        c.force_x.push_back(loads.shaking(1));
-        c.force_y.push_back(loads.shaking(2));
-        c.motor_torque.push_back(loads.motor_torque);
-        c.joint_actions.push_back(loads.joint_actions);
-        DimensionlessState d = p.kinematic_coefficients[j];
-        d.Pi4 = force_coefficient(loads.shaking, p.model.slider_distance[j], scales);
-        d.Pi5 = torque_coefficient(loads.shaking, p.model.slider_distance[j], scales);
-        c.coefficients.push_back(d);
-        sum_force += d.Pi4 * d.Pi4;
-        sum_torque += d.Pi5 * d.Pi5;
+    std::array<InertialParameters, N> pi;
+    std::array<Curves, N> curves;
+    for (std::size_t d = 0; d < N; ++d) {
+        pi[d] = inertial_parameters(m, z[d]);
+        Curves& c = curves[d];
+        for (auto* v : {&c.torque, &c.force_x, &c.force_y, &c.motor_torque}) v->reserve(n);
+        c.joint_actions.reserve(n);
+        c.coefficients.reserve(n);
     }
-    c.peak = {peak(c.torque), peak(c.force_x), peak(c.force_y)};
-    c.rms_force_coefficient = std::sqrt(sum_force / n);
-    c.rms_torque_coefficient = std::sqrt(sum_torque / n);
-    return c;
+    std::array<double, N> sum_force{}, sum_torque{};
+    for (int j = 0; j < n; ++j) {
+        const std::array<Loads, N> loads = p.model.loads(j, pi);
+        for (std::size_t d = 0; d < N; ++d) {
+            Curves& c = curves[d];
+            c.torque.push_back(loads[d].shaking(0));
+            c.force_x.push_back(loads[d].shaking(1));
+            c.force_y.push_back(loads[d].shaking(2));
+            c.motor_torque.push_back(loads[d].motor_torque);
+            c.joint_actions.push_back(loads[d].joint_actions);
+            DimensionlessState coefficients = p.kinematic_coefficients[j];
+            coefficients.Pi4 = force_coefficient(loads[d].shaking, p.model.slider_distance[j], scales);
+            coefficients.Pi5 = torque_coefficient(loads[d].shaking, p.model.slider_distance[j], scales);
+            c.coefficients.push_back(coefficients);
+            sum_force[d] += coefficients.Pi4 * coefficients.Pi4;
+            sum_torque[d] += coefficients.Pi5 * coefficients.Pi5;
+        }
+    }
+    for (std::size_t d = 0; d < N; ++d) {
+        Curves& c = curves[d];
+        c.peak = {peak(c.torque), peak(c.force_x), peak(c.force_y)};
+        c.rms_force_coefficient = std::sqrt(sum_force[d] / n);
+        c.rms_torque_coefficient = std::sqrt(sum_torque[d] / n);
+    }
+    return curves;
 }
+
+}  // namespace
+
+Curves curves_at(const PreparedProblem& p, const DesignVector& z) { return curves_of<1>(p, {z})[0]; }
 
 BalancingResult balance(const PreparedProblem& p, double nu) {
     const Mechanism& m = p.problem.mechanism;
@@ -89,8 +109,9 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
     for (double phi : p.model.crank_angle) r.crank_angle_deg.push_back(phi * 180.0 / std::numbers::pi);
     r.z_initial = space.initial;
     r.z_balanced = optimum.z;
-    r.initial = curves_at(p, space.initial);
-    r.balanced = curves_at(p, optimum.z);
+    auto [initial, balanced] = curves_of<2>(p, {space.initial, optimum.z});
+    r.initial = std::move(initial);
+    r.balanced = std::move(balanced);
     r.objective_initial = objective_of(r.initial, nu);
     r.objective_balanced = objective_of(r.balanced, nu);
     r.reduction_percent = reductions(r.initial.peak, r.balanced.peak, m);

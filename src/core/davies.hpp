@@ -124,52 +124,64 @@ public:
             ordered_sign_.col(k) = sign.col(order_[k]);
         }
         FB_inverse_ = F_ordered.template leftCols<2 * Cuts>().inverse();
-        K_ = FB_inverse_ * F_ordered.template rightCols<Cuts>();
-        for (int c = 0; c < Cuts; ++c) K_loaded_[c] = !K_.col(c).isZero(0.0);
+        const Eigen::Matrix<double, 2 * Cuts, Cuts> K = FB_inverse_ * F_ordered.template rightCols<Cuts>();
+        for (int c = 0; c < 2 * Cuts; ++c)
+            for (int r = 0; r < 2 * Cuts; ++r)
+                if (FB_inverse_(r, c) != 0.0) FB_inverse_entries_.push_back({r, c, FB_inverse_(r, c)});
+        for (int c = 0; c < Cuts; ++c)
+            for (int r = 0; r < 2 * Cuts; ++r)
+                if (K(r, c) != 0.0) K_entries_.push_back({r, c, K(r, c)});
     }
 
-    // psi for each column of `external` (3 rows per cut, as for solve_network), at the pose with these points.
-    template <class External>
-    Eigen::Matrix<double, kUnknowns, External::ColsAtCompileTime> solve(std::span<const Vector2d> points,
-                                                                      const External& external) const {
-        constexpr int Cols = External::ColsAtCompileTime;
+    // psi for several load cases at once, at the pose with these points. `cases` holds one case per row:
+    // the known actions on each moving body, 3 entries per cut (moment, fx, fy) as in solve_network's columns;
+    // the answer holds each case's psi as a row. Cases run along rows so that every step below updates all
+    // cases together as one contiguous column, which vectorises; a column-major unknowns x cases layout
+    // (9 x 7 here) did not, and cost twice as much.
+    template <class Cases>
+    Eigen::Matrix<double, Cases::RowsAtCompileTime, kUnknowns> solve(std::span<const Vector2d> points,
+                                                                     const Cases& cases) const {
+        constexpr int Rows = Cases::RowsAtCompileTime;
         Eigen::Matrix<double, Cuts, kUnknowns> T;  // moment rows, columns in [B N] order
         for (int k = 0; k < kUnknowns; ++k) T.col(k) = ordered_sign_.col(k) * moment(order_[k], points);
-        Eigen::Matrix<double, 2 * Cuts, Cols> eF;
-        Eigen::Matrix<double, Cuts, Cols> eT;
+        Eigen::Matrix<double, Rows, 2 * Cuts> eF;
+        Eigen::Matrix<double, Rows, Cuts> eT;
         for (int cut = 0; cut < Cuts; ++cut) {
-            eT.row(cut) = external.row(3 * cut);
-            eF.template middleRows<2>(2 * cut) = external.template middleRows<2>(3 * cut + 1);
+            eT.col(cut) = cases.col(3 * cut);
+            eF.template middleCols<2>(2 * cut) = cases.template middleCols<2>(3 * cut + 1);
         }
         const auto TB = T.template leftCols<2 * Cuts>();
-        // F_B^-1 e_F column by column: known actions are sparse (a link's parameters load only its own cut,
-        // and a polar moment no force), so skipping zeros saves most of this product.
-        Eigen::Matrix<double, 2 * Cuts, Cols> FBe = Eigen::Matrix<double, 2 * Cuts, Cols>::Zero();
-        for (int c = 0; c < Cols; ++c)
-            for (int r = 0; r < 2 * Cuts; ++r)
-                if (eF(r, c) != 0.0) FBe.col(c) += FB_inverse_.col(r) * eF(r, c);
-        // Columns of K for unknowns that carry no force (couples) are zero and skipped.
-        Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>();
+        // F_B^-1 and K are constant and mostly zeros (unit forces along the axes), so their products run over
+        // their non-zero entries only.
+        Eigen::Matrix<double, Rows, 2 * Cuts> FBe = Eigen::Matrix<double, Rows, 2 * Cuts>::Zero();  // (F_B^-1 e_F)^T
+        for (const Entry& e : FB_inverse_entries_) FBe.col(e.row) += e.value * eF.col(e.col);
+        Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>();  // T_N - T_B K
+        for (const Entry& e : K_entries_) S.col(e.col) -= e.value * TB.col(e.row);
+        Eigen::Matrix<double, Rows, Cuts> rhs = -eT;  // (T_B F_B^-1 e_F - e_T)^T
+        for (int k = 0; k < 2 * Cuts; ++k)
+            for (int cut = 0; cut < Cuts; ++cut)
+                if (TB(cut, k) != 0.0) rhs.col(cut) += TB(cut, k) * FBe.col(k);
+        const Eigen::Matrix<double, Cuts, Cuts> S_inverse = S.inverse();
+        Eigen::Matrix<double, Rows, Cuts> psiN = Eigen::Matrix<double, Rows, Cuts>::Zero();
         for (int c = 0; c < Cuts; ++c)
-            if (K_loaded_[c]) S.col(c).noalias() -= TB * K_.col(c);
-        const Eigen::Matrix<double, Cuts, Cols> psiN = S.inverse() * (TB * FBe - eT);
-        Eigen::Matrix<double, 2 * Cuts, Cols> psiB = -FBe;
-        for (int c = 0; c < Cuts; ++c)
-            if (K_loaded_[c]) psiB.noalias() -= K_.col(c) * psiN.row(c);
-        Eigen::Matrix<double, kUnknowns, Cols> psi;
-        for (int k = 0; k < 2 * Cuts; ++k) psi.row(order_[k]) = psiB.row(k);
-        for (int k = 0; k < Cuts; ++k) psi.row(order_[2 * Cuts + k]) = psiN.row(k);
+            for (int r = 0; r < Cuts; ++r) psiN.col(c) += S_inverse(c, r) * rhs.col(r);
+        Eigen::Matrix<double, Rows, 2 * Cuts> psiB = -FBe;
+        for (const Entry& e : K_entries_) psiB.col(e.row) -= e.value * psiN.col(e.col);
+        Eigen::Matrix<double, Rows, kUnknowns> psi;
+        for (int k = 0; k < 2 * Cuts; ++k) psi.col(order_[k]) = psiB.col(k);
+        for (int k = 0; k < Cuts; ++k) psi.col(order_[2 * Cuts + k]) = psiN.col(k);
         return psi;
     }
 
-    // The load on the ground (CouplingNetwork::ground_load_map times psi) at the pose with these points.
+    // The load on the ground (CouplingNetwork::ground_load_map times psi) for the cases in the rows of psi,
+    // at the pose with these points: one screw per row.
     template <class Psi>
-    Eigen::Matrix<double, 3, Psi::ColsAtCompileTime> ground_load(std::span<const Vector2d> points, const Psi& psi) const {
-        Eigen::Matrix<double, 3, Psi::ColsAtCompileTime> load = Eigen::Matrix<double, 3, Psi::ColsAtCompileTime>::Zero();
+    Eigen::Matrix<double, Psi::RowsAtCompileTime, 3> ground_load(std::span<const Vector2d> points, const Psi& psi) const {
+        Eigen::Matrix<double, Psi::RowsAtCompileTime, 3> load = Eigen::Matrix<double, Psi::RowsAtCompileTime, 3>::Zero();
         for (int k = 0; k < kUnknowns; ++k) {
             if (ground_sign_[k] == 0.0) continue;  // couplings between moving bodies do not load the ground
             const Screw unit(moment(k, points), unit_[k].force.x(), unit_[k].force.y());
-            load.noalias() += (ground_sign_[k] * unit) * psi.row(k);
+            load.noalias() += psi.col(k) * (ground_sign_[k] * unit).transpose();
         }
         return load;
     }
@@ -188,9 +200,13 @@ private:
     std::array<double, kUnknowns> ground_sign_;
     std::array<int, kUnknowns> order_;          // basic columns first, then the rest
     Eigen::Matrix<double, Cuts, kUnknowns> ordered_sign_;  // the cut-set matrix per unknown, in that order
+    struct Entry {
+        int row, col;
+        double value;
+    };
     Eigen::Matrix<double, 2 * Cuts, 2 * Cuts> FB_inverse_;
-    Eigen::Matrix<double, 2 * Cuts, Cuts> K_;
-    std::array<bool, Cuts> K_loaded_;  // which columns of K_ are not zero
+    std::vector<Entry> FB_inverse_entries_;  // its non-zero entries
+    std::vector<Entry> K_entries_;           // those of K = F_B^-1 F_N
 };
 
 }  // namespace equibal

@@ -78,38 +78,26 @@ Eigen::Matrix<double, 6, 6> inertial_parameters_jacobian(const Mechanism& m, con
     return J;
 }
 
-Loads ShakingModel::loads(int j, const InertialParameters& pi) const {
-    const StateRegressor& s = states[j];
-    const JointActions psi = s.joints * pi + s.joints0;
-    return {s.shaking * pi + s.shaking0, psi(motor_unknown()), psi};
+Screw ShakingModel::shaking(int j, const InertialParameters& pi) const {
+    return states[j].shaking * pi + states[j].shaking0;
 }
 
 ShakingModel shaking_model(const Mechanism& m, const KinematicSweep& kinematics) {
-    const auto& network = slider_crank_network();
     const std::array<Vector2d, 1> directions = {m.slide_unit()};
-    const FixedDirectionSolver<3> solver(network, directions);
-    ShakingModel model;
+    ShakingModel model{{}, {}, {}, FixedDirectionSolver<3>(slider_crank_network(), directions)};
     model.states.reserve(kinematics.size());
+    model.crank_angle.reserve(kinematics.size());
+    model.slider_distance.reserve(kinematics.size());
     for (int j = 0; j < kinematics.size(); ++j) {
         const SliderCrankState s = state_at(m, kinematics, j);
-        // The known actions as columns: one per inertial parameter (crank, coupler), and the part that does
-        // not depend on z (the masses at the links' first joints and the slider) last.
+        // Eq. 2 as W [m; pi]: the first column goes with the fixed mass, the rest with pi.
         const Eigen::Matrix<double, 3, 4> W1 = inertial_screw_regressor(s.crank);
         const Eigen::Matrix<double, 3, 4> W2 = inertial_screw_regressor(s.coupler);
-        Eigen::Matrix<double, 9, 7> external = Eigen::Matrix<double, 9, 7>::Zero();
-        external.block<3, 3>(0, 0) = W1.rightCols<3>();
-        external.block<3, 3>(3, 3) = W2.rightCols<3>();
-        external.block<3, 1>(0, 6) = m.crank_mass * W1.col(0);
-        external.block<3, 1>(3, 6) = m.coupler_mass * W2.col(0);
-        external.block<3, 1>(6, 6) = slider_inertial_screw(m.slider_mass, s);
-
-        const Eigen::Matrix<double, 9, 7> psi = solver.solve(s.points, external);
-        const Eigen::Matrix<double, 3, 7> shaking = solver.ground_load(s.points, psi);
         StateRegressor r;
-        r.joints = psi.leftCols<6>();
-        r.joints0 = psi.col(6);
-        r.shaking = shaking.leftCols<6>();
-        r.shaking0 = shaking.col(6);
+        r.shaking << W1.rightCols<3>(), W2.rightCols<3>();
+        r.known0 = {m.crank_mass * W1.col(0), m.coupler_mass * W2.col(0), slider_inertial_screw(m.slider_mass, s)};
+        r.shaking0 = r.known0[0] + r.known0[1] + r.known0[2];
+        r.points = s.points;
         model.states.push_back(r);
         model.crank_angle.push_back(kinematics.crank_angle[j]);
         model.slider_distance.push_back((s.points[kPointC] - s.points[kPointO]).norm());

@@ -52,21 +52,46 @@ using InertialParameters = Eigen::Matrix<double, 6, 1>;
 InertialParameters inertial_parameters(const Mechanism& mechanism, const DesignVector& z);
 Eigen::Matrix<double, 6, 6> inertial_parameters_jacobian(const Mechanism& mechanism, const DesignVector& z);
 
-// At one state every joint action is psi = joints * pi + joints0, hence shaking = Y pi + y0.
+// At one state each moving body's inertial screw (Eq. 2) is linear in its link's inertial parameters: the
+// crank's Y_1 pi_1 + e_1, the coupler's Y_2 pi_2 + e_2 and the slider's e_3 (a point mass at C, not designed).
+// The cut around all three moving bodies (the sum of their cuts) is crossed only by the ground's couplings
+// O, P and M, so its equilibrium is Eq. 5 without a solve: shaking = Y pi + y0 with Y = [Y_1 Y_2] and
+// y0 = e_1 + e_2 + e_3. The joint actions need the whole network: ShakingModel::loads.
 struct StateRegressor {
-    Eigen::Matrix<double, kJointUnknowns, 6> joints;
-    JointActions joints0;
     Eigen::Matrix<double, 3, 6> shaking;  // Y
     Screw shaking0;                       // y0
+    std::array<Screw, 3> known0;          // e_1, e_2, e_3
+    std::array<Vector2d, 3> points;       // O, B, C [m]
 };
 
 struct ShakingModel {
     std::vector<StateRegressor> states;
     std::vector<double> crank_angle;      // [rad]
     std::vector<double> slider_distance;  // x_j = |OC| [m], the length of Eq. 6-7
+    FixedDirectionSolver<3> network;      // Davies' solve for the slider-crank's coupling network
     int size() const { return static_cast<int>(states.size()); }
-    Loads loads(int j, const InertialParameters& pi) const;
+    // Y pi + y0 at state j (the shaking screw without the joint actions).
+    Screw shaking(int j, const InertialParameters& pi) const;
+    // Every load at state j for N designs at once (one solve serves them all, at the cost of one): the known
+    // actions Y_i pi_i + e_i on each cut, Davies' solve for the joint actions, and Eq. 5 from the ground's.
+    template <std::size_t N>
+    std::array<Loads, N> loads(int j, const std::array<InertialParameters, N>& pi) const;
+    Loads loads(int j, const InertialParameters& pi) const { return loads<1>(j, {pi})[0]; }
 };
+
+template <std::size_t N>
+std::array<Loads, N> ShakingModel::loads(int j, const std::array<InertialParameters, N>& pi) const {
+    const StateRegressor& s = states[j];
+    Eigen::Matrix<double, N, 9> known;  // one load case per design: the known actions on the three cuts
+    for (std::size_t d = 0; d < N; ++d)
+        known.row(d) << (s.shaking.leftCols<3>() * pi[d].template head<3>() + s.known0[0]).transpose(),
+            (s.shaking.rightCols<3>() * pi[d].template tail<3>() + s.known0[1]).transpose(), s.known0[2].transpose();
+    const Eigen::Matrix<double, N, 9> psi = network.solve(s.points, known);
+    const Eigen::Matrix<double, N, 3> shaking = network.ground_load(s.points, psi);
+    std::array<Loads, N> out;
+    for (std::size_t d = 0; d < N; ++d) out[d] = {shaking.row(d).transpose(), psi(d, motor_unknown()), psi.row(d).transpose()};
+    return out;
+}
 ShakingModel shaking_model(const Mechanism& mechanism, const KinematicSweep& kinematics);
 
 }  // namespace equibal
