@@ -124,20 +124,13 @@ public:
             ordered_sign_.col(k) = sign.col(order_[k]);
         }
         FB_inverse_ = F_ordered.template leftCols<2 * Cuts>().inverse();
-        const Eigen::Matrix<double, 2 * Cuts, Cuts> K = FB_inverse_ * F_ordered.template rightCols<Cuts>();
-        for (int c = 0; c < 2 * Cuts; ++c)
-            for (int r = 0; r < 2 * Cuts; ++r)
-                if (FB_inverse_(r, c) != 0.0) FB_inverse_entries_.push_back({r, c, FB_inverse_(r, c)});
-        for (int c = 0; c < Cuts; ++c)
-            for (int r = 0; r < 2 * Cuts; ++r)
-                if (K(r, c) != 0.0) K_entries_.push_back({r, c, K(r, c)});
+        K_ = FB_inverse_ * F_ordered.template rightCols<Cuts>();
     }
 
     // psi for several load cases at once, at the pose with these points. `cases` holds one case per row:
-    // the known actions on each moving body, 3 entries per cut (moment, fx, fy) as in solve_network's columns;
-    // the answer holds each case's psi as a row. Cases run along rows so that every step below updates all
-    // cases together as one contiguous column, which vectorises; a column-major unknowns x cases layout
-    // (9 x 7 here) did not, and cost twice as much.
+    // the known actions on each moving body, 3 entries per cut (moment, fx, fy), as in solve_network's
+    // columns; the answer holds each case's psi as a row. The work that depends on the pose alone (T, the
+    // Schur complement and its inverse) is done once for all the cases.
     template <class Cases>
     Eigen::Matrix<double, Cases::RowsAtCompileTime, kUnknowns> solve(std::span<const Vector2d> points,
                                                                      const Cases& cases) const {
@@ -150,23 +143,12 @@ public:
             eT.col(cut) = cases.col(3 * cut);
             eF.template middleCols<2>(2 * cut) = cases.template middleCols<2>(3 * cut + 1);
         }
+        // The elimination of the class comment, transposed because the cases are rows.
         const auto TB = T.template leftCols<2 * Cuts>();
-        // F_B^-1 and K are constant and mostly zeros (unit forces along the axes), so their products run over
-        // their non-zero entries only.
-        Eigen::Matrix<double, Rows, 2 * Cuts> FBe = Eigen::Matrix<double, Rows, 2 * Cuts>::Zero();  // (F_B^-1 e_F)^T
-        for (const Entry& e : FB_inverse_entries_) FBe.col(e.row) += e.value * eF.col(e.col);
-        Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>();  // T_N - T_B K
-        for (const Entry& e : K_entries_) S.col(e.col) -= e.value * TB.col(e.row);
-        Eigen::Matrix<double, Rows, Cuts> rhs = -eT;  // (T_B F_B^-1 e_F - e_T)^T
-        for (int k = 0; k < 2 * Cuts; ++k)
-            for (int cut = 0; cut < Cuts; ++cut)
-                if (TB(cut, k) != 0.0) rhs.col(cut) += TB(cut, k) * FBe.col(k);
-        const Eigen::Matrix<double, Cuts, Cuts> S_inverse = S.inverse();
-        Eigen::Matrix<double, Rows, Cuts> psiN = Eigen::Matrix<double, Rows, Cuts>::Zero();
-        for (int c = 0; c < Cuts; ++c)
-            for (int r = 0; r < Cuts; ++r) psiN.col(c) += S_inverse(c, r) * rhs.col(r);
-        Eigen::Matrix<double, Rows, 2 * Cuts> psiB = -FBe;
-        for (const Entry& e : K_entries_) psiB.col(e.row) -= e.value * psiN.col(e.col);
+        const Eigen::Matrix<double, Rows, 2 * Cuts> FBe = eF * FB_inverse_.transpose();  // (F_B^-1 e_F)^T
+        const Eigen::Matrix<double, Cuts, Cuts> S = T.template rightCols<Cuts>() - TB * K_;
+        const Eigen::Matrix<double, Rows, Cuts> psiN = (FBe * TB.transpose() - eT) * S.transpose().inverse();
+        const Eigen::Matrix<double, Rows, 2 * Cuts> psiB = -FBe - psiN * K_.transpose();
         Eigen::Matrix<double, Rows, kUnknowns> psi;
         for (int k = 0; k < 2 * Cuts; ++k) psi.col(order_[k]) = psiB.col(k);
         for (int k = 0; k < Cuts; ++k) psi.col(order_[2 * Cuts + k]) = psiN.col(k);
@@ -200,13 +182,8 @@ private:
     std::array<double, kUnknowns> ground_sign_;
     std::array<int, kUnknowns> order_;          // basic columns first, then the rest
     Eigen::Matrix<double, Cuts, kUnknowns> ordered_sign_;  // the cut-set matrix per unknown, in that order
-    struct Entry {
-        int row, col;
-        double value;
-    };
     Eigen::Matrix<double, 2 * Cuts, 2 * Cuts> FB_inverse_;
-    std::vector<Entry> FB_inverse_entries_;  // its non-zero entries
-    std::vector<Entry> K_entries_;           // those of K = F_B^-1 F_N
+    Eigen::Matrix<double, 2 * Cuts, Cuts> K_;  // F_B^-1 F_N
 };
 
 }  // namespace equibal
