@@ -212,9 +212,17 @@ TEST_CASE("the regressor path ShakingModel::loads agrees with loads_direct at ev
             const Scale scale = scale_of(shaking);
             JointActions joint_scale;
             joint_scale << Eigen::Matrix<double, 7, 1>::Constant(force_peak), torque_peak, torque_peak;
+            const DesignVector other = equibal::test::random_design(rng);
             for (int j = 0; j < k.size(); ++j) {
                 INFO("state " << j);
                 check_screw(regressed[j].shaking, direct[j].shaking, scale, 1e-10);
+                // The objective's Y pi + y0, from the cut around all moving bodies, without Davies' solve.
+                check_screw(model.shaking(j, equibal::inertial_parameters(m, z)), direct[j].shaking, scale, 1e-10);
+                // Two designs in one solve give what each gives alone.
+                const auto both = model.loads<2>(j, {equibal::inertial_parameters(m, other), equibal::inertial_parameters(m, z)});
+                const JointActions alone = model.loads(j, equibal::inertial_parameters(m, other)).joint_actions;
+                CHECK_THAT(both[1].joint_actions, AllClose(regressed[j].joint_actions, 1e-14 * force_peak));
+                CHECK_THAT(both[0].joint_actions, AllClose(alone, 1e-14 * force_peak));
                 CHECK(std::abs(regressed[j].motor_torque - direct[j].motor_torque) <= 1e-10 * torque_peak);
                 for (int i = 0; i < equibal::kJointUnknowns; ++i)
                     CHECK(std::abs(regressed[j].joint_actions(i) - direct[j].joint_actions(i)) <= 1e-10 * joint_scale(i));
