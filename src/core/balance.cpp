@@ -43,10 +43,7 @@ Peaks reductions(const Peaks& initial, const Peaks& balanced, const Mechanism& m
 PreparedProblem prepare(const Problem& problem) {
     KinematicSweep kinematics = sweep(problem.mechanism, problem.settings.states);
     ShakingModel model = shaking_model(problem.mechanism, kinematics);
-    std::vector<DimensionlessState> coefficients;
-    coefficients.reserve(kinematics.size());
-    for (int j = 0; j < kinematics.size(); ++j)
-        coefficients.push_back(dimensionless(problem.mechanism, kinematics, j, Screw::Zero()));
+    std::vector<DimensionlessState> coefficients = kinematic_coefficients(problem.mechanism, kinematics);
     return {problem, std::move(kinematics), std::move(model), std::move(coefficients)};
 }
 

@@ -66,7 +66,8 @@ using KinematicSweep = KinematicSweepOf<SliderCrankLinkage::kCoordinates>;
 
 // States are `states` crank angles equally spaced from 0 to 2 pi inclusive. Newton-Raphson on the constraints
 // for the dependent coordinates (the driver is prescribed); each state starts from a Taylor prediction off the
-// previous one, so two iterations reach rounding. A prediction that crosses to the other assembly (a coarse
+// previous one, so two iterations reach rounding (the first state and the one at half a turn start from the
+// linkage's guess: two continuations run side by side). A prediction that crosses to the other assembly (a coarse
 // step, or a step past a near-locked position) is caught by the linkage's assembly label, and that state is
 // solved again from the linkage's own guess.
 // Beyond this crank step [rad] a Taylor prediction is not even tried.
@@ -88,22 +89,17 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
         return v;
     };
 
-    KinematicSweepOf<N> out{omega, {}, {}, {}, {}};
-    out.crank_angle.reserve(states);
-    out.q.reserve(states);
-    out.dq.reserve(states);
-    out.ddq.reserve(states);
-
+    KinematicSweepOf<N> out{omega, std::vector<double>(states), std::vector<Vec>(states), std::vector<Vec>(states),
+                            std::vector<Vec>(states)};
     const double step = 2.0 * std::numbers::pi / (states - 1);
     const double dt = step / omega;
     // Newton's error after a step of size |delta| is about |delta|^2 / l: stop once that is below rounding.
     const double scale = linkage.length_scale();
     const double converged_step = std::sqrt(1e-16) * scale;
-    typename Linkage::Jacobian J;
-    Square inverse;  // of Phi_d at the solution
 
-    // Newton-Raphson from q at the driver's value in q; true when converged.
-    auto newton = [&](Vec& q) {
+    // Newton-Raphson from q at the driver's value in q; true when converged, with Phi_q and the inverse of
+    // Phi_d at the solution.
+    auto newton = [&](Vec& q, typename Linkage::Jacobian& J, Square& inverse) {
         double last_step = 0.0;
         for (int iteration = 0; iteration < 50; ++iteration) {
             typename Linkage::Residual residual;
@@ -124,29 +120,38 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
     };
 
     const int assembly = linkage.assembly(linkage.initial_guess(0.0));
-    for (int j = 0; j < states; ++j) {
+    // State j, predicted from state j - 1 when `continued`.
+    auto solve_state = [&](int j, bool continued) {
         const double phi = step * j;
-        const bool predict = j > 0 && step <= kMaxPredictedStep;
-        Vec q = predict ? Vec(out.q.back() + out.dq.back() * dt + 0.5 * out.ddq.back() * dt * dt)
+        const bool predict = continued && step <= kMaxPredictedStep;
+        Vec q = predict ? Vec(out.q[j - 1] + out.dq[j - 1] * dt + 0.5 * out.ddq[j - 1] * dt * dt)
                         : linkage.initial_guess(phi);
         q(D) = phi;
-        bool solved = newton(q) && linkage.assembly(q) == assembly;
+        typename Linkage::Jacobian J;
+        Square inverse;
+        bool solved = newton(q, J, inverse) && linkage.assembly(q) == assembly;
         if (!solved) {
             q = linkage.initial_guess(phi);
-            solved = newton(q) && linkage.assembly(q) == assembly;
+            solved = newton(q, J, inverse) && linkage.assembly(q) == assembly;
         }
         if (!solved)
             throw std::runtime_error("the position analysis did not converge at crank angle " +
                                      std::to_string(phi * 180.0 / std::numbers::pi) + " deg");
         // Velocities: Phi_q dq = 0 with the driver at speed omega; accelerations from Eq. 4, dd(phi) = 0.
-        const Vec dq = with_driver(-inverse * (J.col(D) * omega), omega);
-        const Vec ddq = with_driver(-inverse * linkage.jacobian_rate_times_velocity(q, dq), 0.0);
+        out.crank_angle[j] = phi;
+        out.q[j] = q;
+        out.dq[j] = with_driver(-inverse * (J.col(D) * omega), omega);
+        out.ddq[j] = with_driver(-inverse * linkage.jacobian_rate_times_velocity(q, out.dq[j]), 0.0);
+    };
 
-        out.crank_angle.push_back(phi);
-        out.q.push_back(q);
-        out.dq.push_back(dq);
-        out.ddq.push_back(ddq);
+    // Each state waits for the one before it (a chain of small dependent solves), so two continuations, one
+    // from 0 and one from half a turn, run side by side: they are independent, and the processor overlaps them.
+    const int half = states / 2;
+    for (int i = 0; i < half; ++i) {
+        solve_state(i, i > 0);
+        solve_state(half + i, i > 0);
     }
+    if (states % 2 == 1) solve_state(states - 1, true);
     return out;
 }
 

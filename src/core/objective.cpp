@@ -4,18 +4,33 @@
 
 namespace equibal {
 
-DimensionlessState dimensionless(const Mechanism& m, const KinematicSweep& k, int j, const Screw& shaking) {
+namespace {
+
+DimensionlessState coefficients_at(const KinematicSweep& k, int j, const Vector2d& O, const Vector2d& u,
+                                   const Scales& scales, const Screw& shaking) {
     using L = SliderCrankLinkage;
-    const Vector2d u = m.slide_unit();
-    const Vector2d OC = L::C(k.q[j]) - m.crank_pivot;
+    const double x = (L::C(k.q[j]) - O).norm(), w = k.omega;
     const Vector2d d = L::C(k.q[j]) - L::B(k.q[j]);
     const Vector2d dd = L::C(k.ddq[j]) - L::B(k.ddq[j]);
-    const double x = OC.norm(), w = k.omega;
     // |d| is constant, so the coupler's angular acceleration is (d x dd) / |d|^2.
     const double alpha = cross(d, dd) / d.squaredNorm();
-    const Scales scales = Scales::of(m);
     return {u.dot(L::C(k.dq[j])) / (x * w), u.dot(L::C(k.ddq[j])) / (x * w * w), alpha / (w * w),
             force_coefficient(shaking, x, scales), torque_coefficient(shaking, x, scales)};
+}
+
+}  // namespace
+
+DimensionlessState dimensionless(const Mechanism& m, const KinematicSweep& k, int j, const Screw& shaking) {
+    return coefficients_at(k, j, m.crank_pivot, m.slide_unit(), Scales::of(m), shaking);
+}
+
+std::vector<DimensionlessState> kinematic_coefficients(const Mechanism& m, const KinematicSweep& k) {
+    const Vector2d u = m.slide_unit();
+    const Scales scales = Scales::of(m);
+    std::vector<DimensionlessState> out;
+    out.reserve(k.size());
+    for (int j = 0; j < k.size(); ++j) out.push_back(coefficients_at(k, j, m.crank_pivot, u, scales, Screw::Zero()));
+    return out;
 }
 
 Eigen::Vector3d state_weights(double nu, const Scales& s, double x) {

@@ -1,6 +1,7 @@
 #pragma once
 // Dimensionless coefficients (Sec. 3.1, Eq. 6-7) and the objective of Eq. 8.
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -26,6 +27,8 @@ struct DimensionlessState {
 };
 DimensionlessState dimensionless(const Mechanism& mechanism, const KinematicSweep& kinematics, int j,
                                  const Screw& shaking);
+// Pi1..Pi3 at every state (Pi4 = Pi5 = 0): they depend on the kinematics alone.
+std::vector<DimensionlessState> kinematic_coefficients(const Mechanism& mechanism, const KinematicSweep& kinematics);
 // Eq. 6 and Eq. 7 for one state's shaking screw, x = |OC| at that state.
 inline double force_coefficient(const Screw& shaking, double x, const Scales& s) {
     return shaking.tail<2>().norm() / (s.mass * x * s.omega * s.omega);
