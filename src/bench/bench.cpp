@@ -51,6 +51,14 @@ void BM_ShakingModel_Paper(benchmark::State& state) {
 }
 BENCHMARK(BM_ShakingModel_Paper)->Unit(benchmark::kMicrosecond);
 
+// Eq. 8 folded into pi^T H pi + 2 g^T pi + c over the 361 states.
+void BM_Collapse_Paper(benchmark::State& state) {
+    const PreparedProblem& p = paper();
+    for (auto _ : state)
+        benchmark::DoNotOptimize(collapse_objective(p.model, p.problem.settings.nu, Scales::of(p.problem.mechanism)));
+}
+BENCHMARK(BM_Collapse_Paper)->Unit(benchmark::kMicrosecond);
+
 void BM_MultiStart_Paper(benchmark::State& state) {
     const Problem& problem = paper().problem;
     const ObjectiveForm form = collapse_objective(paper().model, problem.settings.nu, Scales::of(problem.mechanism));

@@ -54,10 +54,12 @@ ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Sca
         const StateRegressor& r = model.states[j];
         const Eigen::Vector3d w = state_weights(nu, s, model.slider_distance[j]);
         const Eigen::Matrix<double, 3, 6> WY = w.asDiagonal() * r.shaking;
-        form.H.noalias() += r.shaking.transpose() * WY;
+        for (int col = 0; col < 6; ++col)  // H is symmetric: its lower triangle, mirrored below
+            form.H.col(col).tail(6 - col).noalias() += r.shaking.rightCols(6 - col).transpose() * WY.col(col);
         form.g.noalias() += WY.transpose() * r.shaking0;
         form.c += r.shaking0.dot(w.asDiagonal() * r.shaking0);
     }
+    form.H.triangularView<Eigen::StrictlyUpper>() = form.H.transpose();
     return form;
 }
 
