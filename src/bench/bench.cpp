@@ -45,6 +45,7 @@ void BM_Kinematics_Paper(benchmark::State& state) {
 }
 BENCHMARK(BM_Kinematics_Paper)->Unit(benchmark::kMicrosecond);
 
+// Each link's Eq. 2 regressor at 361 states, summed into the shaking regressor Y, y0.
 void BM_ShakingModel_Paper(benchmark::State& state) {
     const PreparedProblem& p = paper();
     for (auto _ : state) benchmark::DoNotOptimize(shaking_model(p.problem.mechanism, p.kinematics));
@@ -66,8 +67,11 @@ void BM_MultiStart_Paper(benchmark::State& state) {
 }
 BENCHMARK(BM_MultiStart_Paper)->Unit(benchmark::kMicrosecond);
 
+// The curves `equibal solve` writes: the initial and the balanced design, in one pass over the states.
 void BM_Curves_Paper(benchmark::State& state) {
-    for (auto _ : state) benchmark::DoNotOptimize(curves_at(paper(), paper().problem.design.initial));
+    const PreparedProblem& p = paper();
+    const DesignVector balanced = balance(p, p.problem.settings.nu).z_balanced;
+    for (auto _ : state) benchmark::DoNotOptimize(curves_at(p, p.problem.design.initial, balanced));
 }
 BENCHMARK(BM_Curves_Paper)->Unit(benchmark::kMicrosecond);
 

@@ -95,6 +95,10 @@ std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<Desig
 
 Curves curves_at(const PreparedProblem& p, const DesignVector& z) { return curves_of<1>(p, {z})[0]; }
 
+std::array<Curves, 2> curves_at(const PreparedProblem& p, const DesignVector& a, const DesignVector& b) {
+    return curves_of<2>(p, {a, b});
+}
+
 BalancingResult balance(const PreparedProblem& p, double nu) {
     const Mechanism& m = p.problem.mechanism;
     const DesignSpace& space = p.problem.design;
@@ -106,7 +110,7 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
     for (double phi : p.model.crank_angle) r.crank_angle_deg.push_back(phi * 180.0 / std::numbers::pi);
     r.z_initial = space.initial;
     r.z_balanced = optimum.z;
-    auto [initial, balanced] = curves_of<2>(p, {space.initial, optimum.z});
+    auto [initial, balanced] = curves_at(p, space.initial, optimum.z);
     r.initial = std::move(initial);
     r.balanced = std::move(balanced);
     r.objective_initial = objective_of(r.initial, nu);

@@ -1,6 +1,7 @@
 #pragma once
 // The whole procedure for one problem: kinematics once, the regressor once, the collapsed objective, the
 // optimum, and the curves of the initial and the balanced mechanism.
+#include <array>
 #include <vector>
 
 #include "dynamics.hpp"
@@ -46,8 +47,10 @@ PreparedProblem prepare(const Problem& problem);
 BalancingResult balance(const PreparedProblem& prepared, double nu);
 BalancingResult balance(const Problem& problem);
 
-// The curves of the mechanism at design z (through the regressor).
+// The curves of the mechanism at design z: every load from Davies' solve at each state.
 Curves curves_at(const PreparedProblem& prepared, const DesignVector& z);
+// The curves of two designs in one pass: a solve at each state serves both, at the cost of one.
+std::array<Curves, 2> curves_at(const PreparedProblem& prepared, const DesignVector& a, const DesignVector& b);
 
 struct ParetoPoint {
     double nu;
