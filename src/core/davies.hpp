@@ -109,6 +109,8 @@ public:
                 unit_[k] = {std::max(coupling.point, 0), s.col(i).tail<2>(), s(0, i)};
                 for (int cut = 0; cut < Cuts; ++cut) sign(cut, k) = network.cut_set()(cut, c);
                 ground_sign_[k] = coupling.from == 0 ? -1.0 : coupling.to == 0 ? 1.0 : 0.0;
+                // Couplings between moving bodies do not load the ground.
+                if (ground_sign_[k] != 0.0) ground_unknown_[ground_unknowns_++] = k;
             }
         }
         Eigen::Matrix<double, 2 * Cuts, kUnknowns> F;
@@ -160,10 +162,12 @@ public:
     template <class Psi>
     Eigen::Matrix<double, Psi::RowsAtCompileTime, 3> ground_load(std::span<const Vector2d> points, const Psi& psi) const {
         Eigen::Matrix<double, Psi::RowsAtCompileTime, 3> load = Eigen::Matrix<double, Psi::RowsAtCompileTime, 3>::Zero();
-        for (int k = 0; k < kUnknowns; ++k) {
-            if (ground_sign_[k] == 0.0) continue;  // couplings between moving bodies do not load the ground
-            const Screw unit(moment(k, points), unit_[k].force.x(), unit_[k].force.y());
-            load.noalias() += psi.col(k) * (ground_sign_[k] * unit).transpose();
+        for (int i = 0; i < ground_unknowns_; ++i) {
+            const int k = ground_unknown_[i];
+            const double sign = ground_sign_[k];
+            load.col(0) += (sign * moment(k, points)) * psi.col(k);
+            load.col(1) += (sign * unit_[k].force.x()) * psi.col(k);
+            load.col(2) += (sign * unit_[k].force.y()) * psi.col(k);
         }
         return load;
     }
@@ -180,6 +184,8 @@ private:
 
     std::array<UnitScrew, kUnknowns> unit_;
     std::array<double, kUnknowns> ground_sign_;
+    std::array<int, kUnknowns> ground_unknown_;  // the unknowns of couplings with the ground
+    int ground_unknowns_ = 0;
     std::array<int, kUnknowns> order_;          // basic columns first, then the rest
     Eigen::Matrix<double, Cuts, kUnknowns> ordered_sign_;  // the cut-set matrix per unknown, in that order
     Eigen::Matrix<double, 2 * Cuts, 2 * Cuts> FB_inverse_;

@@ -83,9 +83,11 @@ template <std::size_t N>
 std::array<Loads, N> ShakingModel::loads(int j, const std::array<InertialParameters, N>& pi) const {
     const StateRegressor& s = states[j];
     Eigen::Matrix<double, N, 9> known;  // one load case per design: the known actions on the three cuts
-    for (std::size_t d = 0; d < N; ++d)
-        known.row(d) << (s.shaking.leftCols<3>() * pi[d].template head<3>() + s.known0[0]).transpose(),
-            (s.shaking.rightCols<3>() * pi[d].template tail<3>() + s.known0[1]).transpose(), s.known0[2].transpose();
+    for (std::size_t d = 0; d < N; ++d) {
+        known.template block<1, 3>(d, 0) = (s.shaking.leftCols<3>() * pi[d].template head<3>() + s.known0[0]).transpose();
+        known.template block<1, 3>(d, 3) = (s.shaking.rightCols<3>() * pi[d].template tail<3>() + s.known0[1]).transpose();
+        known.template block<1, 3>(d, 6) = s.known0[2].transpose();
+    }
     const Eigen::Matrix<double, N, 9> psi = network.solve(s.points, known);
     const Eigen::Matrix<double, N, 3> shaking = network.ground_load(s.points, psi);
     std::array<Loads, N> out;
