@@ -18,7 +18,11 @@ int motor_unknown() {
     return index;
 }
 
-SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kinematics, int j) {
+namespace {
+
+// state_at with the slide's unit direction already normalised (it is the same at every state).
+SliderCrankState state_at(const Mechanism& mechanism, const Vector2d& slide_unit, const KinematicSweep& kinematics,
+                          int j) {
     using L = SliderCrankLinkage;
     const auto& q = kinematics.q[j];
     const auto& ddq = kinematics.ddq[j];
@@ -26,11 +30,17 @@ SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kine
     const Vector2d ddB = L::B(ddq), ddC = L::C(ddq);
     SliderCrankState s;
     s.points = {O, B, C};
-    s.directions = {mechanism.slide_unit()};
+    s.directions = {slide_unit};
     s.crank = {O, B - O, Vector2d::Zero(), ddB, mechanism.crank_length};
     s.coupler = {B, C - B, ddB, ddC - ddB, mechanism.coupler_length};
     s.slider_acceleration = ddC;
     return s;
+}
+
+}  // namespace
+
+SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kinematics, int j) {
+    return state_at(mechanism, mechanism.slide_unit(), kinematics, j);
 }
 
 namespace {
@@ -89,7 +99,7 @@ ShakingModel shaking_model(const Mechanism& m, const KinematicSweep& kinematics)
     model.crank_angle.reserve(kinematics.size());
     model.slider_distance.reserve(kinematics.size());
     for (int j = 0; j < kinematics.size(); ++j) {
-        const SliderCrankState s = state_at(m, kinematics, j);
+        const SliderCrankState s = state_at(m, directions[0], kinematics, j);
         // Eq. 2 as W [m; pi]: the first column goes with the fixed mass, the rest with pi.
         const Eigen::Matrix<double, 3, 4> W1 = inertial_screw_regressor(s.crank);
         const Eigen::Matrix<double, 3, 4> W2 = inertial_screw_regressor(s.coupler);
