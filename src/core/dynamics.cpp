@@ -37,14 +37,6 @@ SliderCrankState state_at(const Mechanism& mechanism, const Vector2d& slide_unit
     return s;
 }
 
-}  // namespace
-
-SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kinematics, int j) {
-    return state_at(mechanism, mechanism.slide_unit(), kinematics, j);
-}
-
-namespace {
-
 // The link whose block of z ([r, xC, yC]) starts at `block`.
 LinkInertia link_inertia(double mass, const DesignVector& z, int block) {
     return {mass, Vector2d(z(block + 1), z(block + 2)), z(block)};
@@ -55,6 +47,10 @@ Screw slider_inertial_screw(double mass, const SliderCrankState& s) {
 }
 
 }  // namespace
+
+SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kinematics, int j) {
+    return state_at(mechanism, mechanism.slide_unit(), kinematics, j);
+}
 
 Loads loads_direct(const Mechanism& m, const SliderCrankState& s, const DesignVector& z) {
     const auto& network = slider_crank_network();
