@@ -20,34 +20,49 @@ function(equibal_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endfunction()
 
+# The description of a solved problem (and the problem's inputs): the one thing of core that writers and
+# renderers see. Its include root holds copies of these headers only, so that src/io and src/render cannot
+# include the solver's kinematics, dynamics or Davies headers even by mistake (DESIGN.md).
+set(EQUIBAL_DESCRIPTION_HEADERS mechanism.hpp planar.hpp values.hpp solution.hpp)
+set(EQUIBAL_DESCRIPTION_ROOT ${CMAKE_BINARY_DIR}/description)
+foreach(header ${EQUIBAL_DESCRIPTION_HEADERS})
+  configure_file(src/core/${header} ${EQUIBAL_DESCRIPTION_ROOT}/core/${header} COPYONLY)
+endforeach()
+add_library(equibal_description src/core/mechanism.cpp src/core/solution.cpp)
+target_include_directories(equibal_description PUBLIC ${EQUIBAL_DESCRIPTION_ROOT})
+target_link_libraries(equibal_description PUBLIC Eigen3::Eigen)
+equibal_target_defaults(equibal_description)
+
 # The physics: Eigen and NLopt only.
 add_library(equibal_core
-  src/core/mechanism.cpp
   src/core/equimomental.cpp
   src/core/kinematics.cpp
   src/core/davies.cpp
   src/core/dynamics.cpp
   src/core/objective.cpp
   src/core/optimize.cpp
-  src/core/balance.cpp)
+  src/core/balance.cpp
+  src/core/describe.cpp)
 target_include_directories(equibal_core PUBLIC src)
-target_link_libraries(equibal_core PUBLIC Eigen3::Eigen NLopt::nlopt)
+target_link_libraries(equibal_core PUBLIC equibal_description NLopt::nlopt)
 equibal_target_defaults(equibal_core)
 
-# Mechanism files in, results out. The paper's case is embedded from examples/paper.toml.
+# Mechanism files in, results out: it reads the description only. Its users (main, tests) write
+# "io/results.hpp" from the src root. The paper's case is embedded from examples/paper.toml.
 file(READ ${CMAKE_SOURCE_DIR}/examples/paper.toml EQUIBAL_PAPER_TOML)
 configure_file(src/io/paper_toml.hpp.in ${CMAKE_BINARY_DIR}/generated/io/paper_toml.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml)
 add_library(equibal_io
   src/io/mechanism_file.cpp
   src/io/results.cpp)
-target_include_directories(equibal_io PUBLIC src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(equibal_io PUBLIC equibal_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+target_include_directories(equibal_io PRIVATE ${CMAKE_BINARY_DIR}/generated INTERFACE src)
+target_link_libraries(equibal_io PUBLIC equibal_description
+                                 PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(equibal_io PUBLIC EQUIBAL_VERSION="${PROJECT_VERSION}")
 equibal_target_defaults(equibal_io)
 
 add_executable(equibal src/cli/main.cpp)
-target_link_libraries(equibal PRIVATE equibal_io CLI11::CLI11 fmt::fmt)
+target_link_libraries(equibal PRIVATE equibal_core equibal_io CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal)
 
 add_executable(equibal-bench src/bench/bench.cpp)
@@ -58,7 +73,7 @@ enable_testing()
 include(Catch)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
-target_link_libraries(equibal-tests PRIVATE equibal_io Catch2::Catch2)
+target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

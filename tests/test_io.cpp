@@ -11,8 +11,10 @@
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "core/balance.hpp"
+#include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
 #include "io/results.hpp"
 #include "support.hpp"
@@ -125,11 +127,20 @@ struct TempDir {
     }
 };
 
-// One run of the paper's case, shared by the results tests.
+// One run of the paper's case, shared by the results tests, and its description.
+const equibal::PreparedProblem& paper_prepared() {
+    static const equibal::PreparedProblem prepared = equibal::prepare(Problem{});
+    return prepared;
+}
 const equibal::BalancingResult& paper_result() {
-    static const equibal::BalancingResult result = equibal::balance(Problem{});
+    static const equibal::BalancingResult result = equibal::balance(paper_prepared(), 0.5);
     return result;
 }
+const equibal::Solution& paper_solution() {
+    static const equibal::Solution solution = equibal::describe(paper_prepared(), paper_result());
+    return solution;
+}
+const std::vector<std::string> kDesignNames(equibal::kDesignNames.begin(), equibal::kDesignNames.end());
 
 }  // namespace
 
@@ -422,7 +433,7 @@ TEST_CASE("command-line overrides are checked like the file and name the option"
 TEST_CASE("results_json holds the required keys and round-trips every number", "[io][results]") {
     const Problem problem;
     const equibal::BalancingResult& r = paper_result();
-    const nlohmann::json j = nlohmann::json::parse(equibal::io::results_json(problem, r).dump(2));
+    const nlohmann::json j = nlohmann::json::parse(equibal::io::results_json(paper_solution()));
 
     for (const char* key : {"name", "design_variables", "nu", "states", "initial", "balanced", "bounds",
                             "reduction_percent", "no_effect", "optimizer", "mechanism", "equibal_version", "curves"})
@@ -459,7 +470,7 @@ TEST_CASE("results_json holds the required keys and round-trips every number", "
 
 TEST_CASE("results_json curves: one value per state, joints in their places", "[io][results]") {
     const equibal::BalancingResult& r = paper_result();
-    const nlohmann::json c = equibal::io::results_json(Problem{}, r)["curves"];
+    const nlohmann::json c = nlohmann::json::parse(equibal::io::results_json(paper_solution()))["curves"];
     for (const char* set : {"initial", "balanced"}) {
         for (const char* key : {"torque", "force_x", "force_y", "motor_torque", "force_coefficient", "torque_coefficient"})
             CHECK(c[set][key].size() == 361);
@@ -489,7 +500,7 @@ TEST_CASE("results_json curves: one value per state, joints in their places", "[
 
 TEST_CASE("curves_csv: the pgfplots header and one round-tripping row per state", "[io][results]") {
     const equibal::BalancingResult& r = paper_result();
-    const std::vector<std::string> lines = lines_of(equibal::io::curves_csv(r));
+    const std::vector<std::string> lines = lines_of(equibal::io::curves_csv(paper_solution()));
     REQUIRE(lines.size() == 362);
     CHECK(lines[0] ==
           "crank_angle_deg,torque_initial,torque_balanced,force_x_initial,force_x_balanced,force_y_initial,"
@@ -504,9 +515,9 @@ TEST_CASE("curves_csv: the pgfplots header and one round-tripping row per state"
 }
 
 TEST_CASE("pareto_csv: its header and one row per point", "[io][results]") {
-    equibal::ParetoPoint a{0.0, 1.5, 0.1, 0.2, {10.0, 20.0, 30.0}, DesignVector::Constant(0.125)};
-    equibal::ParetoPoint b{1.0, 1.0 / 3.0, 0.3, 0.4, {40.0, 50.0, 60.0}, DesignVector::LinSpaced(6, 0.0, 0.5)};
-    const std::vector<std::string> lines = lines_of(equibal::io::pareto_csv({a, b}));
+    equibal::ParetoPoint a{0.0, 1.5, 0.1, 0.2, {10.0, 20.0, 30.0}, std::vector<double>(6, 0.125)};
+    equibal::ParetoPoint b{1.0, 1.0 / 3.0, 0.3, 0.4, {40.0, 50.0, 60.0}, {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}};
+    const std::vector<std::string> lines = lines_of(equibal::io::pareto_csv({a, b}, kDesignNames));
     REQUIRE(lines.size() == 3);
     CHECK(lines[0] ==
           "nu,objective,rms_force_coefficient,rms_torque_coefficient,reduction_torque_percent,"
@@ -516,7 +527,7 @@ TEST_CASE("pareto_csv: its header and one row per point", "[io][results]") {
     REQUIRE(row.size() == 13);
     CHECK(row[1] == 1.0 / 3.0);
     CHECK(row[12] == 0.5);
-    CHECK(lines_of(equibal::io::pareto_csv({})).size() == 1);
+    CHECK(lines_of(equibal::io::pareto_csv({}, kDesignNames)).size() == 1);
 }
 
 // ---------------------------------------------------------------------------------------------------------

@@ -269,7 +269,7 @@ TEST_CASE("the Pareto front trades force against moment monotonically as nu goes
     for (const auto& p : front) {
         const auto form = equibal::collapse_objective(paper().model, p.nu, equibal::Scales::of(paper().problem.mechanism));
         // (a perfect moment balance at nu = 1 leaves f = 0, where the collapsed form only resolves rounding)
-        CHECK(p.objective == Approx(equibal::objective(form, paper().problem.mechanism, p.z))
+        CHECK(p.objective == Approx(equibal::objective(form, paper().problem.mechanism, DesignVector(p.z.data())))
                                  .epsilon(1e-10)
                                  .margin(1e-12 * paper_result().objective_initial));
         CHECK(p.objective >= 0.0);

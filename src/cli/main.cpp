@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "core/balance.hpp"
+#include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
 #include "io/results.hpp"
 
@@ -111,11 +112,13 @@ int run_solve(const SolveOptions& options) {
                source_label(options.file), problem.settings.nu, problem.settings.states);
     std::fflush(stdout);
 
-    const BalancingResult result = balance(prepare(problem), problem.settings.nu);
+    const PreparedProblem prepared = prepare(problem);
+    const BalancingResult result = balance(prepared, problem.settings.nu);
     print_solve_report(problem, result);
 
-    const std::vector<io::OutputFile> files = {{"results.json", io::results_json(problem, result).dump(2) + "\n"},
-                                               {"curves.csv", io::curves_csv(result)}};
+    const Solution solution = describe(prepared, result);
+    const std::vector<io::OutputFile> files = {{"results.json", io::results_json(solution)},
+                                               {"curves.csv", io::curves_csv(solution)}};
     io::write_files(folder, files);
     print_written(folder, files);
     return 0;
@@ -146,7 +149,8 @@ int run_sweep(const SweepOptions& options) {
     const std::vector<ParetoPoint> front = pareto_front(prepare(problem), options.nu_steps);
     print_front(front);
 
-    const std::vector<io::OutputFile> files = {{"pareto.csv", io::pareto_csv(front)}};
+    const std::vector<io::OutputFile> files = {
+        {"pareto.csv", io::pareto_csv(front, std::vector<std::string>(kDesignNames.begin(), kDesignNames.end()))}};
     io::write_files(folder, files);
     print_written(folder, files);
     return 0;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <utility>
 
 namespace equibal {
@@ -24,11 +25,7 @@ double reduction(double initial, double balanced, double scale) {
 
 // Eq. 8 literally, from the curves' force and torque coefficients: a sum of squares, so never negative,
 // unlike the collapsed quadratic form near a perfect balance, where its terms cancel to rounding.
-double objective_of(const Curves& c, double nu) {
-    double f = 0.0;
-    for (const DimensionlessState& d : c.coefficients) f += (1.0 - nu) * d.Pi4 * d.Pi4 + nu * d.Pi5 * d.Pi5;
-    return f;
-}
+double objective_of(const Curves& c, double nu) { return objective_from_coefficients(c.coefficients, nu); }
 
 Peaks reductions(const Peaks& initial, const Peaks& balanced, const Mechanism& m) {
     // The scales of Eq. 6-7 with the coupler's length for x.
@@ -106,6 +103,7 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
     const Optimum optimum = optimize(form, m, space);
 
     BalancingResult r;
+    r.nu = nu;
     r.crank_angle_deg.reserve(p.model.size());
     for (double phi : p.model.crank_angle) r.crank_angle_deg.push_back(phi * 180.0 / std::numbers::pi);
     r.z_initial = space.initial;
@@ -124,6 +122,7 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
 BalancingResult balance(const Problem& problem) { return balance(prepare(problem), problem.settings.nu); }
 
 std::vector<ParetoPoint> pareto_front(const PreparedProblem& p, int nu_steps) {
+    if (nu_steps < 1) throw std::invalid_argument("pareto_front: at least one value of nu is needed");
     std::vector<ParetoPoint> front;
     const Curves initial = curves_at(p, p.problem.design.initial);
     for (int k = 0; k < nu_steps; ++k) {
@@ -132,7 +131,8 @@ std::vector<ParetoPoint> pareto_front(const PreparedProblem& p, int nu_steps) {
         const Optimum optimum = optimize(form, p.problem.mechanism, p.problem.design);
         const Curves balanced = curves_at(p, optimum.z);
         front.push_back({nu, objective_of(balanced, nu), balanced.rms_force_coefficient, balanced.rms_torque_coefficient,
-                         reductions(initial.peak, balanced.peak, p.problem.mechanism), optimum.z});
+                         reductions(initial.peak, balanced.peak, p.problem.mechanism),
+                         std::vector<double>(optimum.z.data(), optimum.z.data() + optimum.z.size())});
     }
     return front;
 }

@@ -8,12 +8,9 @@
 #include "mechanism.hpp"
 #include "objective.hpp"
 #include "optimize.hpp"
+#include "values.hpp"
 
 namespace equibal {
-
-struct Peaks {
-    double torque, force_x, force_y;  // largest absolute value over the states [N m, N, N]
-};
 
 struct Curves {
     std::vector<double> torque, force_x, force_y;  // the shaking screw on the base (Eq. 5) [N m, N, N]
@@ -26,6 +23,7 @@ struct Curves {
 };
 
 struct BalancingResult {
+    double nu;  // the weight of Eq. 8 it was balanced for
     std::vector<double> crank_angle_deg;
     DesignVector z_initial, z_balanced;
     double objective_initial, objective_balanced;
@@ -52,13 +50,6 @@ Curves curves_at(const PreparedProblem& prepared, const DesignVector& z);
 // The curves of two designs in one pass: a solve at each state serves both, at the cost of one.
 std::array<Curves, 2> curves_at(const PreparedProblem& prepared, const DesignVector& a, const DesignVector& b);
 
-struct ParetoPoint {
-    double nu;
-    double objective;
-    double rms_force_coefficient, rms_torque_coefficient;
-    Peaks reduction_percent;
-    DesignVector z;
-};
 // The optimum for nu = 0, 1/(steps-1), ..., 1: the force-moment trade-off.
 std::vector<ParetoPoint> pareto_front(const PreparedProblem& prepared, int nu_steps);
 

@@ -37,16 +37,15 @@ SliderCrankState state_at(const Mechanism& mechanism, const Vector2d& slide_unit
     return s;
 }
 
-// The link whose block of z ([r, xC, yC]) starts at `block`.
-LinkInertia link_inertia(double mass, const DesignVector& z, int block) {
-    return {mass, Vector2d(z(block + 1), z(block + 2)), z(block)};
-}
-
 Screw slider_inertial_screw(double mass, const SliderCrankState& s) {
     return -mass * force_screw(s.points[kPointC], s.slider_acceleration);
 }
 
 }  // namespace
+
+LinkInertia link_inertia(const DesignedLink& link, const DesignVector& z) {
+    return {link.mass, Vector2d(z(link.block + 1), z(link.block + 2)), z(link.block)};
+}
 
 SliderCrankState state_at(const Mechanism& mechanism, const KinematicSweep& kinematics, int j) {
     return state_at(mechanism, mechanism.slide_unit(), kinematics, j);
@@ -56,10 +55,9 @@ Loads loads_direct(const Mechanism& m, const SliderCrankState& s, const DesignVe
     const auto& network = slider_crank_network();
     // D'Alembert: the inertial screws are known actions on each moving body, in cut order.
     Eigen::Matrix<double, 9, 1> external;
-    external << inertial_screw(equimomental_triangle(link_inertia(m.crank_mass, z, kCrankBlock), m.triangle_orientation),
-                               s.crank),
-        inertial_screw(equimomental_triangle(link_inertia(m.coupler_mass, z, kCouplerBlock), m.triangle_orientation),
-                       s.coupler),
+    const auto links = designed_links(m);
+    external << inertial_screw(equimomental_triangle(link_inertia(links[0], z), m.triangle_orientation), s.crank),
+        inertial_screw(equimomental_triangle(link_inertia(links[1], z), m.triangle_orientation), s.coupler),
         slider_inertial_screw(m.slider_mass, s);
     const JointActions psi = solve_network(network, s.pose(), external);
     return {network.ground_load_map(s.pose()) * psi, psi(motor_unknown()), psi};
@@ -67,19 +65,21 @@ Loads loads_direct(const Mechanism& m, const SliderCrankState& s, const DesignVe
 
 InertialParameters inertial_parameters(const Mechanism& m, const DesignVector& z) {
     InertialParameters pi;
-    pi << equibal::inertial_parameters(link_inertia(m.crank_mass, z, kCrankBlock)),
-        equibal::inertial_parameters(link_inertia(m.coupler_mass, z, kCouplerBlock));
+    for (const DesignedLink& link : designed_links(m))
+        pi.segment<3>(link.block) = equibal::inertial_parameters(link_inertia(link, z));
     return pi;
 }
 
-Eigen::Matrix<double, 6, 6> inertial_parameters_jacobian(const Mechanism& m, const DesignVector& z) {
+Eigen::Matrix<double, 6, 6> inertial_parameters_jacobian(const Mechanism& m, const DesignVector& z, RadiusVariable radius) {
     Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
-    for (const auto& [block, mass] : {std::pair{kCrankBlock, m.crank_mass}, std::pair{kCouplerBlock, m.coupler_mass}}) {
-        const double r = z(block), x = z(block + 1), y = z(block + 2);
-        // rows (m x, m y, m (r^2 + x^2 + y^2)), columns (r, x, y)
-        J.block<3, 3>(block, block) << 0.0, mass, 0.0,
-                                       0.0, 0.0, mass,
-                                       2 * mass * r, 2 * mass * x, 2 * mass * y;
+    for (const DesignedLink& link : designed_links(m)) {
+        const int b = link.block;
+        const double mass = link.mass, r = z(b), x = z(b + 1), y = z(b + 2);
+        // rows (m x, m y, m (r^2 + x^2 + y^2)), columns (r or s = r^2, x, y)
+        const double dpi3 = radius == RadiusVariable::Squared ? mass : 2 * mass * r;
+        J.block<3, 3>(b, b) << 0.0, mass, 0.0,
+                               0.0, 0.0, mass,
+                               dpi3, 2 * mass * x, 2 * mass * y;
     }
     return J;
 }

@@ -3,6 +3,7 @@
 // straight from the point masses (the direct path), and the regressor that makes every load linear in the
 // links' inertial parameters (the fast path). Both use the same network solve.
 #include <array>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,6 +17,9 @@ namespace equibal {
 
 enum Body { kGround = 0, kCrank = 1, kCoupler = 2, kSlider = 3 };
 enum Point { kPointO = 0, kPointB = 1, kPointC = 2 };
+// Their names, in the order of Body and Point: what the description of a solved problem calls them.
+inline constexpr std::array<std::string_view, 4> kBodyNames = {"ground", "crank", "coupler", "slider"};
+inline constexpr std::array<std::string_view, 3> kPointNames = {"O", "B", "C"};
 
 // Ground, crank, coupler, slider; couplings O (revolute 0-1), B (revolute 1-2), C (revolute 2-3),
 // P (prismatic 0-3, along u_AC through C) and M (the motor couple 0-1).
@@ -47,10 +51,17 @@ struct Loads {
 // The direct path: point masses (Sec. 2) -> inertial screws (Eq. 2) -> Davies' solve -> Eq. 5.
 Loads loads_direct(const Mechanism& mechanism, const SliderCrankState& state, const DesignVector& z);
 
+// A designed link's inertia at design z: its block (r, xC, yC) of z with its mass.
+LinkInertia link_inertia(const DesignedLink& link, const DesignVector& z);
+
 // pi(z) = [pi_crank; pi_coupler], each (m xC, m yC, m (r^2 + xC^2 + yC^2)), and its Jacobian d pi / d z.
 using InertialParameters = Eigen::Matrix<double, 6, 1>;
 InertialParameters inertial_parameters(const Mechanism& mechanism, const DesignVector& z);
-Eigen::Matrix<double, 6, 6> inertial_parameters_jacobian(const Mechanism& mechanism, const DesignVector& z);
+// RadiusVariable::Squared differentiates by s = r^2 in place of each radius r (the optimiser's variable,
+// in which d pi_3 / d s = m does not vanish at r = 0).
+enum class RadiusVariable { Radius, Squared };
+Eigen::Matrix<double, 6, 6> inertial_parameters_jacobian(const Mechanism& mechanism, const DesignVector& z,
+                                                         RadiusVariable radius = RadiusVariable::Radius);
 
 // At one state each moving body's inertial screw (Eq. 2) is linear in its link's inertial parameters: the
 // crank's Y_1 pi_1 + e_1, the coupler's Y_2 pi_2 + e_2 and the slider's e_3 (a point mass at C, not designed).

@@ -89,6 +89,8 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
         return v;
     };
 
+    if (states < 2) throw std::invalid_argument("sweep: at least 2 states are needed to cover a turn");
+    if (!(omega > 0.0) || !std::isfinite(omega)) throw std::invalid_argument("sweep: the crank speed must be positive");
     KinematicSweepOf<N> out{omega, std::vector<double>(states), std::vector<Vec>(states), std::vector<Vec>(states),
                             std::vector<Vec>(states)};
     const double step = 2.0 * std::numbers::pi / (states - 1);

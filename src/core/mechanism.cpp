@@ -10,4 +10,9 @@ double Mechanism::total_mass() const { return crank_mass + coupler_mass + slider
 
 Vector2d Mechanism::slide_unit() const { return slider_line_direction.normalized(); }
 
+std::array<DesignedLink, kDesignedLinks> designed_links(const Mechanism& m) {
+    return {DesignedLink{kCrankBlock, m.crank_mass, m.crank_length},
+            DesignedLink{kCouplerBlock, m.coupler_mass, m.coupler_length}};
+}
+
 }  // namespace equibal

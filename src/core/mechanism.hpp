@@ -52,6 +52,16 @@ struct Settings {
     int states = 361;  // crank angles from 0 to 360 degrees inclusive
 };
 
+// A link whose inertia the design vector sets: its block (r, xC, yC) in z, its mass and length.
+struct DesignedLink {
+    int block;      // index of r in z; xC and yC follow
+    double mass;    // [kg]
+    double length;  // between its two joints [m]: the scale of its design variables
+};
+inline constexpr int kDesignedLinks = 2;
+// The crank (block 0) and the coupler (block 3), in the order of z.
+std::array<DesignedLink, kDesignedLinks> designed_links(const Mechanism& mechanism);
+
 // The paper's case: Table 1, Table 2, 500 rpm, nu = 0.5. The default-constructed values.
 struct Problem {
     Mechanism mechanism;

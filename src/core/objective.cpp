@@ -1,6 +1,6 @@
 #include "objective.hpp"
 
-#include <cassert>
+#include <stdexcept>
 
 namespace equibal {
 
@@ -33,15 +33,21 @@ std::vector<DimensionlessState> kinematic_coefficients(const Mechanism& m, const
     return out;
 }
 
+double objective_from_coefficients(std::span<const DimensionlessState> states, double nu) {
+    double f = 0.0;
+    for (const DimensionlessState& d : states) f += force_weight(nu) * d.Pi4 * d.Pi4 + torque_weight(nu) * d.Pi5 * d.Pi5;
+    return f;
+}
+
 Eigen::Vector3d state_weights(double nu, const Scales& s, double x) {
-    const double force_scale = s.mass * x * s.omega * s.omega;       // Eq. 6
-    const double torque_scale = s.mass * x * x * s.omega * s.omega;  // Eq. 7
-    const double wF = (1.0 - nu) / (force_scale * force_scale);
-    return {nu / (torque_scale * torque_scale), wF, wF};
+    const double F = force_scale(x, s), T = torque_scale(x, s);
+    const double wF = force_weight(nu) / (F * F);
+    return {torque_weight(nu) / (T * T), wF, wF};
 }
 
 double objective_from_shaking(std::span<const Screw> shaking, std::span<const double> x, double nu, const Scales& s) {
-    assert(shaking.size() == x.size());
+    if (shaking.size() != x.size())
+        throw std::invalid_argument("objective_from_shaking: one characteristic length per shaking screw expected");
     double f = 0.0;
     for (std::size_t j = 0; j < shaking.size(); ++j)
         f += shaking[j].cwiseAbs2().dot(state_weights(nu, s, x[j]));
@@ -64,10 +70,10 @@ ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Sca
 }
 
 double objective(const ObjectiveForm& form, const Mechanism& m, const DesignVector& z, DesignVector* gradient) {
-    const InertialParameters pi = inertial_parameters(m, z);
-    const InertialParameters Hpi = form.H * pi;
-    if (gradient) *gradient = inertial_parameters_jacobian(m, z).transpose() * (2.0 * (Hpi + form.g));
-    return pi.dot(Hpi) + 2.0 * form.g.dot(pi) + form.c;
+    InertialParameters dfdpi;
+    const double f = form(inertial_parameters(m, z), gradient ? &dfdpi : nullptr);
+    if (gradient) *gradient = inertial_parameters_jacobian(m, z).transpose() * dfdpi;
+    return f;
 }
 
 }  // namespace equibal

@@ -8,6 +8,7 @@
 #include "dynamics.hpp"
 #include "kinematics.hpp"
 #include "mechanism.hpp"
+#include "values.hpp"
 
 namespace equibal {
 
@@ -18,26 +19,28 @@ struct Scales {
     static Scales of(const Mechanism& m) { return {m.total_mass(), m.omega()}; }
 };
 
-struct DimensionlessState {
-    double Pi1;  // v / (x omega): the slider's velocity along u_AC
-    double Pi2;  // a / (x omega^2): the slider's acceleration along u_AC
-    double Pi3;  // alpha / omega^2: the coupler's angular acceleration
-    double Pi4;  // F / (m x omega^2), F = |F_sh| (Eq. 6, force coefficient)
-    double Pi5;  // tau / (m x^2 omega^2), tau = tau_sh (Eq. 7, torque coefficient)
-};
 DimensionlessState dimensionless(const Mechanism& mechanism, const KinematicSweep& kinematics, int j,
                                  const Screw& shaking);
 // Pi1..Pi3 at every state (Pi4 = Pi5 = 0): they depend on the kinematics alone.
 std::vector<DimensionlessState> kinematic_coefficients(const Mechanism& mechanism, const KinematicSweep& kinematics);
+// The scales of Eq. 6 and Eq. 7 at a state where the characteristic length is x [m]: m x omega^2 [N] and
+// m x^2 omega^2 [N m].
+inline double force_scale(double x, const Scales& s) { return s.mass * x * s.omega * s.omega; }
+inline double torque_scale(double x, const Scales& s) { return s.mass * x * x * s.omega * s.omega; }
 // Eq. 6 and Eq. 7 for one state's shaking screw, x = |OC| at that state.
 inline double force_coefficient(const Screw& shaking, double x, const Scales& s) {
-    return shaking.tail<2>().norm() / (s.mass * x * s.omega * s.omega);
+    return shaking.tail<2>().norm() / force_scale(x, s);
 }
 inline double torque_coefficient(const Screw& shaking, double x, const Scales& s) {
-    return shaking(0) / (s.mass * x * x * s.omega * s.omega);
+    return shaking(0) / torque_scale(x, s);
 }
 
-// The weights of one state in Eq. 8: f_j = s^T diag(w_tau, w_F, w_F) s for the shaking screw s.
+// Eq. 8, the one definition: the weights of the two coefficients, and the sum over the states.
+inline double force_weight(double nu) { return 1.0 - nu; }
+inline double torque_weight(double nu) { return nu; }
+double objective_from_coefficients(std::span<const DimensionlessState> states, double nu);
+
+// The same weights on the shaking screw at one state: f_j = s^T diag(w_tau, w_F, w_F) s.
 Eigen::Vector3d state_weights(double nu, const Scales& scales, double slider_distance);
 
 // Eq. 8 summed state by state from the shaking screws.
@@ -49,7 +52,12 @@ struct ObjectiveForm {
     Eigen::Matrix<double, 6, 6> H;
     Eigen::Matrix<double, 6, 1> g;
     double c;
-    double operator()(const InertialParameters& pi) const { return pi.dot(H * pi) + 2.0 * g.dot(pi) + c; }
+    // f at pi, and df/dpi = 2 (H pi + g) where asked: the one evaluation of the form.
+    double operator()(const InertialParameters& pi, InertialParameters* gradient = nullptr) const {
+        const InertialParameters Hpi = H * pi;
+        if (gradient) *gradient = 2.0 * (Hpi + g);
+        return pi.dot(Hpi) + 2.0 * g.dot(pi) + c;
+    }
 };
 ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Scales& scales);
 

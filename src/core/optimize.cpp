@@ -5,7 +5,9 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <tuple>
+#include <memory>
+#include <new>
+#include <type_traits>
 
 #include <Eigen/Eigenvalues>
 
@@ -48,7 +50,22 @@ double halton(int k, int base) {
 
 constexpr double kPolishXtol = 1e-14;
 
-bool is_radius(int i) { return i == kCrankBlock || i == kCouplerBlock; }
+// Whether z(i) is a radius: the first variable of a designed link's block.
+bool is_radius(const Mechanism& m, int i) {
+    const auto links = designed_links(m);
+    return std::any_of(links.begin(), links.end(), [i](const DesignedLink& link) { return link.block == i; });
+}
+
+// The first `count` primes: one Halton base per free variable, however many there are.
+std::vector<int> first_primes(std::size_t count) {
+    std::vector<int> primes;
+    for (int candidate = 2; primes.size() < count; ++candidate)
+        if (std::none_of(primes.begin(), primes.end(), [&](int p) { return candidate % p == 0; })) primes.push_back(candidate);
+    return primes;
+}
+
+// The NLopt handle, destroyed on every path out of optimize(), exceptions included.
+using OptimizerHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, decltype(&nlopt_destroy)>;
 
 // The optimiser works on the free variables with each radius r replaced by s = r^2. f depends on r only
 // through r^2 (pi_3 = m (r^2 + xC^2 + yC^2)), so this is the same problem on a box, without the spurious
@@ -56,6 +73,7 @@ bool is_radius(int i) { return i == kCrankBlock || i == kCouplerBlock; }
 struct Search {
     const ObjectiveForm& form;
     const Mechanism& mechanism;
+    nlopt_opt opt;  // stopped when a callback fails
     std::vector<int> free;
     DesignVector z;  // the fixed variables keep their values here
     int evaluations = 0;
@@ -63,34 +81,27 @@ struct Search {
 
     void to_z(const double* w) {
         for (std::size_t k = 0; k < free.size(); ++k)
-            z(free[k]) = is_radius(free[k]) ? std::sqrt(std::max(w[k], 0.0)) : w[k];
+            z(free[k]) = is_radius(mechanism, free[k]) ? std::sqrt(std::max(w[k], 0.0)) : w[k];
     }
-    double to_w(int i, double value) const { return is_radius(i) ? value * value : value; }
+    double to_w(int i, double value) const { return is_radius(mechanism, i) ? value * value : value; }
 
     static double callback(unsigned n, const double* w, double* grad, void* data) {
         auto* self = static_cast<Search*>(data);
         try {
             ++self->evaluations;
             self->to_z(w);
-            const InertialParameters pi = inertial_parameters(self->mechanism, self->z);
-            const InertialParameters Hpi = self->form.H * pi;
+            InertialParameters dfdpi;
+            const double f = self->form(inertial_parameters(self->mechanism, self->z), grad ? &dfdpi : nullptr);
             if (grad) {
-                // df/dpi = 2 (H pi + g); d pi / d w is d pi / d z with the r column taken per s = r^2.
-                const InertialParameters dfdpi = 2.0 * (Hpi + self->form.g);
-                const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(self->mechanism, self->z);
-                for (unsigned k = 0; k < n; ++k) {
-                    const int i = self->free[k];
-                    if (is_radius(i)) {
-                        const double mass = i == kCrankBlock ? self->mechanism.crank_mass : self->mechanism.coupler_mass;
-                        grad[k] = mass * dfdpi(i + 2);  // d pi_3 / d s = m
-                    } else {
-                        grad[k] = J.col(i).dot(dfdpi);
-                    }
-                }
+                // d pi / d w: d pi / d z with each radius column taken per s = r^2.
+                const Eigen::Matrix<double, 6, 6> J =
+                    inertial_parameters_jacobian(self->mechanism, self->z, RadiusVariable::Squared);
+                for (unsigned k = 0; k < n; ++k) grad[k] = J.col(self->free[k]).dot(dfdpi);
             }
-            return pi.dot(Hpi) + 2.0 * self->form.g.dot(pi) + self->form.c;
+            return f;
         } catch (...) {
             self->error = std::current_exception();
+            nlopt_force_stop(self->opt);
             return std::numeric_limits<double>::quiet_NaN();
         }
     }
@@ -101,14 +112,14 @@ struct Search {
 std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& m) {
     // Compare the diagonal of H in dimensionless parameters: pi_x, pi_y scaled by m l, pi_3 by m l^2.
     Eigen::Matrix<double, 6, 1> scale;
-    const double l1 = m.crank_length, l2 = m.coupler_length;
-    scale << m.crank_mass * l1, m.crank_mass * l1, m.crank_mass * l1 * l1,
-             m.coupler_mass * l2, m.coupler_mass * l2, m.coupler_mass * l2 * l2;
+    for (const DesignedLink& link : designed_links(m))
+        scale.segment<3>(link.block) << link.mass * link.length, link.mass * link.length, link.mass * link.length * link.length;
     const Eigen::Matrix<double, 6, 1> influence = form.H.diagonal().cwiseProduct(scale.cwiseAbs2());
     const double tolerance = 1e-12 * influence.maxCoeff();
     auto negligible = [&](int k) { return !(influence(k) > tolerance); };
     std::vector<int> none;
-    for (int block : {kCrankBlock, kCouplerBlock}) {
+    for (const DesignedLink& link : designed_links(m)) {
+        const int block = link.block;
         // z block (r, xC, yC) feeds pi (., ., pi_3), (pi_x, ., pi_3), (., pi_y, pi_3).
         const bool moment_free = negligible(block + 2);
         if (moment_free) none.push_back(block);
@@ -122,18 +133,15 @@ int flat_directions(const ObjectiveForm& form, const Mechanism& m, const DesignS
                     const std::vector<int>& free_variables) {
     // The Hessian of f in w = (s = r^2, xC, yC) per link: J^T (2 H) J plus the curvature of pi_3 = m (s + x^2
     // + y^2), 2 m in x and y, times df/dpi_3. Scaled by l^2 for s and l for x, y, so that it is dimensionless.
-    const InertialParameters pi = inertial_parameters(m, z);
-    const InertialParameters dfdpi = 2.0 * (form.H * pi + form.g);
-    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
+    InertialParameters dfdpi;
+    form(inertial_parameters(m, z), &dfdpi);
+    const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(m, z, RadiusVariable::Squared);
     Eigen::Matrix<double, 6, 6> curvature = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> scale;
-    for (const auto& [block, mass, length] : {std::tuple{kCrankBlock, m.crank_mass, m.crank_length},
-                                              std::tuple{kCouplerBlock, m.coupler_mass, m.coupler_length}}) {
-        J.block<3, 3>(block, block) << 0.0, mass, 0.0,
-                                       0.0, 0.0, mass,
-                                       mass, 2 * mass * z(block + 1), 2 * mass * z(block + 2);
-        curvature(block + 1, block + 1) = curvature(block + 2, block + 2) = 2 * mass * dfdpi(block + 2);
-        scale.segment<3>(block) << length * length, length, length;
+    for (const DesignedLink& link : designed_links(m)) {
+        const int b = link.block;
+        curvature(b + 1, b + 1) = curvature(b + 2, b + 2) = 2 * link.mass * dfdpi(b + 2);
+        scale.segment<3>(b) << link.length * link.length, link.length, link.length;
     }
     const Eigen::Matrix<double, 6, 6> hessian =
         scale.asDiagonal() * (J.transpose() * (2.0 * form.H) * J + curvature) * scale.asDiagonal();
@@ -171,7 +179,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
     const auto started = std::chrono::steady_clock::now();
     Optimum best{space.initial, std::numeric_limits<double>::infinity(), variables_without_effect(form, mechanism), {}};
 
-    Search search{form, mechanism, {}, space.initial, 0, nullptr};
+    Search search{form, mechanism, nullptr, {}, space.initial, 0, nullptr};
     for (int i = 0; i < kDesignSize; ++i)
         if (std::find(best.no_effect.begin(), best.no_effect.end(), i) == best.no_effect.end() &&
             space.lower(i) < space.upper(i))
@@ -183,10 +191,13 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
         lower[k] = search.to_w(search.free[k], space.lower(search.free[k]));
         upper[k] = search.to_w(search.free[k], space.upper(search.free[k]));
     }
-    constexpr int kPrimes[] = {2, 3, 5, 7, 11, 13};
+    const std::vector<int> primes = first_primes(n);
 
     if (n > 0) {
-        nlopt_opt opt = nlopt_create(kLocalAlgorithm, n);
+        const OptimizerHandle handle(nlopt_create(kLocalAlgorithm, n), &nlopt_destroy);
+        if (!handle) throw std::bad_alloc();
+        nlopt_opt opt = handle.get();
+        search.opt = opt;
         nlopt_set_lower_bounds(opt, lower.data());
         nlopt_set_upper_bounds(opt, upper.data());
         nlopt_set_min_objective(opt, &Search::callback, &search);
@@ -203,10 +214,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             double f = 0.0;
             const nlopt_result result = nlopt_optimize(opt, start.data(), &f);
             ++best.report.starts;
-            if (search.error) {
-                nlopt_destroy(opt);
-                std::rethrow_exception(search.error);
-            }
+            if (search.error) std::rethrow_exception(search.error);
             const bool converged = result > 0 || result == NLOPT_ROUNDOFF_LIMITED;
             if (converged && f <= best.objective) {
                 best_w = start;
@@ -225,7 +233,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
         // set contains ours: the global optimum. Otherwise search the box from more starts.
         auto radius_at_upper_bound = [&] {
             for (unsigned k = 0; k < n; ++k)
-                if (is_radius(search.free[k]) && w[k] >= upper[k] - 1e-9 * (upper[k] - lower[k])) return true;
+                if (is_radius(mechanism, search.free[k]) && w[k] >= upper[k] - 1e-9 * (upper[k] - lower[k])) return true;
             return false;
         };
         w = best_w.empty() ? w : best_w;
@@ -249,7 +257,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             set_tolerance(options.explore_xtol);
             for (int start = 1; start <= options.extra_starts; ++start) {
                 // Halton points strictly inside the box.
-                for (unsigned k = 0; k < n; ++k) w[k] = lower[k] + (upper[k] - lower[k]) * halton(start, kPrimes[k]);
+                for (unsigned k = 0; k < n; ++k) w[k] = lower[k] + (upper[k] - lower[k]) * halton(start, primes[k]);
                 run(w);
             }
             set_tolerance(kPolishXtol);
@@ -261,7 +269,6 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             if (best.report.global.empty())
                 best.report.global = "best of " + std::to_string(best.report.starts) + " local runs (not certified)";
         }
-        nlopt_destroy(opt);
         if (!best_w.empty()) {
             search.to_z(best_w.data());
             best.z = search.z;

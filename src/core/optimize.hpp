@@ -5,20 +5,9 @@
 
 #include "mechanism.hpp"
 #include "objective.hpp"
+#include "values.hpp"
 
 namespace equibal {
-
-struct OptimizerReport {
-    std::string algorithm;           // NLopt's name of the local algorithm
-    std::string status;              // NLopt's result code of the best start, e.g. "NLOPT_XTOL_REACHED"
-    int evaluations = 0;             // objective and gradient evaluations, all starts
-    int starts = 0;                  // local runs
-    double seconds = 0.0;            // wall time of the whole optimisation
-    double objective = 0.0;          // f at the reported optimum
-    double projected_gradient_norm = 0.0;  // |P(grad f)| in z over the free variables, bounds taken into account
-    std::string global;              // why the optimum is global ("certified: ..."), or how it was searched
-    int flat_directions = 0;         // > 0: the optimum is one point of a family of equally good designs
-};
 
 struct Optimum {
     DesignVector z;

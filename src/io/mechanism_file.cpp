@@ -1,4 +1,4 @@
-#include "io/mechanism_file.hpp"
+#include "mechanism_file.hpp"
 
 #include <algorithm>
 #include <cctype>

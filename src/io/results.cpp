@@ -1,12 +1,12 @@
-#include "io/results.hpp"
+#include "results.hpp"
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <numbers>
 #include <random>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 namespace equibal::io {
 
@@ -15,16 +15,22 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-json vector_json(const DesignVector& z) { return json(std::vector<double>(z.data(), z.data() + z.size())); }
 json point_json(const Vector2d& p) { return json::array({p.x(), p.y()}); }
 json peaks_json(const Peaks& p) { return {{"torque", p.torque}, {"force_x", p.force_x}, {"force_y", p.force_y}}; }
 
-json design_point_json(const DesignVector& z, double objective, const Curves& c) {
-    return {{"z", vector_json(z)},
-            {"objective", objective},
-            {"peak", peaks_json(c.peak)},
-            {"rms_force_coefficient", c.rms_force_coefficient},
-            {"rms_torque_coefficient", c.rms_torque_coefficient}};
+json points_json(const std::vector<Vector2d>& points) {
+    json out = json::array();
+    for (const Vector2d& p : points) out.push_back(point_json(p));
+    return out;
+}
+
+json design_point_json(const DesignSolution& d) {
+    return {{"z", d.z},
+            {"objective", d.objective},
+            {"peak", peaks_json(d.peak)},
+            {"rms", peaks_json(d.rms)},
+            {"rms_force_coefficient", d.rms_force_coefficient},
+            {"rms_torque_coefficient", d.rms_torque_coefficient}};
 }
 
 // One number per state, read off each state's value with `get`.
@@ -36,54 +42,74 @@ std::vector<double> per_state(const std::vector<T>& states, Get get) {
     return out;
 }
 
-// One component of psi at every state.
-std::vector<double> joint_component(const Curves& c, int index) {
-    return per_state(c.joint_actions, [index](const JointActions& psi) { return psi(index); });
-}
-
-// The joints' unknowns by name, with their places in psi taken from the network itself.
-json joints_json(const Curves& c) {
-    const CouplingNetwork& network = slider_crank_network();
-    auto first = [&](const char* name) { return network.first_unknown(network.coupling_index(name)); };
+// Every joint's load by name, its components named as the description names them.
+json joints_json(const Solution& s, const DesignSolution& d) {
     json joints = json::object();
-    for (const char* name : {"O", "B", "C"})
-        joints[name] = {{"fx", joint_component(c, first(name))}, {"fy", joint_component(c, first(name) + 1)}};
-    joints["P"] = {{"normal_force", joint_component(c, first("P"))}, {"couple", joint_component(c, first("P") + 1)}};
+    for (std::size_t k = 0; k < s.joints.size(); ++k) {
+        json components = json::object();
+        for (std::size_t i = 0; i < s.joints[k].components.size(); ++i)
+            components[s.joints[k].components[i]] = d.joint_loads[k].components[i];
+        joints[s.joints[k].name] = components;
+    }
     return joints;
 }
 
-json curves_json(const Curves& c) {
-    const auto& d = c.coefficients;
-    return {{"torque", c.torque},
-            {"force_x", c.force_x},
-            {"force_y", c.force_y},
-            {"motor_torque", c.motor_torque},
-            {"force_coefficient", per_state(d, [](const DimensionlessState& s) { return s.Pi4; })},
-            {"torque_coefficient", per_state(d, [](const DimensionlessState& s) { return s.Pi5; })},
-            {"joints", joints_json(c)}};
+json curves_json(const Solution& s, const DesignSolution& d) {
+    const auto& c = d.coefficients;
+    return {{"torque", per_state(d.shaking, [](const Screw& w) { return w(0); })},
+            {"force_x", per_state(d.shaking, [](const Screw& w) { return w(1); })},
+            {"force_y", per_state(d.shaking, [](const Screw& w) { return w(2); })},
+            {"motor_torque", d.motor_torque},
+            {"force_coefficient", per_state(c, [](const DimensionlessState& x) { return x.Pi4; })},
+            {"torque_coefficient", per_state(c, [](const DimensionlessState& x) { return x.Pi5; })},
+            {"joints", joints_json(s, d)}};
 }
 
 // Pi1..Pi3 depend on the kinematics only: the same for the initial and the balanced mechanism.
-json kinematic_coefficients_json(const Curves& c) {
-    const auto& d = c.coefficients;
-    return {{"Pi1", per_state(d, [](const DimensionlessState& s) { return s.Pi1; })},
-            {"Pi2", per_state(d, [](const DimensionlessState& s) { return s.Pi2; })},
-            {"Pi3", per_state(d, [](const DimensionlessState& s) { return s.Pi3; })}};
+json kinematic_coefficients_json(const DesignSolution& d) {
+    const auto& c = d.coefficients;
+    return {{"Pi1", per_state(c, [](const DimensionlessState& x) { return x.Pi1; })},
+            {"Pi2", per_state(c, [](const DimensionlessState& x) { return x.Pi2; })},
+            {"Pi3", per_state(c, [](const DimensionlessState& x) { return x.Pi3; })}};
 }
 
-json mechanism_json(const Mechanism& m) {
-    return {{"crank_length_m", m.crank_length},
-            {"coupler_length_m", m.coupler_length},
-            {"crank_pivot_m", point_json(m.crank_pivot)},
-            {"slider_line_point_m", point_json(m.slider_line_point)},
-            {"slider_line_direction", point_json(m.slider_line_direction)},
-            {"speed_rpm", m.speed_rpm},
-            {"omega_rad_per_s", m.omega()},
-            {"crank_mass_kg", m.crank_mass},
-            {"coupler_mass_kg", m.coupler_mass},
-            {"slider_mass_kg", m.slider_mass},
-            {"total_mass_kg", m.total_mass()},
-            {"triangle_orientation_deg", m.triangle_orientation * 180.0 / std::numbers::pi}};
+// "O ground on crank (fx, fy); ...": which body acts on which, and in which components.
+std::string joints_convention(const Solution& s) {
+    std::string text = "the action of the first body on the second:";
+    for (const JointInfo& j : s.joints) {
+        std::string components;
+        for (std::size_t i = 0; i < j.components.size(); ++i)
+            components += fmt::format("{}{} [{}]", i ? ", " : "", j.components[i], j.units[i]);
+        text += fmt::format(" {} {} on {} ({});", j.name, j.from, j.to, components);
+    }
+    text += " normal_force is along S u_AC (u_AC turned +90 deg); couples counter-clockwise positive";
+    return text;
+}
+
+json mechanism_json(const Solution& s) {
+    json m = json::object();
+    for (const Parameter& p : s.parameters)
+        m[p.key] = p.values.size() == 1 ? json(p.values[0]) : json(p.values);
+    return m;
+}
+
+json geometry_json(const Solution& s) {
+    json joints = json::object();
+    for (const NamedPoint& p : s.points) joints[p.name] = points_json(p.positions);
+    json links = json::array();
+    for (const Link& l : s.links) links.push_back({{"name", l.name}, {"joints", l.joints}});
+    auto design = [&](const DesignSolution& d) {
+        json masses = json::array();
+        for (const PointMassTrack& t : d.point_masses)
+            masses.push_back({{"link", s.links[static_cast<std::size_t>(t.link)].name},
+                              {"mass", t.mass},
+                              {"positions", points_json(t.positions)}});
+        return json{{"point_masses", masses}, {"centre_of_mass", points_json(d.centre_of_mass)}};
+    };
+    json geometry = {{"joints", joints}, {"links", links}, {"initial", design(s.initial)}, {"balanced", design(s.balanced)}};
+    for (const Guide& g : s.guides)
+        geometry[g.name] = {{"point", point_json(g.point)}, {"direction", point_json(g.direction)}};
+    return geometry;
 }
 
 json optimizer_json(const OptimizerReport& r) {
@@ -96,12 +122,6 @@ json optimizer_json(const OptimizerReport& r) {
             {"projected_gradient_norm", r.projected_gradient_norm},
             {"global", r.global},
             {"flat_directions", r.flat_directions}};
-}
-
-json design_names_json() {
-    json names = json::array();
-    for (std::string_view name : kDesignNames) names.push_back(std::string(name));
-    return names;
 }
 
 std::string random_suffix() {
@@ -119,23 +139,28 @@ void write_whole_file(const fs::path& path, const std::string& content) {
 
 }  // namespace
 
-nlohmann::json results_json(const Problem& problem, const BalancingResult& r) {
-    json no_effect = json::array();
-    for (int i : r.no_effect) no_effect.push_back(std::string(kDesignNames[static_cast<std::size_t>(i)]));
-
-    return {
-        {"name", problem.mechanism.name},
+std::string results_json(const Solution& s) {
+    json names = json::array(), no_effect = json::array(), lower = json::array(), upper = json::array();
+    for (const DesignVariable& v : s.design) {
+        names.push_back(v.name);
+        if (v.no_effect) no_effect.push_back(v.name);
+        lower.push_back(v.lower);
+        upper.push_back(v.upper);
+    }
+    const json results = {
+        {"name", s.name},
         {"equibal_version", EQUIBAL_VERSION},
-        {"design_variables", design_names_json()},
-        {"nu", problem.settings.nu},
-        {"states", problem.settings.states},
-        {"initial", design_point_json(r.z_initial, r.objective_initial, r.initial)},
-        {"balanced", design_point_json(r.z_balanced, r.objective_balanced, r.balanced)},
-        {"bounds", {{"lower", vector_json(problem.design.lower)}, {"upper", vector_json(problem.design.upper)}}},
-        {"reduction_percent", peaks_json(r.reduction_percent)},
+        {"linkage", s.linkage},
+        {"design_variables", names},
+        {"nu", s.nu},
+        {"states", s.states},
+        {"initial", design_point_json(s.initial)},
+        {"balanced", design_point_json(s.balanced)},
+        {"bounds", {{"lower", lower}, {"upper", upper}}},
+        {"reduction_percent", peaks_json(s.reduction_percent)},
         {"no_effect", no_effect},
-        {"optimizer", optimizer_json(r.optimizer)},
-        {"mechanism", mechanism_json(problem.mechanism)},
+        {"optimizer", optimizer_json(s.optimizer)},
+        {"mechanism", mechanism_json(s)},
         {"units",
          {{"z", "m"},
           {"objective", "1"},
@@ -143,35 +168,40 @@ nlohmann::json results_json(const Problem& problem, const BalancingResult& r) {
           {"force", "N"},
           {"crank_angle", "deg"},
           {"coefficients", "1"},
-          {"reduction", "%"}}},
+          {"reduction", "%"},
+          {"geometry", "m, kg"}}},
         {"curves",
-         {{"crank_angle_deg", r.crank_angle_deg},
-          {"initial", curves_json(r.initial)},
-          {"balanced", curves_json(r.balanced)},
-          {"dimensionless", kinematic_coefficients_json(r.initial)},
-          {"joints_convention",
-           "the action of the first body on the second: O ground on crank, B crank on coupler, C coupler on "
-           "slider, P ground on slider (normal_force along S u_AC, couple); forces [N], couples [N m]"}}},
+         {{"crank_angle_deg", s.crank_angle_deg},
+          {"initial", curves_json(s, s.initial)},
+          {"balanced", curves_json(s, s.balanced)},
+          {"dimensionless", kinematic_coefficients_json(s.initial)},
+          {"joints_convention", joints_convention(s)}}},
+        {"geometry", geometry_json(s)},
     };
+    return results.dump(2) + "\n";
 }
 
-std::string curves_csv(const BalancingResult& r) {
+std::string curves_csv(const Solution& s) {
     std::string out(kCurvesHeader);
     out += '\n';
-    for (std::size_t j = 0; j < r.crank_angle_deg.size(); ++j)
-        out += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.crank_angle_deg[j], r.initial.torque[j],
-                           r.balanced.torque[j], r.initial.force_x[j], r.balanced.force_x[j], r.initial.force_y[j],
-                           r.balanced.force_y[j], r.initial.motor_torque[j], r.balanced.motor_torque[j]);
+    const DesignSolution &a = s.initial, &b = s.balanced;
+    for (std::size_t j = 0; j < s.crank_angle_deg.size(); ++j)
+        out += fmt::format("{},{},{},{},{},{},{},{},{}\n", s.crank_angle_deg[j], a.shaking[j](0), b.shaking[j](0),
+                           a.shaking[j](1), b.shaking[j](1), a.shaking[j](2), b.shaking[j](2), a.motor_torque[j],
+                           b.motor_torque[j]);
     return out;
 }
 
-std::string pareto_csv(const std::vector<ParetoPoint>& front) {
+std::string pareto_csv(const std::vector<ParetoPoint>& front, const std::vector<std::string>& design_names) {
     std::string out(kParetoHeader);
+    for (const std::string& name : design_names) out += "," + name;
     out += '\n';
-    for (const ParetoPoint& p : front)
-        out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.nu, p.objective, p.rms_force_coefficient,
-                           p.rms_torque_coefficient, p.reduction_percent.torque, p.reduction_percent.force_x,
-                           p.reduction_percent.force_y, p.z(0), p.z(1), p.z(2), p.z(3), p.z(4), p.z(5));
+    for (const ParetoPoint& p : front) {
+        out += fmt::format("{},{},{},{},{},{},{}", p.nu, p.objective, p.rms_force_coefficient, p.rms_torque_coefficient,
+                           p.reduction_percent.torque, p.reduction_percent.force_x, p.reduction_percent.force_y);
+        for (double z : p.z) out += fmt::format(",{}", z);
+        out += '\n';
+    }
     return out;
 }
 

@@ -1,15 +1,16 @@
 #pragma once
-// Results out: results.json (everything a report or a plot needs), curves.csv and pareto.csv (for
-// pgfplots), and a writer that replaces a folder's files only once all of them were written.
+// Results out: results.json (everything a report or a plot needs, geometry included), curves.csv and
+// pareto.csv (for pgfplots), and a writer that replaces a folder's files only once all of them were written.
+// Everything here reads the description of the solved problem (core/solution.hpp), nothing of the solver.
 // Numbers are written so that they read back to the same double (shortest round-trip form).
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "core/balance.hpp"
+#include "core/mechanism.hpp"
+#include "core/solution.hpp"
 
 namespace equibal::io {
 
@@ -19,22 +20,24 @@ public:
     explicit OutputError(const std::string& message) : std::runtime_error(message) {}
 };
 
-// name, design_variables, nu, states, initial and balanced ({z, objective, peak, rms coefficients}), bounds,
-// reduction_percent, no_effect (names), optimizer, mechanism (inputs, units in the key names), units,
-// equibal_version and curves (per state: shaking screw, motor torque, Pi4, Pi5, joint actions; Pi1..Pi3).
-nlohmann::json results_json(const Problem& problem, const BalancingResult& result);
+// results.json, indented: name, design_variables, nu, states, initial and balanced ({z, objective, peak, rms,
+// rms coefficients}), bounds, reduction_percent, no_effect (names), optimizer, mechanism (inputs, units in
+// the key names), units, equibal_version, curves (per state: shaking screw, motor torque, Pi4, Pi5, every
+// joint's load by name; Pi1..Pi3) and geometry (joint positions, the slide, the links, the point masses and
+// the centre of mass of both designs). README "Outputs" documents every key.
+std::string results_json(const Solution& solution);
 
 // One row per state: crank angle and the shaking screw and motor torque, initial and balanced.
 inline constexpr std::string_view kCurvesHeader =
     "crank_angle_deg,torque_initial,torque_balanced,force_x_initial,force_x_balanced,force_y_initial,"
     "force_y_balanced,motor_torque_initial,motor_torque_balanced";
-std::string curves_csv(const BalancingResult& result);
+std::string curves_csv(const Solution& solution);
 
-// One row per nu of the sweep.
+// One row per nu of the sweep; the design vector's columns are named by `design_names`.
 inline constexpr std::string_view kParetoHeader =
     "nu,objective,rms_force_coefficient,rms_torque_coefficient,reduction_torque_percent,"
-    "reduction_force_x_percent,reduction_force_y_percent,r1,xC1,yC1,r2,xC2,yC2";
-std::string pareto_csv(const std::vector<ParetoPoint>& front);
+    "reduction_force_x_percent,reduction_force_y_percent";
+std::string pareto_csv(const std::vector<ParetoPoint>& front, const std::vector<std::string>& design_names);
 
 struct OutputFile {
     std::string name;  // a plain file name inside the folder
