@@ -120,6 +120,44 @@ inline NewtonEuler newton_euler(const Mechanism& m, const KinematicSweep& k, int
     return ne;
 }
 
+// Every joint load from Newton-Euler body by body, not from a network: the coupler's three equations and the
+// slider's equation along the slide give the pin forces at B and C; the slider's normal equation gives the
+// guide's force; the crank's force and moment equations give O and the motor torque.
+struct JointLoadsNE {
+    Vector2d O, B, C;  // ground on crank, crank on coupler, coupler on slider [N]
+    double normal_force;  // ground on slider, along S u [N]
+    double guide_couple;  // ground on slider [N m]: 0 for a point-mass slider whose guide force passes through C
+    double motor_torque;  // ground (motor) on crank [N m]
+};
+inline JointLoadsNE joint_loads_newton_euler(const Mechanism& m, const KinematicSweep& k, int j, const DesignVector& z) {
+    using L = SliderCrankLinkage;
+    const NewtonEuler ne = newton_euler(m, k, j, z);
+    const Vector2d O = m.crank_pivot, B = L::B(k.q[j]), C = ne.C;
+    const Vector2d u = m.slide_unit(), n = rotate90(u);
+    // Unknowns x = (F_B, F_C). Coupler: F_B - F_C = m2 a_G2; about G2: (B - G2) x F_B - (C - G2) x F_C = I2 alpha2.
+    // Slider along u: u . F_C = m3 u . a_C (the guide pushes along n only).
+    const Vector2d G2 = ne.coupler.G;
+    const Vector2d f2 = m.coupler_mass * ne.coupler.aG;
+    Eigen::Matrix4d A;
+    Eigen::Vector4d b;
+    A << 1, 0, -1, 0,
+         0, 1, 0, -1,
+         -(B - G2).y(), (B - G2).x(), (C - G2).y(), -(C - G2).x(),
+         0, 0, u.x(), u.y();
+    b << f2.x(), f2.y(), ne.I2 * ne.coupler.alpha, m.slider_mass * u.dot(ne.aC);
+    const Eigen::Vector4d x = A.fullPivLu().solve(b);
+    JointLoadsNE r;
+    r.B = x.head<2>();
+    r.C = x.tail<2>();
+    r.normal_force = n.dot(m.slider_mass * ne.aC - r.C);
+    r.guide_couple = 0.0;
+    // Crank: F_O - F_B = m1 a_G1; about O: tau_M + (B - O) x (-F_B) = (G1 - O) x m1 a_G1 + I1 alpha1.
+    const Vector2d f1 = m.crank_mass * ne.crank.aG;
+    r.O = f1 + r.B;
+    r.motor_torque = cross(ne.crank.G - O, f1) + ne.I1 * ne.crank.alpha + cross(B - O, r.B);
+    return r;
+}
+
 // The largest absolute value in a curve: its scale.
 template <class Curve>
 double peak_of(const Curve& values) {
