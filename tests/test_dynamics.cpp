@@ -1,4 +1,4 @@
-// Inverse dynamics with Davies' method (METHOD.md): the shaking screw and the motor torque against Newton-Euler
+// Inverse dynamics with Davies' method (docs/method.md): the shaking screw and the motor torque against Newton-Euler
 // on whole links, the equilibrium of every cut, the two network solvers against each other, the regressor
 // against the direct path, and a closed-form case with no shaking moment.
 #include <array>
@@ -75,7 +75,7 @@ void check_shaking_against_newton_euler(const Mechanism& m, unsigned seed) {
 }
 
 // The action of each coupling (of its `from` body on its `to` body), built here from psi and the unit screws
-// of METHOD.md: revolutes at O, B, C; the slide's normal force n = S u through C and its couple; the motor.
+// of docs/method.md: revolutes at O, B, C; the slide's normal force n = S u through C and its couple; the motor.
 struct Actions {
     Screw O, B, C, P, M;
 };
@@ -275,7 +275,7 @@ TEST_CASE("a coupler equivalent to masses at B and C leaves no shaking moment ab
     }
 }
 
-TEST_CASE("the slider-crank network: couplings, cut-set signs, unit screws and ground map as in METHOD.md",
+TEST_CASE("the slider-crank network: couplings, cut-set signs, unit screws and ground map as in docs/method.md",
           "[dynamics]") {
     const auto& network = equibal::slider_crank_network();
     REQUIRE(network.bodies() == 4);

@@ -96,7 +96,7 @@ TEST_CASE("an equimomental triangle: mass, centre, isotropic second moment, vert
         const double g = uniform(rng, -4.0, 4.0);
         const auto masses = equibal::equimomental_triangle(link, g);
         for (int k = 0; k < 3; ++k) {
-            // Sides of length sqrt3 r, and vertex k at angle g + 2 pi k / 3 about the centre (METHOD.md).
+            // Sides of length sqrt3 r, and vertex k at angle g + 2 pi k / 3 about the centre (docs/method.md).
             CHECK((masses[k].position - masses[(k + 1) % 3].position).norm() == Approx(std::sqrt(3.0) * link.radius).epsilon(1e-12));
             const double angle = g + 2.0 * std::numbers::pi * k / 3.0;
             const Vector2d expected = link.centre + link.radius * Vector2d(std::cos(angle), std::sin(angle));

@@ -1,5 +1,5 @@
 #pragma once
-// Davies' method for the statics of a planar coupling network (METHOD.md). The network is data: bodies,
+// Davies' method for the statics of a planar coupling network (docs/method.md). The network is data: bodies,
 // couplings between them, and the cut-set matrix. With D'Alembert's inertial actions as known external
 // actions on each moving body, one linear solve per state gives every unknown coupling action.
 #include <array>

@@ -31,7 +31,7 @@ std::array<PointMass, 3> equimomental_triangle(const LinkInertia& link, double o
 Eigen::Matrix3d pseudo_inertia(const std::array<PointMass, 3>& masses, const Vector2d& centre);
 
 // The planar inertial parameters pi = (m xC, m yC, m (r^2 + xC^2 + yC^2)): first moments and the polar
-// moment of inertia about the link's first joint. The inertial screw is linear in them (METHOD.md).
+// moment of inertia about the link's first joint. The inertial screw is linear in them (docs/method.md).
 Eigen::Vector3d inertial_parameters(const LinkInertia& link);
 
 // The motion of a link in natural coordinates: its first point r_i, the vector d = r_j - r_i to its
@@ -44,7 +44,7 @@ struct LinkMotion {
     double length;                 // l = |d| [m]
 
     Vector2d point(const Vector2d& local) const;
-    // Linear in the natural coordinates' accelerations: no angular velocity needed (METHOD.md).
+    // Linear in the natural coordinates' accelerations: no angular velocity needed (docs/method.md).
     Vector2d acceleration(const Vector2d& local) const;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // Planar vectors and screws. A planar screw is [tau; fx; fy]: a moment about the
-// global origin (counter-clockwise positive) and a force (METHOD.md).
+// global origin (counter-clockwise positive) and a force (docs/method.md).
 #include <Eigen/Core>
 
 namespace equibal {
