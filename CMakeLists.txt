@@ -64,6 +64,10 @@ equibal_target_defaults(equibal_io)
 add_executable(equibal src/cli/main.cpp)
 target_link_libraries(equibal PRIVATE equibal_core equibal_io CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal)
+# Build time: main only parses options and prints, and the tests only check; the work they call is in the
+# libraries, built with the full Release optimisation. -O1 here saves a third of their compile time.
+set(EQUIBAL_LIGHT_OPTIMISATION $<$<CONFIG:Release>:-O1>)
+target_compile_options(equibal PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
 
 add_executable(equibal-bench src/bench/bench.cpp)
 target_link_libraries(equibal-bench PRIVATE equibal_core benchmark::benchmark)
@@ -79,4 +83,9 @@ target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(equibal-tests equibal)
 equibal_target_defaults(equibal-tests)
+target_compile_options(equibal-tests PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
+# Catch2, Eigen and JSON are parsed once for all test files.
+# (Not in main.cpp, which defines CATCH_CONFIG_MAIN before it includes Catch2.)
+target_precompile_headers(equibal-tests PRIVATE <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp>)
+set_source_files_properties(tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 catch_discover_tests(equibal-tests)
