@@ -14,6 +14,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO_PANGO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg pangocairo libpng)
 
 function(equibal_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
@@ -61,8 +63,15 @@ target_link_libraries(equibal_io PUBLIC equibal_description
 target_compile_definitions(equibal_io PUBLIC EQUIBAL_VERSION="${PROJECT_VERSION}")
 equibal_target_defaults(equibal_io)
 
+# Figures on Cairo + Pango: it reads the description only, like io. Its users write "render/figures.hpp".
+add_library(equibal_render
+  src/render/text.cpp)
+target_include_directories(equibal_render INTERFACE src)
+target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO)
+equibal_target_defaults(equibal_render)
+
 add_executable(equibal src/cli/main.cpp)
-target_link_libraries(equibal PRIVATE equibal_core equibal_io CLI11::CLI11 fmt::fmt)
+target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal)
 
 add_executable(equibal-bench src/bench/bench.cpp)
@@ -73,7 +82,7 @@ enable_testing()
 include(Catch)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
-target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
