@@ -14,6 +14,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO_PANGO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg pangocairo libpng)
 
@@ -65,9 +66,13 @@ equibal_target_defaults(equibal_io)
 
 # Figures on Cairo + Pango: it reads the description only, like io. Its users write "render/figures.hpp".
 add_library(equibal_render
-  src/render/text.cpp)
+  src/render/text.cpp
+  src/render/plot.cpp
+  src/render/figure.cpp
+  src/render/figures.cpp
+  src/render/pgfplots.cpp)
 target_include_directories(equibal_render INTERFACE src)
-target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO)
+target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO PRIVATE Threads::Threads)
 equibal_target_defaults(equibal_render)
 
 add_executable(equibal src/cli/main.cpp)

@@ -17,6 +17,8 @@
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
 #include "io/results.hpp"
+#include "render/figures.hpp"
+#include "render/text.hpp"
 
 namespace {
 
@@ -38,6 +40,15 @@ struct SweepOptions {
     std::string out;
     std::optional<int> states;
     int nu_steps = 11;
+};
+
+struct PlotOptions {
+    std::string file;
+    std::string out;
+    std::string size = std::string(render::kDefaultPreset.name);
+    std::string formats = "pdf,svg,png";
+    int dpi = render::kDefaultDpi;
+    double pose_deg = 60.0;
 };
 
 // ---------------------------------------------------------------------------------------------------------
@@ -125,6 +136,57 @@ int run_solve(const SolveOptions& options) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
+// plot
+
+constexpr int kMinDpi = 36, kMaxDpi = 2400;  // beyond 2400 dpi a 174 mm figure is a 16000-pixel PNG
+
+std::string creator() { return std::string("equibal ") + EQUIBAL_VERSION; }
+
+std::vector<io::OutputFile> output_files(std::vector<render::RenderedFile> rendered) {
+    std::vector<io::OutputFile> files;
+    files.reserve(rendered.size());
+    for (render::RenderedFile& r : rendered) files.push_back({std::move(r.name), std::move(r.content)});
+    return files;
+}
+
+int run_plot(const PlotOptions& options) {
+    // Every option is checked before anything is computed: bad input writes nothing.
+    const render::SizePreset* preset = render::find_preset(options.size);
+    if (preset == nullptr) {
+        std::string names;
+        for (const render::SizePreset& p : render::kSizePresets) names += std::string(names.empty() ? "" : ", ") + std::string(p.name);
+        throw io::InputError(fmt::format("--size: unknown preset \"{}\" (one of {})", options.size, names));
+    }
+    render::Formats formats;
+    if (std::string problem; !render::parse_formats(options.formats, formats, problem))
+        throw io::InputError(fmt::format("--format: {} (a comma-separated list of pdf, svg, png)", problem));
+    if (options.dpi < kMinDpi || options.dpi > kMaxDpi)
+        throw io::InputError(fmt::format("--dpi: {} is outside [{}, {}]", options.dpi, kMinDpi, kMaxDpi));
+    if (!(options.pose_deg >= 0.0 && options.pose_deg <= 360.0))
+        throw io::InputError(fmt::format("--pose: {} is outside [0, 360] degrees", options.pose_deg));
+    render::require_fonts();
+
+    const Problem problem = load_problem(options.file);
+    const fs::path folder = output_folder(options.out, problem);
+    io::check_output_folder(folder);
+    fmt::print("equibal {}: figures of {} from {} ({} preset, {} dpi)\n", EQUIBAL_VERSION, problem.mechanism.name,
+               source_label(options.file), preset->name, options.dpi);
+    std::fflush(stdout);
+
+    const PreparedProblem prepared = prepare(problem);
+    const Solution solution = describe(prepared, balance(prepared, problem.settings.nu));
+    const render::FigureOptions figure_options{*preset, options.pose_deg};
+    std::vector<io::OutputFile> files =
+        output_files(render::render_all(render::solution_figures(solution, figure_options), formats, options.dpi, creator()));
+    // fig3.tex typesets Fig. 3 from curves.csv: both go beside the figures.
+    files.push_back({"fig3.tex", render::fig3_tex(solution, *preset)});
+    files.push_back({"curves.csv", io::curves_csv(solution)});
+    io::write_files(folder, files);
+    print_written(folder, files);
+    return 0;
+}
+
+// ---------------------------------------------------------------------------------------------------------
 // sweep
 
 void print_front(const std::vector<ParetoPoint>& front) {
@@ -146,11 +208,14 @@ int run_sweep(const SweepOptions& options) {
                problem.mechanism.name, source_label(options.file), options.nu_steps, problem.settings.states);
     std::fflush(stdout);
 
+    render::require_fonts();  // before the sweep: pareto.* needs the fonts
     const std::vector<ParetoPoint> front = pareto_front(prepare(problem), options.nu_steps);
     print_front(front);
 
-    const std::vector<io::OutputFile> files = {
-        {"pareto.csv", io::pareto_csv(front, std::vector<std::string>(kDesignNames.begin(), kDesignNames.end()))}};
+    std::vector<io::OutputFile> files = output_files(
+        render::render_all({render::pareto_figure(front, problem.settings.nu)}, {}, render::kDefaultDpi, creator()));
+    files.insert(files.begin(),
+                 {"pareto.csv", io::pareto_csv(front, std::vector<std::string>(kDesignNames.begin(), kDesignNames.end()))});
     io::write_files(folder, files);
     print_written(folder, files);
     return 0;
@@ -191,12 +256,22 @@ int run(int argc, char** argv) {
 
     SweepOptions sweep;
     int sweep_states = 0;
-    CLI::App* sweep_app = app.add_subcommand("sweep", "optimum for nu = 0 ... 1: write pareto.csv");
+    CLI::App* sweep_app = app.add_subcommand("sweep", "optimum for nu = 0 ... 1: write pareto.csv and pareto.{pdf,svg,png}");
     sweep_app->add_option("file", sweep.file, "mechanism file (TOML); default: the paper's case");
     sweep_app->add_option("-o,--out", sweep.out, "output folder; default: output/<name>/");
     sweep_app->add_option("--nu-steps", sweep.nu_steps, "number of values of nu, >= 2")->capture_default_str();
     const CLI::Option* sweep_states_option =
         sweep_app->add_option("--states", sweep_states, "crank angles over one turn, >= 3");
+
+    PlotOptions plot;
+    CLI::App* plot_app = app.add_subcommand("plot", "balance one mechanism and write its figures (Fig. 3 and more), fig3.tex and curves.csv");
+    plot_app->add_option("file", plot.file, "mechanism file (TOML); default: the paper's case");
+    plot_app->add_option("-o,--out", plot.out, "output folder; default: output/<name>/");
+    plot_app->add_option("--size", plot.size, "size preset: springer, ieee, elsevier or slide")->capture_default_str();
+    plot_app->add_option("--format", plot.formats, "comma-separated file formats: pdf, svg, png")->capture_default_str();
+    plot_app->add_option("--dpi", plot.dpi, "PNG resolution [dots per inch]")->capture_default_str();
+    plot_app->add_option("--pose", plot.pose_deg, "crank angle at which mechanism.* and centre_of_mass.* draw the linkage [deg]")
+        ->capture_default_str();
 
     try {
         app.parse(argc, argv);
@@ -212,6 +287,7 @@ int run(int argc, char** argv) {
         set_if_given(states_option, states, solve.states);
         return run_solve(solve);
     }
+    if (plot_app->parsed()) return run_plot(plot);
     set_if_given(sweep_states_option, sweep_states, sweep.states);
     return run_sweep(sweep);
 }

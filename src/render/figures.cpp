@@ -1,0 +1,790 @@
+#include "figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "handles.hpp"
+#include "text.hpp"
+
+namespace equibal::render {
+
+namespace {
+
+using std::string;
+
+// Labels in the paper's notation (Latin Modern, math italic Greek from Latin Modern Math).
+const string kDeg(kDegree);
+const string kVarphi(greek::kVarphi);
+const string kTauSym(greek::kTau);
+const string kNuSym(greek::kNu);
+const string kPiSym(greek::kPi);
+const string kNm = "N" + string(kThinSpace) + "m";
+const string kCrankAngleLabel = "Crank angle " + kVarphi + " [" + kDeg + "]";
+
+constexpr double kPanelGap = 8.0;         // between the outer boxes of panels side by side [pt]
+constexpr double kLegendRowGap = 3.0;     // below a legend shared by a row of panels [pt]
+constexpr double kFigurePadding = 1.0;    // around everything, so no stroke is cut at the page's edge [pt]
+
+string number(double value, int decimals) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, std::abs(value));
+    bool zero = true;
+    for (const char* c = buffer; *c != '\0'; ++c)
+        if (*c >= '1' && *c <= '9') zero = false;
+    return (value < 0 && !zero ? string(kMinus) : string()) + buffer;
+}
+
+// Three significant digits, at least, without an exponent: peaks of curves.
+string significant(double value) {
+    const double a = std::abs(value);
+    const int decimals = a == 0.0 ? 0 : std::clamp(2 - static_cast<int>(std::floor(std::log10(a))), 0, 6);
+    string text = number(value, decimals);
+    if (text.find('.') != string::npos) {  // 0.250 -> 0.25, 2.0 -> 2
+        while (text.back() == '0') text.pop_back();
+        if (text.back() == '.') text.pop_back();
+    }
+    return text;
+}
+
+double peak_of(const std::vector<double>& values) {
+    double peak = 0.0;
+    for (double v : values) peak = std::max(peak, std::abs(v));
+    return peak;
+}
+
+// The change of a peak in percent: "peak -35.20 %" when lowered, "+12.01 %" when raised.
+string change_note(double initial_peak, double balanced_peak) {
+    if (initial_peak <= 0.0) return "";
+    const double change = 100.0 * (balanced_peak / initial_peak - 1.0);
+    if (change <= 0.0) return "peak reduced by " + format_percent(-change);
+    return "peak <b>raised</b> by " + format_percent(change);
+}
+
+// A measuring context: text metrics do not depend on the surface (hint metrics off, text.hpp).
+CairoPtr measuring_context() {
+    static thread_local SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1));
+    return CairoPtr(cairo_create(surface.get()));
+}
+
+struct DesignLook {
+    const DesignSolution* design;
+    string label;
+    Colour colour;
+    Dash dash;
+    bool filled;  // its point masses as filled discs (balanced) or open circles (initial)
+};
+
+std::vector<DesignLook> designs_of(const Solution& s) {
+    return {{&s.initial, "initial", kInitialColour, kInitialDash, false},
+            {&s.balanced, "balanced", kBalancedColour, kBalancedDash, true}};
+}
+
+Series curve(const std::vector<double>& x, const std::vector<double>& y, const DesignLook& look, bool labelled = true) {
+    Series s;
+    s.label = labelled ? look.label : "";
+    s.x = x;
+    s.y = y;
+    s.colour = look.colour;
+    s.dash = look.dash;
+    return s;
+}
+
+AxisSpec crank_angle_axis() {
+    AxisSpec a;
+    a.label = kCrankAngleLabel;
+    a.min = 0.0;
+    a.max = 360.0;
+    a.fixed = true;
+    a.step = 90.0;
+    return a;
+}
+
+std::vector<double> shaking_component(const DesignSolution& d, int component) {
+    std::vector<double> values;
+    values.reserve(d.shaking.size());
+    for (const Screw& s : d.shaking) values.push_back(s(component));
+    return values;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Layouts: one panel, a row of panels under a shared legend, a grid of panels.
+
+Figure single_panel(string name, string title, double width, double height, Plot plot, const PlotStyle& style) {
+    Figure f{std::move(name), std::move(title), width, height, {}};
+    f.draw = [plot = std::move(plot), style, width, height](cairo_t* cr) {
+        draw_plot(cr, plot, {kFigurePadding, kFigurePadding, width - 2 * kFigurePadding, height - 2 * kFigurePadding}, style);
+    };
+    return f;
+}
+
+// Panels in `columns` columns, row by row, under one legend (the first panel's series) centred on top; the
+// panels of a row share their vertical margins and the panels of a column their horizontal ones, so that
+// their axes line up.
+Figure panel_grid(string name, string title, double width, double height, std::vector<Plot> plots, int columns,
+                  const PlotStyle& style, std::vector<LegendEntry> legend) {
+    Figure f{std::move(name), std::move(title), width, height, {}};
+    f.draw = [plots = std::move(plots), legend = std::move(legend), columns, style, width, height](cairo_t* cr) {
+        double top = kFigurePadding;
+        if (!legend.empty()) {
+            const Rect size = legend_size(cr, legend, true, style);
+            draw_legend(cr, legend, 0.5 * (width - size.width), top, true, style);
+            top += size.height + kLegendRowGap;
+        }
+        const int rows = (static_cast<int>(plots.size()) + columns - 1) / columns;
+        const double cell_w = (width - 2 * kFigurePadding - (columns - 1) * kPanelGap) / columns;
+        const double cell_h = (height - top - kFigurePadding - (rows - 1) * kPanelGap) / rows;
+        auto cell = [&](std::size_t i) {
+            const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
+            return Rect{kFigurePadding + c * (cell_w + kPanelGap), top + r * (cell_h + kPanelGap), cell_w, cell_h};
+        };
+        Margins shared{0, 0, 0, 0};
+        for (std::size_t i = 0; i < plots.size(); ++i) {
+            const Margins m = plot_margins(cr, plots[i], cell(i), style);
+            shared.left = std::max(shared.left, m.left);
+            shared.right = std::max(shared.right, m.right);
+            shared.top = std::max(shared.top, m.top);
+            shared.bottom = std::max(shared.bottom, m.bottom);
+        }
+        for (std::size_t i = 0; i < plots.size(); ++i) draw_plot(cr, plots[i], cell(i), style, shared);
+    };
+    return f;
+}
+
+std::vector<LegendEntry> design_legend(const Solution& s) {
+    std::vector<LegendEntry> entries;
+    for (const DesignLook& look : designs_of(s)) entries.push_back({look.label, look.colour, look.dash});
+    return entries;
+}
+
+// The height that gives an equal-scale plot of `plot` at `width` its data's aspect ratio, within limits.
+double equal_scale_height(const Plot& plot, double width, const PlotStyle& style, double min_ratio, double max_ratio) {
+    double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+    for (const Series& s : plot.series) {
+        for (double v : s.x) x_lo = std::min(x_lo, v), x_hi = std::max(x_hi, v);
+        for (double v : s.y) y_lo = std::min(y_lo, v), y_hi = std::max(y_hi, v);
+    }
+    const double inner = width - 2 * kFigurePadding;
+    if (!(x_hi > x_lo) || !(y_hi > y_lo)) return width * max_ratio;
+    const CairoPtr cr = measuring_context();
+    const Margins m = plot_margins(cr.get(), plot, {0, 0, inner, inner}, style);
+    const double box_w = inner - m.left - m.right;
+    const double box_h = box_w * (y_hi - y_lo) / (x_hi - x_lo);
+    return std::clamp(box_h + m.top + m.bottom + 2 * kFigurePadding, min_ratio * width, max_ratio * width);
+}
+
+double single_width(const SizePreset& p) { return mm(p.single_column_mm); }
+double double_width(const SizePreset& p) { return mm(p.double_column_mm); }
+
+// ---------------------------------------------------------------------------------------------------------
+// Fig. 3
+
+struct Fig3Component {
+    const char* stem;
+    const char* title;
+    string axis_label;
+};
+
+const std::array<Fig3Component, 3>& fig3_components() {
+    static const std::array<Fig3Component, 3> components = {{
+        {"fig3a_torque", "Shaking torque", "Shaking torque " + kTauSym + "_{sh} [" + kNm + "]"},
+        {"fig3b_force_x", "Shaking force, x component", "Shaking force <i>F</i>_{sh,<i>x</i>} [N]"},
+        {"fig3c_force_y", "Shaking force, y component", "Shaking force <i>F</i>_{sh,<i>y</i>} [N]"},
+    }};
+    return components;
+}
+
+double reduction_of(const Solution& s, int component) {
+    return component == 0 ? s.reduction_percent.torque : component == 1 ? s.reduction_percent.force_x : s.reduction_percent.force_y;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The linkage in data coordinates (mechanism.*, centre_of_mass.*)
+
+int pose_index(const Solution& s, double pose_deg) {
+    int best = 0;
+    for (std::size_t j = 0; j < s.crank_angle_deg.size(); ++j)
+        if (std::abs(s.crank_angle_deg[j] - pose_deg) < std::abs(s.crank_angle_deg[best] - pose_deg)) best = static_cast<int>(j);
+    return best;
+}
+
+struct Pose {
+    Vector2d O, B, C;
+    Vector2d guide_point, guide_direction;
+    double crank_length, coupler_length;
+};
+
+Pose pose_of(const Solution& s, int j) {
+    Pose p;
+    p.O = s.point("O").positions[j];
+    p.B = s.point("B").positions[j];
+    p.C = s.point("C").positions[j];
+    p.guide_point = s.guides.empty() ? Vector2d(0, 0) : s.guides[0].point;
+    p.guide_direction = s.guides.empty() ? Vector2d(1, 0) : s.guides[0].direction;
+    p.crank_length = s.links[s.link_index("crank")].length;
+    p.coupler_length = s.links[s.link_index("coupler")].length;
+    return p;
+}
+
+void line(cairo_t* cr, const Frame& f, const Vector2d& a, const Vector2d& b) {
+    cairo_move_to(cr, f.px(a.x()), f.py(a.y()));
+    cairo_line_to(cr, f.px(b.x()), f.py(b.y()));
+}
+
+// The slide guide across the axes with hatching under it, the crank's circle, the links, the slider block
+// and the joints, in grey: the stage on which the data is drawn.
+void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    set_dash(cr, kSolid);
+    // Slide guide: a line through the axes along u, with short hatches on the side away from O.
+    const Vector2d u = p.guide_direction.normalized();
+    // The guide's surface is on the side of the slide line away from O (below it when O is on the line).
+    Vector2d n = rotate90(u);
+    const double side_of_O = n.dot(p.O - p.guide_point);
+    if (side_of_O > 1e-12 * p.crank_length || (std::abs(side_of_O) <= 1e-12 * p.crank_length && n.y() > 0)) n = -n;
+    const double reach = 4.0 * (std::abs(f.x1 - f.x0) + std::abs(f.y1 - f.y0));
+    const double block_h = 0.12 * p.crank_length, block_w = 0.22 * p.crank_length;
+    const Vector2d base = p.guide_point + n * (0.5 * block_h);  // the guide's surface, under the block
+    set_colour(cr, kLinkageColour);
+    cairo_set_line_width(cr, kAxisLineWidth);
+    line(cr, f, base - reach * u, base + reach * u);
+    cairo_stroke(cr);
+    const double hatch = 5.0 / f.scale_x();  // 5 pt apart
+    const double t0 = u.dot(Vector2d(f.x0, f.y0) - base), t1 = u.dot(Vector2d(f.x1, f.y1) - base);
+    cairo_set_line_width(cr, 0.4);
+    for (double t = std::floor(std::min(t0, t1) / hatch) * hatch - hatch; t <= std::max(t0, t1) + hatch; t += hatch) {
+        const Vector2d a = base + t * u;
+        line(cr, f, a, a + (0.6 * hatch) * (n - u));
+    }
+    cairo_stroke(cr);
+
+    // The crank's circle, faint: where B goes over a turn.
+    cairo_set_line_width(cr, kGridLineWidth);
+    set_dash(cr, kDotted);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, f.px(p.O.x()), f.py(p.O.y()), p.crank_length * f.scale_x(), 0, 2 * std::numbers::pi);
+    cairo_stroke(cr);
+    set_dash(cr, kSolid);
+
+    // Links, then the slider block at C, then the joints on top.
+    set_colour(cr, {0.72, 0.72, 0.72});
+    cairo_set_line_width(cr, kLinkLineWidth * 1.6);
+    line(cr, f, p.O, p.B);
+    line(cr, f, p.B, p.C);
+    cairo_stroke(cr);
+    cairo_save(cr);
+    cairo_translate(cr, f.px(p.C.x()), f.py(p.C.y()));
+    cairo_rotate(cr, -std::atan2(u.y(), u.x()));
+    cairo_rectangle(cr, -0.5 * block_w * f.scale_x(), -0.5 * block_h * f.scale_x(), block_w * f.scale_x(), block_h * f.scale_x());
+    cairo_restore(cr);
+    set_colour(cr, {0.9, 0.9, 0.9});
+    cairo_fill_preserve(cr);
+    set_colour(cr, kLinkageColour);
+    cairo_set_line_width(cr, kAxisLineWidth);
+    cairo_stroke(cr);
+
+    // The fixed pivot O: a small triangle under it.
+    const double ox = f.px(p.O.x()), oy = f.py(p.O.y());
+    cairo_move_to(cr, ox, oy);
+    cairo_line_to(cr, ox + 4.0, oy + 7.0);
+    cairo_line_to(cr, ox - 4.0, oy + 7.0);
+    cairo_close_path(cr);
+    set_colour(cr, {0.9, 0.9, 0.9});
+    cairo_fill_preserve(cr);
+    set_colour(cr, kLinkageColour);
+    cairo_stroke(cr);
+    for (const Vector2d& q : {p.O, p.B, p.C}) {
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, f.px(q.x()), f.py(q.y()), 1.6, 0, 2 * std::numbers::pi);
+        set_colour(cr, kBackgroundColour);
+        cairo_fill_preserve(cr);
+        set_colour(cr, kLinkageColour);
+        cairo_set_line_width(cr, 0.6);
+        cairo_stroke(cr);
+    }
+}
+
+// Labels of the joints, beside them, away from the links.
+void label_joints(cairo_t* cr, const Frame& f, const Pose& p, const PlotStyle& style) {
+    TextStyle text;
+    text.size = style.tick_label_size;
+    text.colour = kLinkageColour;
+    text.h = HAlign::Right;
+    text.v = VAlign::Bottom;
+    draw_text(cr, "<i>O</i>", f.px(p.O.x()) - 3.0, f.py(p.O.y()) - 1.5, text);
+    text.h = HAlign::Right;
+    text.v = VAlign::Bottom;
+    draw_text(cr, "<i>B</i>", f.px(p.B.x()) - 2.5, f.py(p.B.y()) - 2.0, text);
+    text.h = HAlign::Centre;
+    draw_text(cr, "<i>C</i>", f.px(p.C.x()), f.py(p.C.y()) - 0.06 * p.crank_length * f.scale_x() - 1.5, text);
+}
+
+void arrowhead(cairo_t* cr, double x, double y, double dx, double dy, double size) {
+    const double length = std::hypot(dx, dy);
+    if (length == 0.0) return;
+    dx /= length, dy /= length;
+    cairo_move_to(cr, x, y);
+    cairo_line_to(cr, x - size * dx + 0.35 * size * dy, y - size * dy - 0.35 * size * dx);
+    cairo_line_to(cr, x - size * dx - 0.35 * size * dy, y - size * dy + 0.35 * size * dx);
+    cairo_close_path(cr);
+    cairo_fill(cr);
+}
+
+// A dimension between a and b: a line `offset` pt to the left of a->b with arrows, extension lines, and
+// `label` beside its middle.
+void dimension(cairo_t* cr, const Frame& f, const Vector2d& a, const Vector2d& b, double offset, const string& label,
+               const PlotStyle& style) {
+    const double ax = f.px(a.x()), ay = f.py(a.y()), bx = f.px(b.x()), by = f.py(b.y());
+    const double dx = bx - ax, dy = by - ay, length = std::hypot(dx, dy);
+    if (length < 1.0) return;
+    const double nx = dy / length, ny = -dx / length;  // the left normal on the page
+    const double a1x = ax + offset * nx, a1y = ay + offset * ny, b1x = bx + offset * nx, b1y = by + offset * ny;
+    set_colour(cr, kTextColour);
+    set_dash(cr, kSolid);
+    cairo_set_line_width(cr, 0.35);
+    const double over = offset > 0 ? 1.5 : -1.5;
+    cairo_move_to(cr, ax + 1.5 * nx * (offset > 0 ? 1 : -1), ay + 1.5 * ny * (offset > 0 ? 1 : -1));
+    cairo_line_to(cr, a1x + over * nx, a1y + over * ny);
+    cairo_move_to(cr, bx + 1.5 * nx * (offset > 0 ? 1 : -1), by + 1.5 * ny * (offset > 0 ? 1 : -1));
+    cairo_line_to(cr, b1x + over * nx, b1y + over * ny);
+    cairo_move_to(cr, a1x, a1y);
+    cairo_line_to(cr, b1x, b1y);
+    cairo_stroke(cr);
+    arrowhead(cr, a1x, a1y, -dx, -dy, 3.0);
+    arrowhead(cr, b1x, b1y, dx, dy, 3.0);
+    TextStyle text;
+    text.size = style.tick_label_size;
+    text.h = HAlign::Centre;
+    text.v = VAlign::Middle;
+    const TextBox box = measure_text(cr, label, text);
+    // Beside the line's middle, on the side away from the link, clear of the line by the label's half size.
+    const double side = offset > 0 ? 1.0 : -1.0;
+    const double clearance = 2.0 + 0.5 * std::abs(box.width * nx) + 0.5 * std::abs(box.height * ny);
+    const double mx = 0.5 * (a1x + b1x) + side * clearance * nx, my = 0.5 * (a1y + b1y) + side * clearance * ny;
+    text.v = VAlign::Top;
+    draw_text(cr, label, mx, my - 0.5 * box.height, text);
+}
+
+// Points along what draw_linkage draws, for the legend and notes to keep clear of.
+std::vector<std::pair<double, double>> linkage_points(const Pose& p) {
+    std::vector<std::pair<double, double>> points;
+    auto along = [&](const Vector2d& a, const Vector2d& b) {
+        for (int k = 0; k <= 20; ++k) {
+            const Vector2d q = a + (b - a) * (k / 20.0);
+            points.emplace_back(q.x(), q.y());
+        }
+    };
+    along(p.O, p.B);
+    along(p.B, p.C);
+    for (int k = 0; k < 72; ++k) {
+        const double a = k * std::numbers::pi / 36;
+        points.emplace_back(p.O.x() + p.crank_length * std::cos(a), p.O.y() + p.crank_length * std::sin(a));
+    }
+    const Vector2d u = p.guide_direction.normalized(), n = rotate90(u) * (0.08 * p.crank_length);
+    along(p.C - 0.12 * p.crank_length * u - n, p.C + 0.12 * p.crank_length * u + n);
+    along(p.C - 0.12 * p.crank_length * u + n, p.C + 0.12 * p.crank_length * u - n);
+    return points;
+}
+
+// A short label at the middle of a link, on its left (page) side, on a white box so that lines under it
+// do not hide it.
+void label_link(cairo_t* cr, const Frame& f, const Vector2d& a, const Vector2d& b, const string& label,
+                const PlotStyle& style) {
+    const double ax = f.px(a.x()), ay = f.py(a.y()), bx = f.px(b.x()), by = f.py(b.y());
+    const double length = std::hypot(bx - ax, by - ay);
+    if (length < 1.0) return;
+    double nx = (by - ay) / length, ny = -(bx - ax) / length;
+    if (ny > 0) nx = -nx, ny = -ny;  // the side facing up the page
+    TextStyle text;
+    text.size = style.tick_label_size;
+    text.h = HAlign::Centre;
+    text.v = VAlign::Top;
+    const TextBox box = measure_text(cr, label, text);
+    const double clearance = 3.5 + 0.5 * std::abs(box.width * nx) + 0.5 * std::abs(box.height * ny);
+    const double mx = 0.5 * (ax + bx) + clearance * nx, my = 0.5 * (ay + by) + clearance * ny - 0.5 * box.height;
+    cairo_rectangle(cr, mx + box.left - 0.8, my - 0.3, box.width + 1.6, box.height + 0.6);
+    set_colour(cr, kBackgroundColour);
+    cairo_fill(cr);
+    draw_text(cr, label, mx, my, text);
+}
+
+struct LinkCentre {
+    Vector2d position;
+    double mass;
+};
+
+// Each designed link's centre of mass at state j: the mean of its point masses (equal masses, Sec. 2).
+std::vector<LinkCentre> link_centres(const DesignSolution& d, int links, int j) {
+    std::vector<LinkCentre> centres;
+    for (int l = 0; l < links; ++l) {
+        Vector2d sum = Vector2d::Zero();
+        double mass = 0.0;
+        int count = 0;
+        for (const PointMassTrack& t : d.point_masses)
+            if (t.link == l) sum += t.mass * t.positions[j], mass += t.mass, ++count;
+        if (count >= 3) centres.push_back({sum / mass, mass});  // a designed link (three masses)
+    }
+    return centres;
+}
+
+// An invisible series that makes the automatic range reach the given points.
+Series extent(const std::vector<Vector2d>& points) {
+    Series s;
+    s.line_width = 0.0;
+    for (const Vector2d& p : points) s.x.push_back(p.x()), s.y.push_back(p.y());
+    return s;
+}
+
+Series legend_only(const DesignLook& look, Marker marker, const string& label) {
+    Series s;
+    s.label = label;
+    s.colour = look.colour;
+    s.dash = look.dash;
+    s.marker = marker;
+    s.marker_filled = look.filled;
+    return s;
+}
+
+}  // namespace
+
+string format_percent(double percent) {
+    const double truncated = std::floor(std::abs(percent) * 100.0 + 1e-9) / 100.0;
+    return number(percent < 0 ? -truncated : truncated, 2) + string(kThinSpace) + "%";
+}
+
+PlotStyle plot_style(const SizePreset& preset) { return {preset.label_size, preset.tick_label_size}; }
+
+const SizePreset* find_preset(std::string_view name) {
+    for (const SizePreset& p : kSizePresets)
+        if (p.name == name) return &p;
+    return nullptr;
+}
+
+Plot fig3_panel(const Solution& s, int component) {
+    const Fig3Component& c = fig3_components()[static_cast<std::size_t>(component)];
+    Plot plot;
+    plot.x = crank_angle_axis();
+    plot.y.label = c.axis_label;
+    for (const DesignLook& look : designs_of(s))
+        plot.series.push_back(curve(s.crank_angle_deg, shaking_component(*look.design, component), look));
+    plot.notes = {"peak reduced by " + format_percent(reduction_of(s, component))};
+    return plot;
+}
+
+std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& options) {
+    const PlotStyle style = plot_style(options.preset);
+    const double wide = double_width(options.preset), narrow = single_width(options.preset);
+    const double row_height = 0.34 * wide, panel_height = 0.74 * narrow;
+    std::vector<Figure> figures;
+
+    // Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
+    {
+        std::vector<Plot> panels;
+        for (int k = 0; k < 3; ++k) {
+            Plot p = fig3_panel(s, k);
+            p.legend = false;
+            p.panel_label = string("(") + static_cast<char>('a' + k) + ")";
+            panels.push_back(std::move(p));
+        }
+        figures.push_back(panel_grid("fig3", "Fig. 3: shaking torque and shaking force, initial and balanced", wide,
+                                     row_height, std::move(panels), 3, style, design_legend(s)));
+        for (int k = 0; k < 3; ++k) {
+            const Fig3Component& c = fig3_components()[static_cast<std::size_t>(k)];
+            figures.push_back(single_panel(c.stem, string("Fig. 3 (") + static_cast<char>('a' + k) + "): " + c.title,
+                                           narrow, panel_height, fig3_panel(s, k), style));
+        }
+    }
+
+    // The motor's driving torque.
+    {
+        Plot p;
+        p.x = crank_angle_axis();
+        p.y.label = "Motor torque " + kTauSym + "_{m} [" + kNm + "]";
+        for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, look.design->motor_torque, look));
+        p.notes = {change_note(peak_of(s.initial.motor_torque), peak_of(s.balanced.motor_torque))};
+        figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
+                                       panel_height, std::move(p), style));
+    }
+
+    // The shaking force's locus over a turn, equal scales; a marker where the turn starts, an arrow for
+    // its sense.
+    {
+        Plot p;
+        p.x.label = "Shaking force <i>F</i>_{sh,<i>x</i>} [N]";
+        p.y.label = "Shaking force <i>F</i>_{sh,<i>y</i>} [N]";
+        p.equal_scale = true;
+        for (const DesignLook& look : designs_of(s)) {
+            Series c = curve(shaking_component(*look.design, 1), shaking_component(*look.design, 2), look);
+            c.marker = Marker::Circle;
+            c.marker_filled = look.filled;
+            c.marker_size = 3.0;
+            c.marker_at = {0};
+            p.series.push_back(std::move(c));
+        }
+        p.notes = {"markers: " + kVarphi + " = 0" + kDeg};
+        const auto series = p.series;
+        p.overlay = [series](cairo_t* cr, const Frame& f) {
+            for (const Series& c : series) {
+                const std::size_t n = c.x.size();
+                if (n < 8) continue;
+                const std::size_t i = n / 8;  // an eighth of a turn on
+                set_colour(cr, c.colour);
+                arrowhead(cr, f.px(c.x[i]), f.py(c.y[i]), f.px(c.x[i + 1]) - f.px(c.x[i - 1]), f.py(c.y[i + 1]) - f.py(c.y[i - 1]), 4.0);
+            }
+        };
+        const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
+        figures.push_back(single_panel("shaking_force_polar", "Locus of the shaking force over one turn", narrow, height,
+                                       std::move(p), style));
+    }
+
+    const int j = pose_index(s, options.pose_deg);
+    const Pose pose = pose_of(s, j);
+    const int links = static_cast<int>(s.links.size());
+    const string pose_note = kVarphi + " = " + number(s.crank_angle_deg[static_cast<std::size_t>(j)], 0) + kDeg;
+
+    // The whole mechanism's centre of mass over a turn, over the linkage at one pose.
+    {
+        Plot p;
+        p.x.label = "<i>x</i> [m]";
+        p.y.label = "<i>y</i> [m]";
+        p.equal_scale = true;
+        for (const DesignLook& look : designs_of(s)) {
+            Series c;
+            c.label = look.label;
+            c.colour = look.colour;
+            c.dash = look.dash;
+            for (const Vector2d& g : look.design->centre_of_mass) c.x.push_back(g.x()), c.y.push_back(g.y());
+            c.marker = Marker::CentreOfMass;
+            c.marker_size = 4.5;
+            c.marker_at = {j};
+            p.series.push_back(std::move(c));
+        }
+        const double l1 = pose.crank_length;
+        p.series.push_back(extent({pose.O + Vector2d(-l1, -l1), pose.O + Vector2d(l1, l1), pose.C + Vector2d(0.15 * l1, 0)}));
+        p.notes = {"linkage at " + pose_note};
+        p.keep_clear = linkage_points(pose);
+        p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
+        p.overlay = [pose, style](cairo_t* cr, const Frame& f) { label_joints(cr, f, pose, style); };
+        const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
+        figures.push_back(single_panel("centre_of_mass", "Locus of the mechanism's centre of mass, initial and balanced",
+                                       narrow, height, std::move(p), style));
+    }
+
+    // The load in each joint that carries a force: O, B, C and the slide.
+    {
+        std::vector<Plot> panels;
+        char letter = 'a';
+        for (std::size_t k = 0; k < s.joints.size(); ++k) {
+            const JointInfo& joint = s.joints[k];
+            if (joint.kind == "motor") continue;
+            Plot p;
+            p.x = crank_angle_axis();
+            const string where = joint.kind == "prismatic" ? "slide " + joint.name : "joint " + joint.name;
+            p.y.label = "Load at " + where + " [N]";
+            p.y.include_zero = true;
+            for (const DesignLook& look : designs_of(s))
+                p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
+            p.panel_label = string("(") + letter++ + ") " + joint.from + "\u2013" + joint.to;
+            p.notes = {change_note(peak_of(s.initial.joint_loads[k].force_magnitude), peak_of(s.balanced.joint_loads[k].force_magnitude))};
+            p.legend = false;
+            panels.push_back(std::move(p));
+        }
+        figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide,
+                                     0.56 * wide, std::move(panels), 2, style, design_legend(s)));
+    }
+
+    // The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and Pi1..Pi3 (kinematic,
+    // the same for both designs).
+    {
+        auto coefficient = [&](const DesignSolution& d, int which) {
+            std::vector<double> values;
+            for (const DimensionlessState& c : d.coefficients)
+                values.push_back(which == 1 ? c.Pi1 : which == 2 ? c.Pi2 : which == 3 ? c.Pi3 : which == 4 ? c.Pi4 : c.Pi5);
+            return values;
+        };
+        std::vector<Plot> panels;
+        for (int which : {4, 5}) {
+            Plot p;
+            p.x = crank_angle_axis();
+            p.y.label = kPiSym + "_{" + std::to_string(which) + "} " +
+                        (which == 4 ? "(force coefficient)" : "(torque coefficient)");
+            for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, coefficient(*look.design, which), look, false));
+            p.legend = false;
+            panels.push_back(std::move(p));
+        }
+        Plot kinematic;
+        kinematic.x = crank_angle_axis();
+        kinematic.y.label = "Kinematic groups";
+        for (int which = 1; which <= 3; ++which) {
+            Series c;
+            c.label = kPiSym + "_{" + std::to_string(which) + "}";
+            c.x = s.crank_angle_deg;
+            c.y = coefficient(s.initial, which);
+            c.colour = kSeriesColours[static_cast<std::size_t>(which - 1)];
+            c.dash = kSeriesDashes[static_cast<std::size_t>(which - 1)];
+            kinematic.series.push_back(std::move(c));
+        }
+        kinematic.legend_above = true;  // three curves fill the panel: their legend goes above it
+        panels.push_back(std::move(kinematic));
+        for (std::size_t k = 0; k < panels.size(); ++k) panels[k].panel_label = string("(") + static_cast<char>('a' + k) + ")";
+        figures.push_back(panel_grid("coefficients", "Dimensionless coefficients over the cycle", wide, row_height,
+                                     std::move(panels), 3, style, design_legend(s)));
+    }
+
+    // The linkage at one pose with both designs' point masses (discs of area proportional to mass), their
+    // triangles, the links' centres of mass, and the dimensions l1, l2 and the offset.
+    {
+        Plot p;
+        p.x.label = "<i>x</i> [m]";
+        p.y.label = "<i>y</i> [m]";
+        p.equal_scale = true;
+        std::vector<Vector2d> points = {pose.O, pose.B, pose.C};
+        double heaviest = 0.0;
+        for (const DesignLook& look : designs_of(s))
+            for (const PointMassTrack& t : look.design->point_masses) {
+                points.push_back(t.positions[static_cast<std::size_t>(j)]);
+                heaviest = std::max(heaviest, t.mass);
+            }
+        const double l1 = pose.crank_length;
+        std::vector<Vector2d> padded;
+        for (const Vector2d& q : points)
+            for (const Vector2d& d : {Vector2d(0.12 * l1, 0.12 * l1), Vector2d(-0.12 * l1, -0.12 * l1)}) padded.push_back(q + d);
+        p.series.push_back(extent(padded));
+        for (const DesignLook& look : designs_of(s)) {
+            Series legend = legend_only(look, Marker::Circle, look.label);
+            legend.line_width = kDataLineWidth;
+            p.series.push_back(legend);
+        }
+        const DesignLook com_look{nullptr, "", kLinkageColour, kSolid, true};
+        Series com = legend_only(com_look, Marker::CentreOfMass, "centre of mass");
+        com.line_width = 0.0;
+        com.marker_size = 4.5;
+        p.series.push_back(com);
+        p.legend_above = true;
+        double offset = 0.0;
+        for (const Parameter& parameter : s.parameters)
+            if (parameter.key == "slide_offset_m" && !parameter.values.empty()) offset = parameter.values[0];
+        p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass",
+                   "<i>l</i>_{1} = " + significant(pose.crank_length) + " m, <i>l</i>_{2} = " + significant(pose.coupler_length) +
+                       " m, " + (std::abs(offset) < 1e-12 ? string("<i>e</i> = 0") : "<i>e</i> = " + significant(offset) + " m")};
+        p.keep_clear = linkage_points(pose);
+        for (const Vector2d& q : padded) p.keep_clear.emplace_back(q.x(), q.y());
+        for (const DesignLook& look : designs_of(s))
+            for (int l = 0; l < links; ++l) {
+                std::vector<Vector2d> corners;
+                for (const PointMassTrack& t : look.design->point_masses)
+                    if (t.link == l) corners.push_back(t.positions[static_cast<std::size_t>(j)]);
+                if (corners.size() != 3) continue;
+                for (int c = 0; c < 3; ++c)
+                    for (int k = 0; k <= 20; ++k) {
+                        const Vector2d q = corners[c] + (corners[(c + 1) % 3] - corners[c]) * (k / 20.0);
+                        p.keep_clear.emplace_back(q.x(), q.y());
+                    }
+            }
+        const std::vector<DesignLook> looks = designs_of(s);
+        const int j_pose = j;
+        p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
+        p.overlay = [=](cairo_t* cr, const Frame& f) {
+            label_joints(cr, f, pose, style);
+            const double radius_per_sqrt_kg = 3.0 / std::sqrt(std::max(heaviest, 1e-12));  // the heaviest: 6 pt across
+            for (const DesignLook& look : looks) {
+                const DesignSolution& d = *look.design;
+                // Triangles, one per designed link, then the discs.
+                for (int l = 0; l < links; ++l) {
+                    std::vector<Vector2d> corners;
+                    for (const PointMassTrack& t : d.point_masses)
+                        if (t.link == l) corners.push_back(t.positions[static_cast<std::size_t>(j_pose)]);
+                    if (corners.size() != 3) continue;
+                    cairo_move_to(cr, f.px(corners[0].x()), f.py(corners[0].y()));
+                    for (int c = 1; c <= 3; ++c) cairo_line_to(cr, f.px(corners[c % 3].x()), f.py(corners[c % 3].y()));
+                    set_colour(cr, look.colour);
+                    set_dash(cr, look.dash);
+                    cairo_set_line_width(cr, kDataLineWidth * 0.8);
+                    cairo_stroke(cr);
+                    set_dash(cr, kSolid);
+                }
+                for (const PointMassTrack& t : d.point_masses) {
+                    const Vector2d& q = t.positions[static_cast<std::size_t>(j_pose)];
+                    const double r = radius_per_sqrt_kg * std::sqrt(t.mass);
+                    cairo_new_sub_path(cr);
+                    cairo_arc(cr, f.px(q.x()), f.py(q.y()), r, 0, 2 * std::numbers::pi);
+                    set_colour(cr, look.filled ? look.colour : kBackgroundColour);
+                    cairo_fill_preserve(cr);
+                    set_colour(cr, look.colour);
+                    cairo_set_line_width(cr, 0.7);
+                    cairo_stroke(cr);
+                }
+                for (const LinkCentre& c : link_centres(d, links, j_pose))
+                    draw_marker(cr, Marker::CentreOfMass, f.px(c.position.x()), f.py(c.position.y()), 4.5, look.colour, true);
+            }
+            // The links' names on them; the offset as a dimension normal to the slide when there is one.
+            label_link(cr, f, pose.O, pose.B, "<i>l</i>_{1}", style);
+            label_link(cr, f, pose.B, pose.C, "<i>l</i>_{2}", style);
+            const Vector2d u = pose.guide_direction.normalized();
+            const Vector2d foot = pose.guide_point + u * u.dot(pose.O - pose.guide_point);
+            if ((foot - pose.O).norm() * f.scale_x() > 6.0) dimension(cr, f, foot, pose.O, 14.0, "<i>e</i>", style);
+        };
+        const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
+        figures.push_back(single_panel("mechanism", "The linkage with both designs' equimomental point masses", narrow,
+                                       height, std::move(p), style));
+    }
+    return figures;
+}
+
+Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_nu, const FigureOptions& options) {
+    const PlotStyle style = plot_style(options.preset);
+    const double width = single_width(options.preset);
+    Plot p;
+    p.x.label = "RMS " + kPiSym + "_{4} (force coefficient)";
+    p.y.label = "RMS " + kPiSym + "_{5} (torque coefficient)";
+    p.x.include_zero = true;
+    p.y.include_zero = true;
+    Series c;
+    c.colour = kBalancedColour;
+    c.marker = Marker::Circle;
+    c.marker_size = 3.0;
+    for (const ParetoPoint& q : front) c.x.push_back(q.rms_force_coefficient), c.y.push_back(q.rms_torque_coefficient);
+    p.series.push_back(c);
+    std::size_t highlighted = 0;
+    for (std::size_t i = 0; i < front.size(); ++i)
+        if (std::abs(front[i].nu - highlighted_nu) < std::abs(front[highlighted].nu - highlighted_nu)) highlighted = i;
+    if (!front.empty()) {
+        Series ring;
+        ring.label = kNuSym + " = " + significant(front[highlighted].nu) + " (the file's)";
+        ring.colour = kInitialColour;
+        ring.line_width = 0.0;
+        ring.marker = Marker::Circle;
+        ring.marker_filled = false;
+        ring.marker_size = 7.0;
+        ring.x = {front[highlighted].rms_force_coefficient};
+        ring.y = {front[highlighted].rms_torque_coefficient};
+        p.series.push_back(ring);
+    }
+    // nu beside each point; optima that coincide (within a point) share one label "nu = 0.1 ... 0.9".
+    p.overlay = [front, style](cairo_t* cr, const Frame& f) {
+        TextStyle text;
+        text.size = style.tick_label_size;
+        text.v = VAlign::Middle;
+        std::size_t i = 0;
+        while (i < front.size()) {
+            std::size_t k = i;
+            auto at = [&](std::size_t n) { return std::pair(f.px(front[n].rms_force_coefficient), f.py(front[n].rms_torque_coefficient)); };
+            while (k + 1 < front.size() && std::hypot(at(k + 1).first - at(i).first, at(k + 1).second - at(i).second) < 1.5) ++k;
+            const string label = kNuSym + " = " + significant(front[i].nu) + (k > i ? "\u2013" + significant(front[k].nu) : "");
+            const auto [x, y] = at(i);
+            const TextBox box = measure_text(cr, label, text);
+            // Right of the point, unless that leaves the axes; above it when it sits on the bottom.
+            text.h = x + 5.0 + box.width > f.box.right() ? HAlign::Right : HAlign::Left;
+            const double dx = text.h == HAlign::Left ? 5.0 : -5.0;
+            const double dy = y > f.box.bottom() - 8.0 ? -6.0 : 0.0;
+            draw_text(cr, label, x + dx, y + dy, text);
+            i = k + 1;
+        }
+    };
+    return single_panel("pareto", "Force-moment trade-off of the balancing (Eq. 8 for nu from 0 to 1)", width,
+                        0.74 * width, std::move(p), style);
+}
+
+}  // namespace equibal::render
