@@ -6,6 +6,7 @@
 #include <csetjmp>
 #include <cstdlib>
 #include <ctime>
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <stdexcept>
@@ -92,6 +93,33 @@ bool write_png(PngSink* sink, const std::vector<png_bytep>& rows, int width, int
     return true;
 }
 
+// Cairo names the groups of an SVG "surfaceN" after a process-wide counter, so the same figure gets other
+// numbers after other drawings (or on another thread): number them 1, 2, ... in order of appearance.
+std::string number_svg_surfaces(const std::string& svg, const std::string& prefix) {
+    const std::string key = prefix + "-surface";
+    std::vector<std::pair<std::string, std::string>> seen;  // old digits -> new digits
+    std::string out;
+    out.reserve(svg.size());
+    std::size_t i = 0;
+    while (true) {
+        const std::size_t at = svg.find(key, i);
+        if (at == std::string::npos) break;
+        std::size_t end = at + key.size();
+        while (end < svg.size() && svg[end] >= '0' && svg[end] <= '9') ++end;
+        const std::string digits = svg.substr(at + key.size(), end - at - key.size());
+        auto it = std::find_if(seen.begin(), seen.end(), [&](const auto& p) { return p.first == digits; });
+        if (it == seen.end()) {
+            seen.emplace_back(digits, std::to_string(seen.size() + 1));
+            it = seen.end() - 1;
+        }
+        out.append(svg, i, at + key.size() - i);
+        out.append(it->second);
+        i = end;
+    }
+    out.append(svg, i, std::string::npos);
+    return out;
+}
+
 }  // namespace
 
 void set_background(cairo_t* cr) {
@@ -112,10 +140,10 @@ std::string pdf_bytes(const Figure& figure, std::string_view creator) {
         cairo_pdf_surface_restrict_to_version(surface.get(), CAIRO_PDF_VERSION_1_5);
         cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_TITLE, figure.title.c_str());
         cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATOR, std::string(creator).c_str());
-        if (const std::string date = source_date(); !date.empty()) {
-            cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
-            cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
-        }
+        // Cairo 1.16 writes the current time as CreationDate unless told a date: an empty one omits it.
+        const std::string date = source_date();
+        cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+        if (!date.empty()) cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
         draw_on(surface.get(), figure, 1.0, false);
         cairo_surface_finish(surface.get());
         check(surface.get(), "PDF surface");
@@ -158,7 +186,7 @@ std::string svg_bytes(const Figure& figure, SvgMode mode) {
         cairo_surface_finish(surface.get());
         check(surface.get(), "SVG surface");
     }
-    std::string svg = prefix_svg_ids(bytes, figure.name);
+    std::string svg = number_svg_surfaces(prefix_svg_ids(bytes, figure.name), figure.name);
     if (mode == SvgMode::Inline && svg.compare(0, 5, "<?xml") == 0) {
         std::size_t end = svg.find("?>");
         end = end == std::string::npos ? 0 : end + 2;

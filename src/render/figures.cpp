@@ -450,7 +450,7 @@ Series legend_only(const DesignLook& look, Marker marker, const string& label) {
 }  // namespace
 
 string format_percent(double percent) {
-    const double truncated = std::floor(std::abs(percent) * 100.0 + 1e-9) / 100.0;
+    const double truncated = std::floor(std::abs(percent) * 100.0) / 100.0;
     return number(percent < 0 ? -truncated : truncated, 2) + string(kThinSpace) + "%";
 }
 
@@ -739,8 +739,13 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_n
     Plot p;
     p.x.label = "RMS " + kPiSym + "_{4} (force coefficient)";
     p.y.label = "RMS " + kPiSym + "_{5} (torque coefficient)";
-    p.x.include_zero = true;
-    p.y.include_zero = true;
+    // From zero (the ideal), a little below it on y so that markers on zero are not cut by the frame.
+    double x_max = 0.0, y_max = 0.0;
+    for (const ParetoPoint& q : front) x_max = std::max(x_max, q.rms_force_coefficient), y_max = std::max(y_max, q.rms_torque_coefficient);
+    if (!(x_max > 0)) x_max = 1.0;
+    if (!(y_max > 0)) y_max = 1.0;
+    p.x = {p.x.label, -0.03 * x_max, 1.12 * x_max, true, 0.0, false};
+    p.y = {p.y.label, -0.04 * y_max, 1.08 * y_max, true, 0.0, false};
     Series c;
     c.colour = kBalancedColour;
     c.marker = Marker::Circle;
@@ -752,7 +757,7 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_n
         if (std::abs(front[i].nu - highlighted_nu) < std::abs(front[highlighted].nu - highlighted_nu)) highlighted = i;
     if (!front.empty()) {
         Series ring;
-        ring.label = kNuSym + " = " + significant(front[highlighted].nu) + " (the file's)";
+        ring.label = kNuSym + " = " + significant(front[highlighted].nu) + " (this file)";
         ring.colour = kInitialColour;
         ring.line_width = 0.0;
         ring.marker = Marker::Circle;

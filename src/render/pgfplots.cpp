@@ -22,7 +22,7 @@ std::string tex_colour(const char* name, const Colour& c) {
 
 // "99.99\\,\\%": truncated as in the drawn figure (format_percent), with TeX's thin space.
 std::string tex_percent(double percent) {
-    const double truncated = std::floor(std::abs(percent) * 100.0 + 1e-9) / 100.0;
+    const double truncated = std::floor(std::abs(percent) * 100.0) / 100.0;
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%s%.2f\\,\\%%", percent < 0 && truncated > 0 ? "-" : "", truncated);
     return buffer;

@@ -416,7 +416,20 @@ void draw_axes(cairo_t* cr, const Plot& plot, const Layout& L, const Rect& outer
 Ticks nice_ticks(double lo, double hi, int target) {
     sanitise(lo, hi);
     Ticks t;
-    t.step = nice_step((hi - lo) / std::max(target, 1));
+    // Of the steps 1, 2, 2.5, 5 x 10^k near the raw step, the one whose widened axis has about target + 1
+    // ticks and wastes the least room beyond the data (each point of the fraction wasted counts two ticks).
+    target = std::max(target, 1);
+    const double raw = (hi - lo) / target;
+    const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+    double best_score = std::numeric_limits<double>::infinity();
+    for (double scale : {0.1, 1.0, 10.0})
+        for (double nice : {1.0, 2.0, 2.5, 5.0}) {
+            const double step = nice * magnitude * scale;
+            const double a = std::floor(lo / step + 1e-9) * step, b = std::ceil(hi / step - 1e-9) * step;
+            const double count = std::round((b - a) / step) + 1;
+            const double score = std::abs(count - (target + 1)) + 2.0 * (1.0 - (hi - lo) / (b - a));
+            if (score < best_score - 1e-9) best_score = score, t.step = step;
+        }
     t.lo = std::floor(lo / t.step + 1e-9) * t.step;
     t.hi = std::ceil(hi / t.step - 1e-9) * t.step;
     add_values(t, t.lo, t.hi);
