@@ -80,7 +80,7 @@ target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render CLI
 equibal_target_defaults(equibal)
 
 add_executable(equibal-bench src/bench/bench.cpp)
-target_link_libraries(equibal-bench PRIVATE equibal_core benchmark::benchmark)
+target_link_libraries(equibal-bench PRIVATE equibal_core equibal_render benchmark::benchmark)
 equibal_target_defaults(equibal-bench)
 
 enable_testing()

@@ -217,7 +217,7 @@ TEST_CASE("figures: PDFs embed every font and carry their text", "[figures][pdf]
     const auto [code, text] = shell("pdftotext '" + (folder / "fig3.pdf").string() + "' -", folder);
     REQUIRE(code == 0);
     for (const char* expected : {"Crank angle", "Shaking torque", "Shaking force", "270", "360", "(a)", "(c)", "initial",
-                                 "balanced", "peak reduced by 65.93", "peak reduced by 98.70", "peak reduced by 99.99"})
+                                 "balanced", "peak reduced", "by 65.93", "by 98.70", "by 99.99"})
         CHECK_THAT(text, Catch::Matchers::Contains(expected));
     const auto [info_code, info] = shell("pdfinfo '" + (folder / "fig3.pdf").string() + "'", folder);
     CHECK_THAT(info, Catch::Matchers::Contains("Creator:         equibal test"));

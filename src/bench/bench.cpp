@@ -2,6 +2,8 @@
 #include <benchmark/benchmark.h>
 
 #include "core/balance.hpp"
+#include "core/describe.hpp"
+#include "render/figures.hpp"
 
 using namespace equibal;
 
@@ -82,6 +84,19 @@ void BM_Optimize_Paper(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(balance(problem));
 }
 BENCHMARK(BM_Optimize_Paper)->Unit(benchmark::kMicrosecond);
+
+// What `equibal plot` draws for the paper's case: the ten figures, each as PDF, SVG and PNG (300 dpi), on
+// two threads (the argument), the solve aside. The goal: under 1 s with both cores.
+void BM_Figures_Paper(benchmark::State& state) {
+    const PreparedProblem& p = paper();
+    const Solution solution = describe(p, balance(p, p.problem.settings.nu));
+    const int threads = static_cast<int>(state.range(0));
+    for (auto _ : state) {
+        const auto files = render::render_all(render::solution_figures(solution), {}, render::kDefaultDpi, "equibal-bench", threads);
+        benchmark::DoNotOptimize(files.data());
+    }
+}
+BENCHMARK(BM_Figures_Paper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -83,6 +83,10 @@ bool write_png(PngSink* sink, const std::vector<png_bytep>& rows, int width, int
         return false;
     }
     png_set_write_fn(png, sink, png_append, png_flush);
+    // Line art on white: no row filter and zlib level 3 give files within 20 % of libpng's defaults (all
+    // filters tried per row, level 6) at a fifth of the time, the largest part of writing the figures.
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_set_compression_level(png, 3);
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     const auto per_metre = static_cast<png_uint_32>(std::lround(dpi / 0.0254));

@@ -55,12 +55,13 @@ double peak_of(const std::vector<double>& values) {
     return peak;
 }
 
-// The change of a peak in percent: "peak -35.20 %" when lowered, "+12.01 %" when raised.
-string change_note(double initial_peak, double balanced_peak) {
-    if (initial_peak <= 0.0) return "";
+// The change of a peak, on two short lines so that the note fits a corner of a narrow panel:
+// "peak reduced" / "by 35.20 %", or "peak raised" (in bold: balancing made it worse) / "by 12.01 %".
+std::vector<string> change_note(double initial_peak, double balanced_peak) {
+    if (initial_peak <= 0.0) return {};
     const double change = 100.0 * (balanced_peak / initial_peak - 1.0);
-    if (change <= 0.0) return "peak reduced by " + format_percent(-change);
-    return "peak <b>raised</b> by " + format_percent(change);
+    if (change <= 0.0) return {"peak reduced", "by " + format_percent(-change)};
+    return {"peak <b>raised</b>", "by " + format_percent(change)};
 }
 
 // A measuring context: text metrics do not depend on the surface (hint metrics off, text.hpp).
@@ -469,7 +470,7 @@ Plot fig3_panel(const Solution& s, int component) {
     plot.y.label = c.axis_label;
     for (const DesignLook& look : designs_of(s))
         plot.series.push_back(curve(s.crank_angle_deg, shaking_component(*look.design, component), look));
-    plot.notes = {"peak reduced by " + format_percent(reduction_of(s, component))};
+    plot.notes = {"peak reduced", "by " + format_percent(reduction_of(s, component))};
     return plot;
 }
 
@@ -503,7 +504,7 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         p.x = crank_angle_axis();
         p.y.label = "Motor torque " + kTauSym + "_{m} [" + kNm + "]";
         for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, look.design->motor_torque, look));
-        p.notes = {change_note(peak_of(s.initial.motor_torque), peak_of(s.balanced.motor_torque))};
+        p.notes = change_note(peak_of(s.initial.motor_torque), peak_of(s.balanced.motor_torque));
         figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
                                        panel_height, std::move(p), style));
     }
@@ -587,7 +588,7 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
             for (const DesignLook& look : designs_of(s))
                 p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
             p.panel_label = string("(") + letter++ + ") " + joint.from + "\u2013" + joint.to;
-            p.notes = {change_note(peak_of(s.initial.joint_loads[k].force_magnitude), peak_of(s.balanced.joint_loads[k].force_magnitude))};
+            p.notes = change_note(peak_of(s.initial.joint_loads[k].force_magnitude), peak_of(s.balanced.joint_loads[k].force_magnitude));
             p.legend = false;
             panels.push_back(std::move(p));
         }
@@ -626,11 +627,14 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
             c.dash = kSeriesDashes[static_cast<std::size_t>(which - 1)];
             kinematic.series.push_back(std::move(c));
         }
-        kinematic.legend_above = true;  // three curves fill the panel: their legend goes above it
+        // Three curves fill the panel: their legend joins the designs' in the row above the panels.
+        kinematic.legend = false;
+        std::vector<LegendEntry> legend = design_legend(s);
+        for (const LegendEntry& e : legend_entries(kinematic.series)) legend.push_back(e);
         panels.push_back(std::move(kinematic));
         for (std::size_t k = 0; k < panels.size(); ++k) panels[k].panel_label = string("(") + static_cast<char>('a' + k) + ")";
         figures.push_back(panel_grid("coefficients", "Dimensionless coefficients over the cycle", wide, row_height,
-                                     std::move(panels), 3, style, design_legend(s)));
+                                     std::move(panels), 3, style, std::move(legend)));
     }
 
     // The linkage at one pose with both designs' point masses (discs of area proportional to mass), their
