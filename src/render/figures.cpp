@@ -477,7 +477,7 @@ Plot fig3_panel(const Solution& s, int component) {
 std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& options) {
     const PlotStyle style = plot_style(options.preset);
     const double wide = double_width(options.preset), narrow = single_width(options.preset);
-    const double row_height = 0.34 * wide, panel_height = 0.74 * narrow;
+    const double row_height = options.preset.row_aspect * wide, panel_height = options.preset.panel_aspect * narrow;
     std::vector<Figure> figures;
 
     // Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
@@ -593,7 +593,7 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
             panels.push_back(std::move(p));
         }
         figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide,
-                                     0.56 * wide, std::move(panels), 2, style, design_legend(s)));
+                                     1.65 * options.preset.row_aspect * wide, std::move(panels), 2, style, design_legend(s)));
     }
 
     // The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and Pi1..Pi3 (kinematic,
@@ -793,7 +793,7 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_n
         }
     };
     return single_panel("pareto", "Force-moment trade-off of the balancing (Eq. 8 for nu from 0 to 1)", width,
-                        0.74 * width, std::move(p), style);
+                        options.preset.panel_aspect * width, std::move(p), style);
 }
 
 }  // namespace equibal::render

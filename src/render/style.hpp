@@ -100,14 +100,16 @@ struct SizePreset {
     double single_column_mm;  // one panel
     double double_column_mm;  // panels in a row
     double label_size, tick_label_size;  // [pt]
+    double row_aspect = 0.34;    // height / width of a row of panels (Fig. 3)
+    double panel_aspect = 0.74;  // height / width of one panel
 };
 inline constexpr std::array<SizePreset, 4> kSizePresets = {{
-    {"springer", 84.0, 174.0, kLabelSize, kTickLabelSize},
-    {"ieee", 88.9, 182.0, kLabelSize, kTickLabelSize},
-    {"elsevier", 90.0, 190.0, kLabelSize, kTickLabelSize},
-    // A 16:9 Beamer slide is 160 mm x 90 mm with 11 pt body text: larger labels, one panel on half the
-    // slide, a row of panels across it.
-    {"slide", 100.0, 150.0, 10.0, 9.0},
+    {"springer", 84.0, 174.0, kLabelSize, kTickLabelSize, 0.34, 0.74},
+    {"ieee", 88.9, 182.0, kLabelSize, kTickLabelSize, 0.34, 0.74},
+    {"elsevier", 90.0, 190.0, kLabelSize, kTickLabelSize, 0.34, 0.74},
+    // A 16:9 Beamer slide is 160 mm x 90 mm with 11 pt body text: larger labels, one panel on most of
+    // the slide's height, a row of panels across it, taller so that the larger labels fit.
+    {"slide", 100.0, 150.0, 10.0, 9.0, 0.46, 0.66},
 }};
 inline constexpr SizePreset kDefaultPreset = kSizePresets[0];
 
