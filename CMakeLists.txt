@@ -75,8 +75,38 @@ target_include_directories(equibal_render INTERFACE src)
 target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO PRIVATE Threads::Threads)
 equibal_target_defaults(equibal_render)
 
+# The reports (issue 10): what they say (report.cpp), report.html from the mustache templates in templates/
+# (compiled in), report.pdf drawn with Cairo. Like render, it reads the description only.
+find_path(KAINJOW_MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
+set(EQUIBAL_TEMPLATES report.html.mustache table.mustache blocks.mustache figure.mustache report.css)
+foreach(template ${EQUIBAL_TEMPLATES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/templates/${template})
+endforeach()
+file(READ ${CMAKE_SOURCE_DIR}/templates/report.html.mustache EQUIBAL_REPORT_HTML)
+file(READ ${CMAKE_SOURCE_DIR}/templates/table.mustache EQUIBAL_TABLE_PARTIAL)
+file(READ ${CMAKE_SOURCE_DIR}/templates/blocks.mustache EQUIBAL_BLOCKS_PARTIAL)
+file(READ ${CMAKE_SOURCE_DIR}/templates/figure.mustache EQUIBAL_FIGURE_PARTIAL)
+file(READ ${CMAKE_SOURCE_DIR}/templates/report.css EQUIBAL_REPORT_CSS)
+configure_file(src/render/report_templates.hpp.in ${CMAKE_BINARY_DIR}/generated/render/report_templates.hpp @ONLY)
+add_library(equibal_report
+  src/render/report_text.cpp
+  src/render/report.cpp
+  src/render/report_html.cpp
+  src/render/report_pdf.cpp)
+target_include_directories(equibal_report PRIVATE ${CMAKE_BINARY_DIR}/generated ${KAINJOW_MUSTACHE_INCLUDE_DIR} INTERFACE src)
+target_link_libraries(equibal_report PUBLIC equibal_render PRIVATE PkgConfig::FONTCONFIG fmt::fmt)
+equibal_target_defaults(equibal_report)
+
+# equibal run: the stages from a mechanism file to the reports, with their timing and progress (src/cli).
+# A library so that the tests can run it in-process and make a stage fail.
+add_library(equibal_run src/cli/run.cpp src/cli/progress.cpp)
+target_include_directories(equibal_run PRIVATE ${CMAKE_BINARY_DIR}/generated INTERFACE src)
+target_link_libraries(equibal_run PUBLIC equibal_core equibal_io equibal_report PRIVATE fmt::fmt)
+equibal_target_defaults(equibal_run)
+
 add_executable(equibal src/cli/main.cpp)
-target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render CLI11::CLI11 fmt::fmt)
+target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render equibal_run CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal)
 # Build time: main only parses options and prints, and the tests only check; the work they call is in the
 # libraries, built with the full Release optimisation. -O1 here saves a third of their compile time.
@@ -91,7 +121,7 @@ enable_testing()
 include(Catch)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
-target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render equibal_report equibal_run Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli/run.hpp"
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
@@ -245,6 +246,18 @@ int run(int argc, char** argv) {
     app.set_version_flag("--version", std::string("equibal ") + EQUIBAL_VERSION);
     app.require_subcommand(1);
 
+    cli::RunOptions run_options;
+    double run_nu = 0.0;
+    int run_states = 0;
+    CLI::App* run_app = app.add_subcommand(
+        "run", "the main job: solve, sweep nu, plot, and write report.html and report.pdf beside all the other outputs");
+    run_app->add_option("file", run_options.file, "mechanism file (TOML); default: the paper's case");
+    run_app->add_option("-o,--out", run_options.out, "output folder; default: output/<name>/");
+    const CLI::Option* run_nu_option = run_app->add_option("--nu", run_nu, "weight of the shaking moment in Eq. 8, in [0, 1]");
+    const CLI::Option* run_states_option = run_app->add_option("--states", run_states, "crank angles over one turn, >= 3");
+    run_app->add_option("--nu-steps", run_options.nu_steps, "number of values of nu in the sweep, >= 2")->capture_default_str();
+    run_app->add_flag("-q,--quiet", run_options.quiet, "no progress; print only the reports' paths");
+
     SolveOptions solve;
     double nu = 0.0;
     int states = 0;
@@ -282,6 +295,11 @@ int run(int argc, char** argv) {
         return kExitInputError;
     }
 
+    if (run_app->parsed()) {
+        set_if_given(run_nu_option, run_nu, run_options.nu);
+        set_if_given(run_states_option, run_states, run_options.states);
+        return cli::run_command(run_options);
+    }
     if (solve_app->parsed()) {
         set_if_given(nu_option, nu, solve.nu);
         set_if_given(states_option, states, solve.states);

@@ -126,6 +126,8 @@ std::string number_svg_surfaces(const std::string& svg, const std::string& prefi
 
 }  // namespace
 
+std::string source_date_for_pdf() { return source_date(); }
+
 void set_background(cairo_t* cr) {
     cairo_save(cr);
     cairo_set_source_rgb(cr, kBackgroundColour.r, kBackgroundColour.g, kBackgroundColour.b);

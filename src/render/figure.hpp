@@ -61,6 +61,10 @@ struct RenderedFile {
 std::vector<RenderedFile> render_all(const std::vector<Figure>& figures, const Formats& formats, int dpi,
                                      std::string_view creator, int threads = 2);
 
+// SOURCE_DATE_EPOCH as a PDF date ("2026-12-16T10:00:00Z"), or "" when it is not set: PDFs carry a
+// creation date only then, so that the same input gives the same bytes (the PDF report uses it too).
+std::string source_date_for_pdf();
+
 // Paints the page white (kBackgroundColour), as the PNG writer does before drawing.
 void set_background(cairo_t* cr);
 

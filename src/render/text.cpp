@@ -45,6 +45,14 @@ GObjectPtr<PangoLayout> make_layout(cairo_t* cr, std::string_view text, const Te
     } else {
         pango_layout_set_text(layout.get(), text.data(), static_cast<int>(text.size()));
     }
+    if (style.wrap_width > 0.0) {
+        pango_layout_set_width(layout.get(), static_cast<int>(std::lround(style.wrap_width * kPangoScale)));
+        pango_layout_set_wrap(layout.get(), PANGO_WRAP_WORD_CHAR);
+        pango_layout_set_alignment(layout.get(), style.h == HAlign::Left     ? PANGO_ALIGN_LEFT
+                                                 : style.h == HAlign::Centre ? PANGO_ALIGN_CENTER
+                                                                             : PANGO_ALIGN_RIGHT);
+    }
+    if (style.line_spacing > 0.0) pango_layout_set_line_spacing(layout.get(), static_cast<float>(style.line_spacing));
     return layout;
 }
 
@@ -69,6 +77,16 @@ TextBox box_of(cairo_t* cr, PangoLayout* layout, const TextStyle& style) {
     const double width = logical.width / kPangoScale, height = logical.height / kPangoScale;
     const double baseline = pango_layout_get_baseline(layout) / kPangoScale;
     double left = 0.0, top = 0.0;
+    if (style.wrap_width > 0.0) {
+        // The layout aligns its lines within the wrap width itself: the box is that width, from the anchor.
+        switch (style.v) {
+            case VAlign::Top: top = 0.0; break;
+            case VAlign::Bottom: top = -height; break;
+            case VAlign::Baseline: top = -baseline; break;
+            case VAlign::Middle: top = -baseline + half_digit_height(cr, style.size); break;
+        }
+        return {0.0, top, style.wrap_width, height};
+    }
     switch (style.h) {
         case HAlign::Left: left = 0.0; break;
         case HAlign::Centre: left = -0.5 * width; break;
@@ -165,6 +183,15 @@ void require_fonts() {
 TextBox measure_text(cairo_t* cr, std::string_view text, const TextStyle& style) {
     const GObjectPtr<PangoLayout> layout = make_layout(cr, text, style);
     return box_of(cr, layout.get(), style);
+}
+
+TextBox measure_ink(cairo_t* cr, std::string_view text, const TextStyle& style) {
+    const GObjectPtr<PangoLayout> layout = make_layout(cr, text, style);
+    const TextBox logical = box_of(cr, layout.get(), style);
+    PangoRectangle ink, unused;
+    pango_layout_get_extents(layout.get(), &ink, &unused);
+    return {logical.left + ink.x / kPangoScale, logical.top + ink.y / kPangoScale, ink.width / kPangoScale,
+            ink.height / kPangoScale};
 }
 
 TextBox draw_text(cairo_t* cr, std::string_view text, double x, double y, const TextStyle& style) {

@@ -46,6 +46,10 @@ struct TextStyle {
     TextFormat format = TextFormat::Markup;
     Colour colour = kTextColour;
     double angle = 0.0;  // [rad], counter-clockwise on the page (pi/2: a y-axis label reading upwards)
+    // Paragraphs (the PDF report): above 0, lines break between words to fit this width [pt], `h` aligns
+    // each line within it, and the box is this wide with its left edge at the anchor.
+    double wrap_width = 0.0;
+    double line_spacing = 0.0;  // baseline distance as a multiple of the font's; 0 keeps the font's own
 };
 
 // A text's logical box relative to its anchor point (before rotation) [pt].
@@ -55,6 +59,10 @@ struct TextBox {
 
 // The box `text` takes when drawn anchored at (0, 0) with `style` (rotation ignored).
 TextBox measure_text(cairo_t* cr, std::string_view text, const TextStyle& style);
+
+// The box the ink of `text` covers, relative to the same anchor as measure_text's (rotation ignored): for
+// placing a glyph by what it draws (a display-size sum sign on the formula's axis).
+TextBox measure_ink(cairo_t* cr, std::string_view text, const TextStyle& style);
 
 // Draws `text` with its anchor at (x, y) in user space; returns its box relative to the anchor (unrotated).
 TextBox draw_text(cairo_t* cr, std::string_view text, double x, double y, const TextStyle& style);

@@ -1,0 +1,56 @@
+#pragma once
+// equibal run: the tool's main job. From a mechanism file (or the paper's case) to everything the other
+// commands write and the two reports, in stages:
+//   read -> solve -> sweep -> figures -> animation -> reports -> write
+// Each stage makes its files in memory; the last writes them all with one io::write_files call, so that a
+// failure in any stage writes nothing and leaves the earlier outputs of the folder as they were.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "progress.hpp"
+
+namespace equibal::cli {
+
+struct RunOptions {
+    std::string file;  // empty: the paper's case
+    std::string out;   // empty: output/<name>/
+    std::optional<double> nu;
+    std::optional<int> states;
+    int nu_steps = 11;
+    bool quiet = false;
+};
+
+// The stages, in order, with their usual share of the run's time (the progress bar's scale).
+inline constexpr std::string_view kStages[] = {"read", "solve", "sweep", "figures", "animation", "reports", "write"};
+
+// Called at the start of every stage with its name. Tests make a stage fail by throwing from it.
+using StageHook = std::function<void(std::string_view stage)>;
+
+struct RunSummary {
+    std::filesystem::path folder;
+    std::string name;                // the mechanism's
+    std::string source;              // where it came from
+    std::vector<std::string> files;  // every file written, in the order written
+    std::size_t bytes = 0;
+    std::size_t html_bytes = 0, pdf_bytes = 0;
+    bool animation = false;          // whether the run made one
+    std::vector<StageTime> stages;
+    double seconds = 0.0;
+    double nu = 0.0;
+    int states = 0;
+    double torque_reduction = 0.0, force_x_reduction = 0.0, force_y_reduction = 0.0;  // [%]
+    std::string global;  // the optimiser's certificate
+};
+
+// Runs every stage; throws what a stage throws (io::InputError for bad input, io::OutputError when the
+// folder cannot be written, anything else for a failure), having written nothing then.
+RunSummary run(const RunOptions& options, Progress& progress, const StageHook& hook = {});
+
+// The command: progress on stderr, the summary on stdout (with --quiet only the reports' paths).
+int run_command(const RunOptions& options);
+
+}  // namespace equibal::cli
