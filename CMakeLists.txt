@@ -61,8 +61,29 @@ target_link_libraries(equibal_io PUBLIC equibal_description
 target_compile_definitions(equibal_io PUBLIC EQUIBAL_VERSION="${PROJECT_VERSION}")
 equibal_target_defaults(equibal_io)
 
+# Animations: OpenGL off-screen (EGL surfaceless or OSMesa, both opened with dlopen at run time so that the
+# binary links neither libGL nor libOpenGL and starts where only one exists; their headers are optional at
+# build time), Cairo overlays, and FFmpeg's libraries for MP4 and GIF. Reads the description only.
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EQUIBAL_ANIMATION_DEPS REQUIRED IMPORTED_TARGET
+  libavcodec libavformat libavfilter libswscale libavutil libpng cairo pangocairo)
+add_library(equibal_animation
+  src/render/gl/dynamic_library.cpp
+  src/render/gl/functions.cpp
+  src/render/gl/context.cpp
+  src/render/gl/egl_context.cpp
+  src/render/gl/osmesa_context.cpp
+  src/render/gl/shapes.cpp
+  src/render/gl/shaders.cpp
+  src/render/gl/shape_renderer.cpp)
+target_include_directories(equibal_animation INTERFACE src)
+target_link_libraries(equibal_animation PUBLIC equibal_description
+                                        PRIVATE PkgConfig::EQUIBAL_ANIMATION_DEPS fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
+equibal_target_defaults(equibal_animation)
+
 add_executable(equibal src/cli/main.cpp)
-target_link_libraries(equibal PRIVATE equibal_core equibal_io CLI11::CLI11 fmt::fmt)
+target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_animation CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal)
 
 add_executable(equibal-bench src/bench/bench.cpp)
@@ -73,7 +94,7 @@ enable_testing()
 include(Catch)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
-target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_animation Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
