@@ -76,7 +76,8 @@ add_library(equibal_animation
   src/render/gl/osmesa_context.cpp
   src/render/gl/shapes.cpp
   src/render/gl/shaders.cpp
-  src/render/gl/shape_renderer.cpp)
+  src/render/gl/shape_renderer.cpp
+  src/render/animation_encoders.cpp)
 target_include_directories(equibal_animation INTERFACE src)
 target_link_libraries(equibal_animation PUBLIC equibal_description
                                         PRIVATE PkgConfig::EQUIBAL_ANIMATION_DEPS fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
@@ -94,7 +95,8 @@ enable_testing()
 include(Catch)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
-target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_animation Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_animation Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
+                                      PkgConfig::EQUIBAL_ANIMATION_DEPS)
 target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
