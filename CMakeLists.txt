@@ -14,6 +14,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO_PANGO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg pangocairo libpng)
 
 function(equibal_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
@@ -61,13 +64,22 @@ target_link_libraries(equibal_io PUBLIC equibal_description
 target_compile_definitions(equibal_io PUBLIC EQUIBAL_VERSION="${PROJECT_VERSION}")
 equibal_target_defaults(equibal_io)
 
+# Figures on Cairo + Pango: it reads the description only, like io. Its users write "render/figures.hpp".
+add_library(equibal_render
+  src/render/text.cpp
+  src/render/plot.cpp
+  src/render/figure.cpp
+  src/render/figures.cpp
+  src/render/pgfplots.cpp)
+target_include_directories(equibal_render INTERFACE src)
+target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO PRIVATE Threads::Threads)
+equibal_target_defaults(equibal_render)
+
 # Animations: OpenGL off-screen (EGL surfaceless or OSMesa, both opened with dlopen at run time so that the
 # binary links neither libGL nor libOpenGL and starts where only one exists; their headers are optional at
-# build time), Cairo overlays, and FFmpeg's libraries for MP4 and GIF. Reads the description only.
-find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(EQUIBAL_ANIMATION_DEPS REQUIRED IMPORTED_TARGET
-  libavcodec libavformat libavfilter libswscale libavutil libpng cairo pangocairo)
+# build time), the figures' Cairo/Pango layer for overlays, FFmpeg's libraries for MP4 and GIF. Reads the
+# description only. Its users write "render/animation.hpp".
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavfilter libswscale libavutil)
 add_library(equibal_animation
   src/render/gl/dynamic_library.cpp
   src/render/gl/functions.cpp
@@ -79,12 +91,12 @@ add_library(equibal_animation
   src/render/gl/shape_renderer.cpp
   src/render/animation_encoders.cpp)
 target_include_directories(equibal_animation INTERFACE src)
-target_link_libraries(equibal_animation PUBLIC equibal_description
-                                        PRIVATE PkgConfig::EQUIBAL_ANIMATION_DEPS fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(equibal_animation PUBLIC equibal_description equibal_render
+                                        PRIVATE PkgConfig::FFMPEG fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 equibal_target_defaults(equibal_animation)
 
 add_executable(equibal src/cli/main.cpp)
-target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_animation CLI11::CLI11 fmt::fmt)
+target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render equibal_animation CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal)
 
 add_executable(equibal-bench src/bench/bench.cpp)
@@ -95,8 +107,8 @@ enable_testing()
 include(Catch)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
-target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_animation Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
-                                      PkgConfig::EQUIBAL_ANIMATION_DEPS)
+target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render equibal_animation Catch2::Catch2
+                                            nlohmann_json::nlohmann_json fmt::fmt PkgConfig::FFMPEG)
 target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
