@@ -166,6 +166,10 @@ TEST_CASE("analytic coverage gives each shape its area and smooth edges", "[gl]"
          0.5 * std::abs((88.1 - 12.5) * (10.9 - 80.2) - (40.7 - 12.5) * (70.3 - 80.2)), 0.0},
         // A 60 x 30 box turned by 0.4 rad, corners rounded by 5: the rectangle less (4 - pi) 5^2.
         {"box", box({50.0f, 50.0f}, 30, 15, 0.4f, 5, kBlack), 60.0 * 30.0 - (4 - pi) * 25, 2 * (60 + 30) - 8 * 5 + 2 * pi * 5},
+        // Dashes of 10 px every 15 px along 88 px: six dashes (a seventh would start at 90), each a 10 x 4 box
+        // with round ends.
+        {"dashed segment", segment({5.0f, 50.5f}, {93.0f, 50.5f}, 4.0f, kBlack, 10.0f, 5.0f), 6 * (10 * 4 + pi * 4),
+         6 * (2 * 10 + 2 * pi * 2)},
     };
     for (const Case& c : cases) {
         INFO(c.name);
@@ -194,6 +198,19 @@ TEST_CASE("a disc's edge goes from inside to outside through intermediate values
     // Pixel 24 spans [24, 25]: a quarter of it inside, so 75 % white.
     CHECK(image.red(24, 20) == Approx(0.75 * 255).margin(6));
     CHECK(image.red(55, 20) == Approx(0.75 * 255).margin(6));
+}
+
+TEST_CASE("the centre-of-mass symbol fills the quarters up-right and down-left", "[gl]") {
+    auto context = try_open(Backend::automatic);
+    REQUIRE(context);
+    const Image image = draw(*context, {quartered_disc({20, 20}, 12, {0, 0, 1, 1}, kWhite, 3.0f)}, 40, 40);
+    CHECK(image.at(26, 14) == 0xFF0000FFu);  // up-right on the page
+    CHECK(image.at(14, 26) == 0xFF0000FFu);  // down-left
+    CHECK(image.at(14, 14) == 0xFFFFFFFFu);  // up-left: the other colour
+    CHECK(image.at(24, 24) == 0xFFFFFFFFu);
+    CHECK(image.at(12, 12) == 0xFF0000FFu);  // the ring (radius 9 to 12) crossing the up-left quarter
+    CHECK(image.at(27, 27) == 0xFF0000FFu);
+    CHECK(image.at(5, 5) == 0xFFFFFFFFu);    // outside
 }
 
 TEST_CASE("analytic coverage matches 4x multisampling", "[gl]") {

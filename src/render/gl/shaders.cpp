@@ -59,6 +59,26 @@ float segment_distance(vec2 p, vec2 a, vec2 b) {
     return length(p - a - h * ab);
 }
 
+// A segment stroked with half width w, dashed from a: `on` pixels drawn, `off` left out, round ends (off = 0:
+// solid). The nearest dash is the one the point projects into or a neighbour.
+float dashed_segment_distance(vec2 p, vec2 a, vec2 b, float w, float on, float off) {
+    if (off <= 0.0) return segment_distance(p, a, b) - w;
+    vec2 ab = b - a;
+    float len = length(ab);
+    if (len <= 0.0) return length(p - a) - w;
+    vec2 u = ab / len;
+    float along = dot(p - a, u), across = dot(p - a, vec2(-u.y, u.x));
+    float period = on + off;
+    float k = floor(along / period);
+    float best = 1.0e9;
+    for (int i = -1; i <= 1; ++i) {
+        float start = max((k + float(i)) * period, 0.0), end = min((k + float(i)) * period + on, len);
+        if (end < start) continue;
+        best = min(best, length(vec2(along - clamp(along, start, end), across)));
+    }
+    return best - w;
+}
+
 float triangle_distance(vec2 p, vec2 a, vec2 b, vec2 c) {
     float d = min(segment_distance(p, a, b), min(segment_distance(p, b, c), segment_distance(p, c, a)));
     float e0 = cross2(b - a, p - a), e1 = cross2(c - b, p - b), e2 = cross2(a - c, p - c);
@@ -97,13 +117,15 @@ void main() {
     vec4 inner = fill;
     if (kind == 0 || kind == 5) {
         d = length(pixel - a) - radius;
-        if (kind == 5) {  // quadrants alternate: fill where x y > 0 in the image frame, outline colour elsewhere
+        if (kind == 5) {
+            // The centre-of-mass symbol: quarters up-right and down-left on the page (x y < 0 with y down)
+            // in the fill colour, the other two in the outline colour, the ring in the fill colour.
             vec2 q = pixel - a;
-            float s = min(abs(q.x), abs(q.y)) * (q.x * q.y >= 0.0 ? 1.0 : -1.0);
+            float s = min(abs(q.x), abs(q.y)) * (q.x * q.y <= 0.0 ? 1.0 : -1.0);
             inner = mix(outline, fill, coverage(-s));
         }
     } else if (kind == 1) {
-        d = segment_distance(pixel, a, b) - radius;
+        d = dashed_segment_distance(pixel, a, b, radius, c.x, c.y);
     } else if (kind == 2) {
         d = arc_distance(pixel, a, radius, b.x, kind_angles.y, kind_angles.z);
     } else if (kind == 3) {
@@ -111,7 +133,8 @@ void main() {
     } else {
         d = box_distance(pixel, a, b, kind_angles.y, radius);
     }
-    vec4 shade = outline_width > 0.0 ? mix(outline, inner, coverage(d + outline_width)) : inner;
+    vec4 ring = kind == 5 ? fill : outline;
+    vec4 shade = outline_width > 0.0 ? mix(ring, inner, coverage(d + outline_width)) : inner;
     colour = shade * coverage(d);
 }
 )glsl";

@@ -16,11 +16,12 @@ Shape disc(Point centre, float radius, Rgba fill, float outline_width, Rgba outl
     return s;
 }
 
-Shape segment(Point from, Point to, float width, Rgba colour) {
+Shape segment(Point from, Point to, float width, Rgba colour, float dash_on, float dash_off) {
     Shape s;
     s.kind = ShapeKind::segment;
     s.a = from;
     s.b = to;
+    s.c = {dash_on, dash_off};
     s.radius = 0.5f * width;
     s.fill = colour;
     return s;
@@ -64,8 +65,8 @@ Shape box(Point centre, float half_length, float half_height, float angle, float
     return s;
 }
 
-Shape quartered_disc(Point centre, float radius, Rgba fill, Rgba other, float outline_width) {
-    Shape s = disc(centre, radius, fill, outline_width, other);
+Shape quartered_disc(Point centre, float radius, Rgba colour, Rgba other, float ring_width) {
+    Shape s = disc(centre, radius, colour, ring_width, other);
     s.kind = ShapeKind::quartered_disc;
     return s;
 }

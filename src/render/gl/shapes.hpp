@@ -23,11 +23,13 @@ struct Rgba {
 
 enum class ShapeKind : std::int32_t {
     disc = 0,      // centre a, radius
-    segment = 1,   // from a to b, round caps; `radius` is half the width
+    segment = 1,   // from a to b, round caps; `radius` is half the width; dashed when c.y (gap) > 0: c.x on
+                   // and c.y off, from a
     arc = 2,       // centre a, radius, half width `b.x`, from angle `angle` sweeping `sweep` [rad], round caps
     triangle = 3,  // vertices a, b, c
     box = 4,       // centre a, half sides (b.x, b.y), rotated by `angle`, corners rounded by `radius`
-    quartered_disc = 5,  // the centre-of-mass symbol: a disc whose quadrants alternate fill and outline colour
+    quartered_disc = 5,  // the centre-of-mass symbol (plot.hpp's Marker::CentreOfMass): quarters up-right and
+                         // down-left and the ring in the fill colour, the other two quarters in the outline colour
 };
 
 struct Shape {
@@ -44,13 +46,13 @@ struct Shape {
 using ShapeList = std::vector<Shape>;
 
 Shape disc(Point centre, float radius, Rgba fill, float outline_width = 0.f, Rgba outline = {0, 0, 0, 0});
-Shape segment(Point from, Point to, float width, Rgba colour);
+Shape segment(Point from, Point to, float width, Rgba colour, float dash_on = 0.f, float dash_off = 0.f);
 // An arc of a circle as a stroke of `width`, from `start` turning by `sweep` (image frame, y down).
 Shape arc(Point centre, float radius, float start, float sweep, float width, Rgba colour);
 Shape triangle(Point a, Point b, Point c, Rgba fill, float outline_width = 0.f, Rgba outline = {0, 0, 0, 0});
 Shape box(Point centre, float half_length, float half_height, float angle, float corner, Rgba fill,
           float outline_width = 0.f, Rgba outline = {0, 0, 0, 0});
-Shape quartered_disc(Point centre, float radius, Rgba fill, Rgba other, float outline_width);
+Shape quartered_disc(Point centre, float radius, Rgba colour, Rgba other, float ring_width);
 
 // The pixel-space box a shape's quad covers (its extent plus a pixel for the antialiased edge).
 struct Bounds {
