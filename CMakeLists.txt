@@ -89,7 +89,10 @@ add_library(equibal_animation
   src/render/gl/shapes.cpp
   src/render/gl/shaders.cpp
   src/render/gl/shape_renderer.cpp
-  src/render/animation_encoders.cpp)
+  src/render/animation_scene.cpp
+  src/render/animation_frame.cpp
+  src/render/animation_encoders.cpp
+  src/render/animation.cpp)
 target_include_directories(equibal_animation INTERFACE src)
 target_link_libraries(equibal_animation PUBLIC equibal_description equibal_render
                                         PRIVATE PkgConfig::FFMPEG fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
@@ -100,7 +103,7 @@ target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render equ
 equibal_target_defaults(equibal)
 
 add_executable(equibal-bench src/bench/bench.cpp)
-target_link_libraries(equibal-bench PRIVATE equibal_core benchmark::benchmark)
+target_link_libraries(equibal-bench PRIVATE equibal_core equibal_animation benchmark::benchmark)
 equibal_target_defaults(equibal-bench)
 
 enable_testing()

@@ -139,4 +139,27 @@ TEST_CASE("the GIF loops, has every frame at the GIF width, and its delays add u
         CHECK(green(p) == Approx(94).margin(12));
         CHECK(blue(p) == Approx(0).margin(12));
     }
+    // Every pixel of every frame: the frame halved by averaging 2 x 2 pixels, within the palette's steps.
+    // (The encoder keeps the frames as differences from the one before until the palette exists: a wrong
+    // difference shows here.)
+    for (int k = 0; k < frames; ++k) {
+        const auto full = synthetic_frame(width, height, k);
+        double total = 0.0;
+        int worst = 0;
+        for (int y = 0; y < 90; ++y)
+            for (int x = 0; x < 160; ++x)
+                for (int shift : {0, 8, 16}) {
+                    int sum = 0;
+                    for (int dy = 0; dy < 2; ++dy)
+                        for (int dx = 0; dx < 2; ++dx)
+                            sum += static_cast<int>((full[static_cast<std::size_t>((2 * y + dy) * width + 2 * x + dx)] >> shift) & 0xFF);
+                    const int expected = (sum + 2) / 4;
+                    const int got = static_cast<int>((video.pixel(static_cast<std::size_t>(k), x, y) >> shift) & 0xFF);
+                    total += std::abs(got - expected);
+                    worst = std::max(worst, std::abs(got - expected));
+                }
+        INFO("frame " << k);
+        CHECK(total / (160 * 90 * 3) < 1.0);
+        CHECK(worst < 24);
+    }
 }

@@ -85,4 +85,118 @@ BENCHMARK(BM_Optimize_Paper)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
+// ---------------------------------------------------------------------------------------------------------
+// The animation (equibal animate): one frame's parts, each encoder, and the whole default run.
+#include <sys/resource.h>
+
+#include "core/describe.hpp"
+#include "render/animation.hpp"
+#include "render/animation_encoders.hpp"
+
+namespace {
+
+const Solution& paper_solution() {
+    static const Solution solution = [] {
+        const PreparedProblem& p = paper();
+        return describe(p, balance(p, p.problem.settings.nu));
+    }();
+    return solution;
+}
+
+constexpr int kFrames = 72, kWidth = 1280, kHeight = 720;
+
+render::FrameSettings frame_settings(render::gl::Antialiasing antialiasing = render::gl::Antialiasing::analytic) {
+    render::FrameSettings settings;
+    settings.antialiasing = antialiasing;
+    return settings;  // 72 frames of 1280 x 720, backend auto (EGL here)
+}
+
+// The GL part of a frame (both mechanisms, drawn and read back), with analytic edges or with 4x MSAA
+// (per-sample shading of hard edges, resolved by a blit): the two ways to smooth the edges.
+void BM_AnimationFrame_GL(benchmark::State& state) {
+    const bool msaa = state.range(0) == 1;
+    render::FrameRenderer renderer(paper_solution(), frame_settings(msaa ? render::gl::Antialiasing::msaa4
+                                                                          : render::gl::Antialiasing::analytic));
+    std::vector<std::uint32_t> pixels(static_cast<std::size_t>(kWidth * kHeight));
+    int k = 0;
+    for (auto _ : state) {
+        renderer.render_mechanism(k++ % kFrames, pixels.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetLabel(msaa ? "msaa4" : "analytic");
+}
+BENCHMARK(BM_AnimationFrame_GL)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// A whole frame: the GL part, then the overlay, the crank angle, the loads and the strip's cursor.
+void BM_AnimationFrame(benchmark::State& state) {
+    render::FrameRenderer renderer(paper_solution(), frame_settings());
+    std::vector<std::uint32_t> pixels(static_cast<std::size_t>(kWidth * kHeight));
+    int k = 0;
+    for (auto _ : state) {
+        renderer.render(k++ % kFrames, pixels.data());
+        benchmark::ClobberMemory();
+    }
+}
+BENCHMARK(BM_AnimationFrame)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// The 72 frames, rendered once for the encoder rows.
+const std::vector<std::vector<std::uint32_t>>& paper_frames() {
+    static const std::vector<std::vector<std::uint32_t>> frames = [] {
+        render::FrameRenderer renderer(paper_solution(), frame_settings());
+        std::vector<std::vector<std::uint32_t>> all(kFrames, std::vector<std::uint32_t>(kWidth * kHeight));
+        for (int k = 0; k < kFrames; ++k) renderer.render(k, all[static_cast<std::size_t>(k)].data());
+        return all;
+    }();
+    return frames;
+}
+
+void BM_EncodePng_Frame(benchmark::State& state) {
+    const auto& frames = paper_frames();
+    std::size_t k = 0, bytes = 0;
+    for (auto _ : state) bytes = render::encode_png({frames[k++ % kFrames].data(), kWidth, kHeight}).size();
+    state.counters["kB"] = static_cast<double>(bytes) / 1000;
+}
+BENCHMARK(BM_EncodePng_Frame)->Unit(benchmark::kMillisecond);
+
+void BM_EncodeMp4_72(benchmark::State& state) {
+    const auto& frames = paper_frames();
+    std::size_t bytes = 0;
+    for (auto _ : state) {
+        render::Mp4Encoder encoder(kWidth, kHeight, 24.0);
+        for (const auto& f : frames) encoder.add({f.data(), kWidth, kHeight});
+        bytes = encoder.finish().size();
+    }
+    state.counters["kB"] = static_cast<double>(bytes) / 1000;
+}
+BENCHMARK(BM_EncodeMp4_72)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+void BM_EncodeGif_72(benchmark::State& state) {
+    const auto& frames = paper_frames();
+    std::size_t bytes = 0;
+    for (auto _ : state) {
+        render::GifEncoder encoder(kWidth, kHeight, 24.0, 640);
+        for (const auto& f : frames) encoder.add({f.data(), kWidth, kHeight});
+        bytes = encoder.finish().size();
+    }
+    state.counters["kB"] = static_cast<double>(bytes) / 1000;
+}
+BENCHMARK(BM_EncodeGif_72)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// The default `equibal animate` of the paper's case, solving and file writing aside: the GL context and
+// overlay, 72 frames rendered and streamed to the PNG, MP4 and GIF encoders on their threads. peak_MB is
+// the process's peak resident memory so far: run this row alone (--benchmark_filter=BM_Animation_Paper)
+// for the animation's own figure.
+void BM_Animation_Paper(benchmark::State& state) {
+    for (auto _ : state) {
+        render::FrameRenderer renderer(paper_solution(), frame_settings());
+        benchmark::DoNotOptimize(render::render_animation(renderer, render::EncoderSettings{}));
+    }
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    state.counters["peak_MB"] = static_cast<double>(usage.ru_maxrss) / 1024;
+}
+BENCHMARK(BM_Animation_Paper)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime()->UseRealTime();
+
+}  // namespace
+
 BENCHMARK_MAIN();

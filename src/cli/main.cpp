@@ -3,6 +3,7 @@
 //   exit 0 success (and --help, --version), 2 bad input or unwritable output (nothing written),
 //   1 anything else (a bug or a mechanism the solver cannot handle).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -17,8 +18,11 @@
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
 #include "io/results.hpp"
+#include "render/animation.hpp"
 #include "render/figures.hpp"
 #include "render/text.hpp"
+
+#include <unistd.h>
 
 namespace {
 
@@ -49,6 +53,19 @@ struct PlotOptions {
     std::string formats = "pdf,svg,png";
     int dpi = render::kDefaultDpi;
     double pose_deg = 60.0;
+};
+
+struct AnimateOptions {
+    std::string file;
+    std::string out;
+    std::optional<double> nu;
+    std::optional<int> states;
+    int frames = 72;
+    std::string resolution = "1280x720";
+    double fps = 24.0;
+    int gif_width = 640;
+    std::string gl = "auto";
+    bool quiet = false;
 };
 
 // ---------------------------------------------------------------------------------------------------------
@@ -187,6 +204,139 @@ int run_plot(const PlotOptions& options) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
+// animate
+
+constexpr int kMaxFrames = 3600;
+constexpr int kMinSide = 64, kMaxWidth = 7680, kMaxHeight = 4320;
+
+// "1280x720" -> {1280, 720}: both even (H.264 in 4:2:0) and within [64, 7680] x [64, 4320].
+std::pair<int, int> parse_resolution(const std::string& text) {
+    int width = 0, height = 0;
+    char separator = 0, rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &separator, &height, &rest) != 3 || separator != 'x')
+        throw io::InputError(fmt::format("--resolution: \"{}\" is not WIDTHxHEIGHT (e.g. 1280x720)", text));
+    if (width < kMinSide || width > kMaxWidth || height < kMinSide || height > kMaxHeight)
+        throw io::InputError(fmt::format("--resolution: {}x{} is outside [{}, {}] x [{}, {}]", width, height, kMinSide,
+                                         kMaxWidth, kMinSide, kMaxHeight));
+    if (width % 2 != 0 || height % 2 != 0)
+        throw io::InputError(fmt::format("--resolution: {}x{} has an odd side (H.264 in 4:2:0 needs even sides)", width, height));
+    return {width, height};
+}
+
+// Progress on stderr: a bar redrawn in place on a terminal, a line at each quarter otherwise.
+class ProgressReport {
+public:
+    explicit ProgressReport(bool quiet) : quiet_(quiet), terminal_(isatty(STDERR_FILENO) == 1) {}
+    void operator()(const render::Progress& p) {
+        if (quiet_) return;
+        if (terminal_) {
+            constexpr int kWidth = 30;
+            const int filled = p.total > 0 ? kWidth * p.encoded / p.total : kWidth;
+            fmt::print(stderr, "\r[{:=<{}}{:<{}}] {}/{} frames rendered, {} encoded{}", "", filled, "", kWidth - filled,
+                       p.rendered, p.total, p.encoded, p.finishing ? ", writing the MP4 and GIF" : "");
+            if (p.finishing && p.encoded == p.total) finished_line_ = true;
+            std::fflush(stderr);
+            return;
+        }
+        const int quarter = p.total > 0 ? 4 * p.encoded / p.total : 4;
+        if (quarter > last_quarter_ && !p.finishing) {
+            last_quarter_ = quarter;
+            fmt::print(stderr, "{}/{} frames rendered, {} encoded\n", p.rendered, p.total, p.encoded);
+        }
+        if (p.finishing && !finishing_said_) {
+            finishing_said_ = true;
+            fmt::print(stderr, "writing the MP4 and GIF\n");
+        }
+    }
+    ~ProgressReport() {
+        if (!quiet_ && terminal_ && finished_line_) fmt::print(stderr, "\n");
+    }
+
+private:
+    bool quiet_, terminal_;
+    int last_quarter_ = 0;
+    bool finishing_said_ = false, finished_line_ = false;
+};
+
+int run_animate(const AnimateOptions& options) {
+    // Every option is checked before anything is computed: bad input writes nothing.
+    if (options.frames < 2 || options.frames > kMaxFrames)
+        throw io::InputError(fmt::format("--frames: {} is outside [2, {}]", options.frames, kMaxFrames));
+    const auto [width, height] = parse_resolution(options.resolution);
+    if (!(options.fps >= 1.0 && options.fps <= 120.0))
+        throw io::InputError(fmt::format("--fps: {} is outside [1, 120]", options.fps));
+    if (options.gif_width < 16 || options.gif_width > width)
+        throw io::InputError(fmt::format("--gif-width: {} is outside [16, {}] (the frames' width)", options.gif_width, width));
+    render::gl::Backend backend = render::gl::Backend::automatic;
+    try {
+        backend = render::gl::parse_backend(options.gl);
+    } catch (const std::invalid_argument& e) {
+        throw io::InputError(fmt::format("--gl: {}", e.what()));
+    }
+    render::require_fonts();
+
+    Problem problem = load_problem(options.file);
+    io::apply_overrides(problem, options.nu, options.states);
+    const fs::path folder = output_folder(options.out, problem);
+    io::check_output_folder(folder);
+    fmt::print("equibal {}: animating {} from {} ({} frames of {}x{} at {} fps, GIF {} px wide)\n", EQUIBAL_VERSION,
+               problem.mechanism.name, source_label(options.file), options.frames, width, height, options.fps,
+               options.gif_width);
+    std::fflush(stdout);
+
+    const PreparedProblem prepared = prepare(problem);
+    const Solution solution = describe(prepared, balance(prepared, problem.settings.nu));
+
+    render::FrameSettings frame_settings;
+    frame_settings.frames = options.frames;
+    frame_settings.width = width;
+    frame_settings.height = height;
+    frame_settings.backend = backend;
+    std::unique_ptr<render::FrameRenderer> renderer;
+    try {
+        renderer = std::make_unique<render::FrameRenderer>(solution, frame_settings);
+    } catch (const render::gl::ContextError& e) {
+        throw std::runtime_error(fmt::format("--gl {}: {}", options.gl, e.what()));
+    }
+    for (const std::string& failure : renderer->backend_failures()) fmt::print("could not start {}\n", failure);
+    fmt::print("rendering with {}\n", renderer->context().description());
+    std::fflush(stdout);
+
+    render::EncoderSettings encoder_settings;
+    encoder_settings.fps = options.fps;
+    encoder_settings.gif_width = options.gif_width;
+    const auto start = std::chrono::steady_clock::now();
+    render::AnimationFiles animation;
+    {
+        ProgressReport report(options.quiet);
+        animation = render::render_animation(*renderer, encoder_settings, std::ref(report));
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    renderer.reset();
+
+    // The frames into frames/, then the videos beside it: each folder's files all or nothing.
+    std::vector<io::OutputFile> frames;
+    for (std::size_t k = 0; k < animation.frames.size(); ++k)
+        frames.push_back({fs::path(render::frame_file_name(static_cast<int>(k))).filename().string(), std::move(animation.frames[k])});
+    io::write_files(folder / "frames", frames);
+    // Frames of an earlier, longer run would pass for this one's: remove them.
+    std::error_code ignored;
+    for (int k = static_cast<int>(frames.size());; ++k) {
+        const fs::path stale = folder / render::frame_file_name(k);
+        if (!fs::exists(stale, ignored)) break;
+        fs::remove(stale, ignored);
+    }
+    const std::vector<io::OutputFile> videos = {{render::kMp4FileName, std::move(animation.mp4)},
+                                                {render::kGifFileName, std::move(animation.gif)}};
+    io::write_files(folder, videos);
+    fmt::print("\nrendered and encoded {} frames in {:.2f} s\n", frames.size(), seconds);
+    fmt::print("wrote {} ... {}, {}, {} to {}\n", render::frame_file_name(0),
+               render::frame_file_name(static_cast<int>(frames.size()) - 1), render::kMp4FileName, render::kGifFileName,
+               folder.string());
+    return 0;
+}
+
+// ---------------------------------------------------------------------------------------------------------
 // sweep
 
 void print_front(const std::vector<ParetoPoint>& front) {
@@ -273,6 +423,24 @@ int run(int argc, char** argv) {
     plot_app->add_option("--pose", plot.pose_deg, "crank angle at which mechanism.* and centre_of_mass.* draw the linkage [deg]")
         ->capture_default_str();
 
+    AnimateOptions animate;
+    double animate_nu = 0.0;
+    int animate_states = 0;
+    CLI::App* animate_app = app.add_subcommand(
+        "animate", "balance one mechanism and animate both designs over a turn: frames/*.png, animation.mp4, animation.gif");
+    animate_app->add_option("file", animate.file, "mechanism file (TOML); default: the paper's case");
+    animate_app->add_option("-o,--out", animate.out, "output folder; default: output/<name>/");
+    const CLI::Option* animate_nu_option =
+        animate_app->add_option("--nu", animate_nu, "weight of the shaking moment in Eq. 8, in [0, 1]");
+    const CLI::Option* animate_states_option =
+        animate_app->add_option("--states", animate_states, "crank angles over one turn, >= 3");
+    animate_app->add_option("--frames", animate.frames, "frames over one turn")->capture_default_str();
+    animate_app->add_option("--resolution", animate.resolution, "frame size WIDTHxHEIGHT [px]")->capture_default_str();
+    animate_app->add_option("--fps", animate.fps, "frames per second of the MP4 and the GIF")->capture_default_str();
+    animate_app->add_option("--gif-width", animate.gif_width, "width of the GIF [px]")->capture_default_str();
+    animate_app->add_option("--gl", animate.gl, "OpenGL backend: auto (EGL, then OSMesa), egl or osmesa")->capture_default_str();
+    animate_app->add_flag("-q,--quiet", animate.quiet, "no progress on stderr");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {  // --help, --version
@@ -288,6 +456,11 @@ int run(int argc, char** argv) {
         return run_solve(solve);
     }
     if (plot_app->parsed()) return run_plot(plot);
+    if (animate_app->parsed()) {
+        set_if_given(animate_nu_option, animate_nu, animate.nu);
+        set_if_given(animate_states_option, animate_states, animate.states);
+        return run_animate(animate);
+    }
     set_if_given(sweep_states_option, sweep_states, sweep.states);
     return run_sweep(sweep);
 }

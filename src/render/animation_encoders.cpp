@@ -44,9 +44,10 @@ bool write_png_rows(png_structp png, png_infop info, png_bytep* rows, int width,
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, level);
-    // The "up" filter alone: rows of line art repeat the row above, and one filter costs a fraction of
-    // libpng's adaptive choice among five.
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    // No row filter: on flat colour and line art deflate alone packs as well as the "up" filter (99 kB
+    // against 114 kB for a 1280 x 720 frame) in two thirds of the time, and libpng's adaptive choice
+    // among five filters costs several times more.
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     png_write_info(png, info);
     // Our words are B, G, R, A in memory on a little-endian machine (A, R, G, B on a big-endian one).
     if constexpr (std::endian::native == std::endian::little) {
@@ -267,10 +268,17 @@ Mp4Encoder::Mp4Encoder(int width, int height, double fps) : state_(std::make_uni
     c->colorspace = AVCOL_SPC_BT709;
     c->color_range = AVCOL_RANGE_MPEG;
     if (s.muxer.needs_global_header()) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    // superfast: x264's fastest preset that keeps CABAC and the 8x8 transform (ultrafast drops them and
+    // the files grow by a third). No B-frames: for frames that are mostly still they save nothing here
+    // (the file came out 4 % smaller without) and each one in flight holds a frame (26 MB less at the peak).
+    // No partitions below 16x16 for inter blocks: a quarter less time for 2 % more bytes. One thread: the
+    // animation already runs one encoder per core.
+    c->thread_count = 1;
     AVDictionary* options = nullptr;
-    av_dict_set(&options, "preset", "veryfast", 0);
+    av_dict_set(&options, "preset", "superfast", 0);
     av_dict_set(&options, "crf", "20", 0);
     av_dict_set(&options, "profile", "high", 0);
+    av_dict_set(&options, "x264-params", "bframes=0:partitions=none", 0);
     const int opened = avcodec_open2(c, x264, &options);
     av_dict_free(&options);
     check(opened, "cannot open the H.264 encoder");
@@ -283,8 +291,8 @@ Mp4Encoder::Mp4Encoder(int width, int height, double fps) : state_(std::make_uni
     check(avformat_write_header(s.muxer.format(), nullptr), "cannot write the MP4 header");
 
     // RGB to Y'CbCr with the BT.709 matrix into limited range, as the tags say (swscale's default is BT.601).
-    s.to_yuv.reset(sws_getContext(width, height, AV_PIX_FMT_RGB32, width, height, AV_PIX_FMT_YUV420P,
-                                  SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
+    s.to_yuv.reset(sws_getContext(width, height, AV_PIX_FMT_RGB32, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
+                                  nullptr, nullptr, nullptr));
     if (!s.to_yuv) throw std::runtime_error("swscale cannot convert RGB to yuv420p");
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(s.to_yuv.get(), bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
@@ -328,29 +336,164 @@ std::string Mp4Encoder::finish() {
 // ---------------------------------------------------------------------------------------------------------
 // GIF
 
-struct GifEncoder::State {
+namespace {
+
+// A frame kept until the GIF's palette exists, as its difference from the frame before: pairs of runs,
+// [unchanged pixels, changed pixels, the changed pixels...]. Between two frames of the animation only the
+// moving mechanism, a few numbers and the cursor change, so a frame takes a tenth of its size or less.
+std::vector<std::uint32_t> difference(const std::uint32_t* frame, const std::uint32_t* previous, std::size_t n) {
+    std::vector<std::uint32_t> out;
+    std::size_t i = 0;
+    while (i < n) {
+        std::size_t same = i;
+        if (previous != nullptr)
+            while (same < n && frame[same] == previous[same]) ++same;
+        std::size_t changed = same;
+        // A changed run ends at the first stretch of 4 unchanged pixels (shorter stretches cost less inline).
+        while (changed < n) {
+            if (previous != nullptr && frame[changed] == previous[changed]) {
+                std::size_t k = changed;
+                while (k < n && k < changed + 4 && frame[k] == previous[k]) ++k;
+                if (k == n || k == changed + 4) break;
+                changed = k;
+            } else {
+                ++changed;
+            }
+        }
+        out.push_back(static_cast<std::uint32_t>(same - i));
+        out.push_back(static_cast<std::uint32_t>(changed - same));
+        out.insert(out.end(), frame + same, frame + changed);
+        i = changed;
+    }
+    return out;
+}
+
+// Applies a difference to the frame before, in place.
+void apply_difference(const std::vector<std::uint32_t>& d, std::uint32_t* frame) {
+    std::size_t i = 0, at = 0;
+    while (at < d.size()) {
+        i += d[at];
+        const std::size_t changed = d[at + 1];
+        std::copy_n(d.begin() + static_cast<std::ptrdiff_t>(at + 2), changed, frame + i);
+        i += changed;
+        at += 2 + changed;
+    }
+}
+
+// A filter graph of named buffer sources and one sink of `formats`, from a description such as
+// "[in]palettegen=stats_mode=diff[out]".
+struct FilterGraph {
     GraphPtr graph{avfilter_graph_alloc()};
-    AVFilterContext* source = nullptr;
+    std::vector<AVFilterContext*> sources;
     AVFilterContext* sink = nullptr;
+
+    FilterGraph(const std::vector<std::pair<std::string, std::string>>& named_sources, const std::string& filters,
+                const std::vector<AVPixelFormat>& formats) {
+        if (!graph) throw std::bad_alloc();
+        InOutPtr outputs;  // the sources' open pads, chained
+        for (auto it = named_sources.rbegin(); it != named_sources.rend(); ++it) {
+            AVFilterContext* source = nullptr;
+            check(avfilter_graph_create_filter(&source, avfilter_get_by_name("buffer"), it->first.c_str(),
+                                               it->second.c_str(), nullptr, graph.get()),
+                  "cannot make a frame source for the GIF");
+            sources.insert(sources.begin(), source);
+            InOutPtr pad(avfilter_inout_alloc());
+            if (!pad) throw std::bad_alloc();
+            pad->name = av_strdup(it->first.c_str());
+            pad->filter_ctx = source;
+            pad->next = outputs.release();
+            outputs = std::move(pad);
+        }
+        check(avfilter_graph_create_filter(&sink, avfilter_get_by_name("buffersink"), "out", nullptr, nullptr, graph.get()),
+              "cannot make the GIF's frame sink");
+        std::vector<AVPixelFormat> list = formats;
+        list.push_back(AV_PIX_FMT_NONE);
+        check(av_opt_set_int_list(sink, "pix_fmts", list.data(), AV_PIX_FMT_NONE, AV_OPT_SEARCH_CHILDREN),
+              "cannot choose the GIF filters' output format");
+        InOutPtr inputs(avfilter_inout_alloc());
+        if (!inputs) throw std::bad_alloc();
+        inputs->name = av_strdup("out");
+        inputs->filter_ctx = sink;
+        AVFilterInOut* raw_inputs = inputs.release();
+        AVFilterInOut* raw_outputs = outputs.release();
+        const int parsed = avfilter_graph_parse_ptr(graph.get(), filters.c_str(), &raw_inputs, &raw_outputs, nullptr);
+        inputs.reset(raw_inputs);
+        outputs.reset(raw_outputs);
+        check(parsed, "cannot build the GIF filters");
+        check(avfilter_graph_config(graph.get(), nullptr), "cannot configure the GIF filters");
+    }
+
+    void push(int source, AVFrame* frame) {  // nullptr: the end of that source's stream
+        check(av_buffersrc_add_frame_flags(sources[static_cast<std::size_t>(source)], frame, AV_BUFFERSRC_FLAG_PUSH),
+              "the GIF filters failed");
+    }
+    // A frame from the sink, or false when it has none yet (or no more).
+    bool pull(AVFrame* frame) {
+        const int status = av_buffersink_get_frame(sink, frame);
+        if (status == AVERROR(EAGAIN) || status == AVERROR_EOF) return false;
+        check(status, "the GIF filters failed");
+        return true;
+    }
+};
+
+std::string buffer_arguments(int width, int height, AVRational time_base) {
+    return "video_size=" + std::to_string(width) + "x" + std::to_string(height) +
+           ":pix_fmt=" + std::to_string(static_cast<int>(AV_PIX_FMT_RGB32)) + ":time_base=" +
+           std::to_string(time_base.num) + "/" + std::to_string(time_base.den) + ":pixel_aspect=1/1";
+}
+
+}  // namespace
+
+struct GifEncoder::State {
+    double fps;
+    AVRational time_base;         // of the frames: 1/fps
+    int width, height;            // of the frames given
+    int gif_width, gif_height;    // of the GIF
+    int factor = 0;               // > 0: the GIF is the frames reduced by this whole factor (box filter)
+    SwsPtr to_gif;                // otherwise: swscale's area filter
+    std::unique_ptr<FilterGraph> statistics;  // palettegen, fed as the frames come
+    std::vector<std::vector<std::uint32_t>> held;  // the frames at the GIF's size, as differences
+    // The frame being added and the one before it (what its difference is from), at the GIF's size. Reused:
+    // a fresh megabyte per frame, freed while the small differences are kept, fragments the heap and the
+    // process's memory grows by a frame per frame.
+    std::vector<std::uint32_t> current, last;
+    bool has_last = false;
+    // The frames handed to the filters come from a pool for the same reason.
+    struct PoolDeleter {
+        void operator()(AVBufferPool* p) const { av_buffer_pool_uninit(&p); }
+    };
+    std::unique_ptr<AVBufferPool, PoolDeleter> pool;
     MemoryMuxer muxer{"gif"};
     CodecContextPtr codec;
     AVStream* stream = nullptr;
     PacketPtr packet{av_packet_alloc()};
     FramePtr filtered{av_frame_alloc()};
-    double fps;
-    std::int64_t next_pts = 0;
-    int width, height;
 
     // The GIF's frame k starts at round(100 k / fps) centiseconds: whole delays that add up to the duration.
     std::int64_t centiseconds(std::int64_t k) const { return std::llround(100.0 * static_cast<double>(k) / fps); }
+
+    FramePtr frame_of(const std::vector<std::uint32_t>& pixels, std::int64_t pts) const {
+        FramePtr f(av_frame_alloc());
+        if (!f) throw std::bad_alloc();
+        f->format = AV_PIX_FMT_RGB32;
+        f->width = gif_width;
+        f->height = gif_height;
+        f->buf[0] = av_buffer_pool_get(pool.get());
+        if (f->buf[0] == nullptr) throw std::bad_alloc();
+        f->data[0] = f->buf[0]->data;
+        f->linesize[0] = gif_width * 4;
+        std::copy(pixels.begin(), pixels.end(), reinterpret_cast<std::uint32_t*>(f->data[0]));
+        f->pts = pts;
+        return f;
+    }
 
     void open_encoder() {
         const AVCodec* gif = avcodec_find_encoder(AV_CODEC_ID_GIF);
         if (gif == nullptr) throw std::runtime_error("this FFmpeg has no GIF encoder");
         codec.reset(avcodec_alloc_context3(gif));
         if (!codec) throw std::bad_alloc();
-        codec->width = av_buffersink_get_w(sink);
-        codec->height = av_buffersink_get_h(sink);
+        codec->width = gif_width;
+        codec->height = gif_height;
         codec->pix_fmt = AV_PIX_FMT_PAL8;
         codec->time_base = AVRational{1, 100};
         check(avcodec_open2(codec.get(), gif, nullptr), "cannot open the GIF encoder");
@@ -365,62 +508,42 @@ struct GifEncoder::State {
         check(written, "cannot write the GIF header");
     }
 
-    // Encodes every frame the filter graph has ready (all of them, once palettegen has seen the end).
-    void drain_filter() {
-        for (;;) {
-            const int status = av_buffersink_get_frame(sink, filtered.get());
-            if (status == AVERROR(EAGAIN) || status == AVERROR_EOF) return;
-            check(status, "the GIF filters failed");
-            const std::int64_t k = filtered->pts;  // in 1/fps
-            filtered->pts = centiseconds(k);
-            const std::int64_t duration = centiseconds(k + 1) - centiseconds(k);
-            encode(codec.get(), stream, muxer.format(), filtered.get(), packet.get(),
-                   [duration](AVPacket* p) { p->duration = duration; });
-            av_frame_unref(filtered.get());
-        }
+    void encode_paletted(AVFrame* frame) {
+        const std::int64_t k = frame->pts;  // in 1/fps
+        frame->pts = centiseconds(k);
+        const std::int64_t duration = centiseconds(k + 1) - centiseconds(k);
+        encode(codec.get(), stream, muxer.format(), frame, packet.get(), [duration](AVPacket* p) { p->duration = duration; });
     }
 };
 
 GifEncoder::GifEncoder(int width, int height, double fps, int gif_width) : state_(std::make_unique<State>()) {
     State& s = *state_;
-    if (gif_width < 2) throw std::invalid_argument("the GIF must be at least 2 pixels wide");
-    if (!s.graph || !s.packet || !s.filtered) throw std::bad_alloc();
+    if (gif_width < 2 || gif_width > width) throw std::invalid_argument("the GIF's width must be in [2, the frames' width]");
+    if (!s.packet || !s.filtered) throw std::bad_alloc();
     s.width = width;
     s.height = height;
-    const AVRational rate = frame_rate(fps);
+    s.gif_width = gif_width;
+    // A whole reduction factor (1280 -> 640) is an exact box filter over f x f pixels, several times faster
+    // than swscale's filters and as sharp for line art at half size; any other width goes through swscale.
+    if (width % gif_width == 0 && height % (width / gif_width) == 0) {
+        s.factor = width / gif_width;
+        s.gif_height = height / s.factor;
+    } else {
+        s.gif_height = std::max(1, static_cast<int>(std::lround(static_cast<double>(height) * gif_width / width)));
+        s.to_gif.reset(sws_getContext(width, height, AV_PIX_FMT_RGB32, gif_width, s.gif_height, AV_PIX_FMT_RGB32, SWS_AREA,
+                                      nullptr, nullptr, nullptr));
+        if (!s.to_gif) throw std::runtime_error("swscale cannot scale the frames to the GIF's size");
+    }
     s.fps = fps;
-    const std::string source_arguments = "video_size=" + std::to_string(width) + "x" + std::to_string(height) +
-                                         ":pix_fmt=" + std::to_string(static_cast<int>(AV_PIX_FMT_RGB32)) +
-                                         ":time_base=" + std::to_string(rate.den) + "/" + std::to_string(rate.num) +
-                                         ":pixel_aspect=1/1";
-    check(avfilter_graph_create_filter(&s.source, avfilter_get_by_name("buffer"), "in", source_arguments.c_str(),
-                                       nullptr, s.graph.get()),
-          "cannot make the GIF's frame source");
-    check(avfilter_graph_create_filter(&s.sink, avfilter_get_by_name("buffersink"), "out", nullptr, nullptr,
-                                       s.graph.get()),
-          "cannot make the GIF's frame sink");
-    const AVPixelFormat pal8[] = {AV_PIX_FMT_PAL8, AV_PIX_FMT_NONE};
-    check(av_opt_set_int_list(s.sink, "pix_fmts", pal8, AV_PIX_FMT_NONE, AV_OPT_SEARCH_CHILDREN),
-          "cannot ask the GIF filters for paletted frames");
-
-    // Lanczos keeps the thin lines crisp at half size; sierra2_4a error diffusion hides the palette's steps
-    // in the antialiased edges; diff_mode=rectangle re-dithers only the part of a frame that changed.
-    const std::string filters = "scale=" + std::to_string(gif_width) +
-                                ":-1:flags=lanczos,split[a][b];[a]palettegen=stats_mode=diff[p];"
-                                "[b][p]paletteuse=dither=sierra2_4a:diff_mode=rectangle";
-    InOutPtr outputs(avfilter_inout_alloc()), inputs(avfilter_inout_alloc());
-    if (!outputs || !inputs) throw std::bad_alloc();
-    outputs->name = av_strdup("in");
-    outputs->filter_ctx = s.source;
-    inputs->name = av_strdup("out");
-    inputs->filter_ctx = s.sink;
-    AVFilterInOut* raw_inputs = inputs.release();
-    AVFilterInOut* raw_outputs = outputs.release();
-    const int parsed = avfilter_graph_parse_ptr(s.graph.get(), filters.c_str(), &raw_inputs, &raw_outputs, nullptr);
-    inputs.reset(raw_inputs);
-    outputs.reset(raw_outputs);
-    check(parsed, "cannot build the GIF filters");
-    check(avfilter_graph_config(s.graph.get(), nullptr), "cannot configure the GIF filters");
+    s.time_base = av_inv_q(frame_rate(fps));
+    const std::size_t pixels = static_cast<std::size_t>(gif_width) * static_cast<std::size_t>(s.gif_height);
+    s.current.resize(pixels);
+    s.last.resize(pixels);
+    s.pool.reset(av_buffer_pool_init(pixels * 4 + AV_INPUT_BUFFER_PADDING_SIZE, nullptr));
+    if (!s.pool) throw std::bad_alloc();
+    s.statistics = std::make_unique<FilterGraph>(
+        std::vector<std::pair<std::string, std::string>>{{"in", buffer_arguments(gif_width, s.gif_height, s.time_base)}},
+        "[in]palettegen=stats_mode=diff[out]", std::vector<AVPixelFormat>{AV_PIX_FMT_RGB32});
     s.open_encoder();
 }
 
@@ -429,20 +552,89 @@ GifEncoder::~GifEncoder() = default;
 void GifEncoder::add(FrameView frame) {
     State& s = *state_;
     if (frame.width != s.width || frame.height != s.height) throw std::invalid_argument("a frame of another size");
-    // The graph keeps a reference to what it is given until it has scaled it: hand it its own copy.
-    FramePtr copy = allocate_frame(AV_PIX_FMT_RGB32, frame.width, frame.height);
-    const std::uint8_t* source[4] = {reinterpret_cast<const std::uint8_t*>(frame.pixels), nullptr, nullptr, nullptr};
-    const int stride[4] = {frame.width * 4, 0, 0, 0};
-    av_image_copy(copy->data, copy->linesize, source, stride, AV_PIX_FMT_RGB32, frame.width, frame.height);
-    copy->pts = s.next_pts++;
-    check(av_buffersrc_add_frame_flags(s.source, copy.get(), AV_BUFFERSRC_FLAG_PUSH), "the GIF filters failed");
-    s.drain_filter();
+    std::vector<std::uint32_t>& small = s.current;
+    if (s.factor == 2) {
+        // Halving, the default: the four bytes of a pixel summed two at a time in 16-bit lanes of one word
+        // (at most 4 x 255 each, so no lane overflows), rounded, shifted back.
+        constexpr std::uint32_t kLanes = 0x00FF00FFu;
+        for (int y = 0; y < s.gif_height; ++y) {
+            const std::uint32_t* top = frame.pixels + static_cast<std::ptrdiff_t>(2 * y) * frame.width;
+            const std::uint32_t* bottom = top + frame.width;
+            std::uint32_t* out = small.data() + static_cast<std::ptrdiff_t>(y) * s.gif_width;
+            for (int x = 0; x < s.gif_width; ++x) {
+                const std::uint32_t a = top[2 * x], b = top[2 * x + 1], c = bottom[2 * x], d = bottom[2 * x + 1];
+                const std::uint32_t even = (a & kLanes) + (b & kLanes) + (c & kLanes) + (d & kLanes) + 0x00020002u;
+                const std::uint32_t odd =
+                    ((a >> 8) & kLanes) + ((b >> 8) & kLanes) + ((c >> 8) & kLanes) + ((d >> 8) & kLanes) + 0x00020002u;
+                out[x] = ((even >> 2) & kLanes) | (((odd >> 2) & kLanes) << 8);
+            }
+        }
+    } else if (s.factor > 0) {
+        const int f = s.factor;
+        const std::uint32_t area = static_cast<std::uint32_t>(f * f);
+        for (int y = 0; y < s.gif_height; ++y) {
+            std::uint32_t* out = small.data() + static_cast<std::ptrdiff_t>(y) * s.gif_width;
+            for (int x = 0; x < s.gif_width; ++x) {
+                std::uint32_t sum[4] = {0, 0, 0, 0};
+                for (int dy = 0; dy < f; ++dy) {
+                    const std::uint32_t* row = frame.pixels + static_cast<std::ptrdiff_t>(y * f + dy) * frame.width + x * f;
+                    for (int dx = 0; dx < f; ++dx)
+                        for (int c = 0; c < 4; ++c) sum[c] += (row[dx] >> (8 * c)) & 0xFFu;
+                }
+                std::uint32_t pixel = 0;
+                for (int c = 0; c < 4; ++c) pixel |= ((sum[c] + area / 2) / area) << (8 * c);
+                out[x] = pixel;
+            }
+        }
+    } else {
+        const std::uint8_t* source[1] = {reinterpret_cast<const std::uint8_t*>(frame.pixels)};
+        const int stride[1] = {frame.width * 4};
+        std::uint8_t* target[1] = {reinterpret_cast<std::uint8_t*>(small.data())};
+        const int target_stride[1] = {s.gif_width * 4};
+        sws_scale(s.to_gif.get(), source, stride, 0, frame.height, target, target_stride);
+    }
+    // palettegen counts the colours now; the frame itself waits, small, for the palette.
+    FramePtr counted = s.frame_of(small, static_cast<std::int64_t>(s.held.size()));
+    s.statistics->push(0, counted.get());
+    s.held.push_back(difference(small.data(), s.has_last ? s.last.data() : nullptr, small.size()));
+    std::swap(s.current, s.last);
+    s.has_last = true;
 }
 
 std::string GifEncoder::finish() {
     State& s = *state_;
-    check(av_buffersrc_add_frame_flags(s.source, nullptr, 0), "the GIF filters failed");  // end of stream
-    s.drain_filter();
+    s.statistics->push(0, nullptr);
+    FramePtr palette(av_frame_alloc());
+    if (!palette) throw std::bad_alloc();
+    if (!s.statistics->pull(palette.get())) throw std::runtime_error("palettegen gave no palette");
+    s.statistics.reset();
+
+    // Ordered (Bayer) dithering: a fixed pattern, so that what does not move stays the same from frame to
+    // frame (error diffusion makes still areas shimmer and defeats the GIF's frame-difference packing), at
+    // a fraction of error diffusion's cost; diff_mode=rectangle maps only the part of a frame that changed.
+    FilterGraph mapping({{"frames", buffer_arguments(s.gif_width, s.gif_height, s.time_base)},
+                         {"palette", buffer_arguments(palette->width, palette->height, s.time_base)}},
+                        "[frames][palette]paletteuse=dither=bayer:bayer_scale=3:diff_mode=rectangle[out]",
+                        {AV_PIX_FMT_PAL8});
+    palette->pts = 0;
+    mapping.push(1, palette.get());
+    mapping.push(1, nullptr);
+    std::vector<std::uint32_t>& frame = s.current;
+    for (std::size_t k = 0; k < s.held.size(); ++k) {
+        apply_difference(s.held[k], frame.data());
+        std::vector<std::uint32_t>().swap(s.held[k]);  // freed as it goes
+        FramePtr f = s.frame_of(frame, static_cast<std::int64_t>(k));
+        mapping.push(0, f.get());
+        while (mapping.pull(s.filtered.get())) {
+            s.encode_paletted(s.filtered.get());
+            av_frame_unref(s.filtered.get());
+        }
+    }
+    mapping.push(0, nullptr);
+    while (mapping.pull(s.filtered.get())) {
+        s.encode_paletted(s.filtered.get());
+        av_frame_unref(s.filtered.get());
+    }
     encode(s.codec.get(), s.stream, s.muxer.format(), nullptr, s.packet.get(), [](AVPacket*) {});
     check(av_write_trailer(s.muxer.format()), "cannot finish the GIF");
     return s.muxer.take();

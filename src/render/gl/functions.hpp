@@ -61,7 +61,12 @@ namespace equibal::render::gl {
     X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                   \
     X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
     X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                   \
-    X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
+    X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                           \
+    X(PFNGLGENTEXTURESPROC, GenTextures)                                   \
+    X(PFNGLBINDTEXTUREPROC, BindTexture)                                   \
+    X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                     \
+    X(PFNGLDELETETEXTURESPROC, DeleteTextures)                             \
+    X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)
 
 struct Functions {
 #define EQUIBAL_GL_MEMBER(type, name) type name = nullptr;

@@ -28,10 +28,14 @@ public:
     int height() const { return height_; }
     Antialiasing antialiasing() const { return antialiasing_; }
 
-    // Clears to `background` (opaque), draws `shapes` in order and reads the image into `pixels`:
-    // width * height values in Cairo's CAIRO_FORMAT_ARGB32 (premultiplied 0xAARRGGBB in native byte
-    // order), top row first, stride width * 4 bytes.
+    // Clears to `background` (opaque), or copies the background image when one is set, draws `shapes` in
+    // order and reads the image into `pixels`: width * height values in Cairo's CAIRO_FORMAT_ARGB32
+    // (premultiplied 0xAARRGGBB in native byte order), top row first, stride width * 4 bytes.
     void render(const ShapeList& shapes, Rgba background, std::uint32_t* pixels);
+
+    // An image (same layout as render's) that every render starts from: the parts of a frame that never
+    // change, drawn once. A copy inside the driver costs a fraction of drawing them again.
+    void set_background_image(const std::uint32_t* pixels);
 
 private:
     struct Objects;

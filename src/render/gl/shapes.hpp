@@ -2,8 +2,9 @@
 // 2-D shapes for the GL renderer, in pixel coordinates of the image: x to the right, y down, pixel (i, j)
 // covering [i, i+1] x [j, j+1] (Cairo's convention, so that GL shapes and Cairo overlays line up).
 //
-// Every shape is drawn as one screen-aligned quad around it; its fragment shader evaluates the shape's
-// signed distance d (negative inside, in pixels) and takes clamp(0.5 - d, 0, 1) as the pixel's coverage:
+// Every shape is drawn as a tight quad around it (an arc as several, one per sector); its fragment shader
+// evaluates the shape's signed distance d (negative inside, in pixels) and takes clamp(0.5 - d, 0, 1) as
+// the pixel's coverage:
 // the exact area of a pixel cut by a straight edge through its centre, and a smooth edge everywhere else
 // (analytic antialiasing, no multisampling). A shape has a fill and an outline: the outline is the band
 // -outline_width < d < 0 just inside the edge.
@@ -32,6 +33,11 @@ enum class ShapeKind : std::int32_t {
                          // down-left and the ring in the fill colour, the other two quarters in the outline colour
 };
 
+// The pixel-space box a shape's quad covers (its extent plus a pixel for the antialiased edge).
+struct Bounds {
+    float x0, y0, x1, y1;
+};
+
 struct Shape {
     ShapeKind kind = ShapeKind::disc;
     Point a, b, c;
@@ -40,6 +46,8 @@ struct Shape {
     Rgba fill;
     Rgba outline{0.f, 0.f, 0.f, 0.f};
     float outline_width = 0.f;  // [px]
+    // Nothing is drawn outside this box (the shape's quad is cut to it): keeps a panel's shapes in their panel.
+    Bounds clip{-1e30f, -1e30f, 1e30f, 1e30f};
 };
 
 // Shapes are drawn in order, each over the ones before (premultiplied "over" blending).
@@ -53,11 +61,5 @@ Shape triangle(Point a, Point b, Point c, Rgba fill, float outline_width = 0.f, 
 Shape box(Point centre, float half_length, float half_height, float angle, float corner, Rgba fill,
           float outline_width = 0.f, Rgba outline = {0, 0, 0, 0});
 Shape quartered_disc(Point centre, float radius, Rgba colour, Rgba other, float ring_width);
-
-// The pixel-space box a shape's quad covers (its extent plus a pixel for the antialiased edge).
-struct Bounds {
-    float x0, y0, x1, y1;
-};
-Bounds bounds(const Shape& shape);
 
 }  // namespace equibal::render::gl

@@ -1,0 +1,283 @@
+#include "animation_frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "figures.hpp"
+#include "text.hpp"
+
+namespace equibal::render {
+namespace {
+
+using std::string;
+
+const string kTau(greek::kTau);
+const string kVarphi(greek::kVarphi);
+const string kNu(greek::kNu);
+const string kNm = "N" + string(kThinSpace) + "m";
+
+// A number with a real minus sign.
+string number(double value, int decimals) {
+    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0"
+    string text = fmt::format("{:.{}f}", std::abs(value), decimals);
+    return value < 0 ? string(kMinus) + text : text;
+}
+
+// Enough decimals for three significant digits, none for large values.
+int decimals_for(double magnitude) {
+    if (magnitude >= 100) return 0;
+    if (magnitude >= 10) return 1;
+    return 2;
+}
+
+// 1, 2 or 5 times a power of ten, the nearest at or below `value`.
+double round_down_nice(double value) {
+    const double power = std::pow(10.0, std::floor(std::log10(value)));
+    for (double m : {5.0, 2.0, 1.0})
+        if (m * power <= value) return m * power;
+    return power;
+}
+
+string force_label(double newtons) {
+    return newtons >= 1000 ? number(newtons / 1000, newtons >= 10000 ? 0 : (std::fmod(newtons, 1000) == 0 ? 0 : 1)) +
+                                 string(kThinSpace) + "kN"
+                           : number(newtons, 0) + string(kThinSpace) + "N";
+}
+
+// The strip's panels: Fig. 3's, with short axis labels (the strip is short) and no legend or notes of their
+// own (the frame's legend names the designs).
+Plot strip_panel(const Solution& s, int component) {
+    Plot p = fig3_panel(s, component);
+    p.legend = false;
+    p.notes.clear();
+    static const string labels[3] = {kTau + "_{sh} [" + kNm + "]", "<i>F</i>_{sh,<i>x</i>} [N]",
+                                     "<i>F</i>_{sh,<i>y</i>} [N]"};
+    p.y.label = labels[component];
+    p.x.label = kVarphi + " [" + string(kDegree) + "]";
+    return p;
+}
+
+double shaking_component(const Screw& w, int component) { return w[component]; }
+
+}  // namespace
+
+FrameRenderer::FrameRenderer(const Solution& solution, const FrameSettings& settings)
+    : scene_(solution, settings.frames, settings.width, settings.height),
+      context_(gl::open_context(settings.backend, settings.libraries)),
+      shapes_(std::make_unique<gl::ShapeRenderer>(*context_.context, settings.width, settings.height,
+                                                  settings.antialiasing)),
+      points_to_pixels_(2.0 * scene_.unit()) {
+    require_fonts();
+    const int w = scene_.width(), h = scene_.height();
+    std::vector<std::uint32_t> background(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    const Colour& b = kBackgroundColour;
+    shapes_->render(scene_.background_shapes(), {float(b.r), float(b.g), float(b.b), 1.0f}, background.data());
+    {
+        SurfacePtr surface(cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(background.data()),
+                                                               CAIRO_FORMAT_ARGB32, w, h, w * 4));
+        CairoPtr cr(cairo_create(surface.get()));
+        cairo_scale(cr.get(), points_to_pixels_, points_to_pixels_);
+        draw_background_text(cr.get());
+        cr.reset();
+        cairo_surface_flush(surface.get());
+    }
+    shapes_->set_background_image(background.data());
+}
+
+FrameRenderer::~FrameRenderer() = default;
+
+void FrameRenderer::render_mechanism(int frame, std::uint32_t* pixels) {
+    const Colour& b = kBackgroundColour;
+    shapes_->render(scene_.shapes(frame), {float(b.r), float(b.g), float(b.b), 1.0f}, pixels);
+}
+
+void FrameRenderer::render(int frame, std::uint32_t* pixels) {
+    if (frame < 0 || frame >= scene_.frames()) throw std::out_of_range("no such frame");
+    render_mechanism(frame, pixels);
+    const int w = scene_.width(), h = scene_.height();
+    SurfacePtr target(cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(pixels), CAIRO_FORMAT_ARGB32,
+                                                          w, h, w * 4));
+    CairoPtr cr(cairo_create(target.get()));
+    cairo_scale(cr.get(), points_to_pixels_, points_to_pixels_);
+    draw_frame_text(cr.get(), frame);
+    cr.reset();
+    cairo_surface_flush(target.get());
+}
+
+SurfacePtr FrameRenderer::render_surface(int frame) {
+    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, scene_.width(), scene_.height()));
+    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) throw std::bad_alloc();
+    cairo_surface_flush(surface.get());
+    if (cairo_image_surface_get_stride(surface.get()) != scene_.width() * 4)
+        throw std::runtime_error("unexpected Cairo stride");
+    render(frame, reinterpret_cast<std::uint32_t*>(cairo_image_surface_get_data(surface.get())));
+    cairo_surface_mark_dirty(surface.get());
+    return surface;
+}
+
+// Titles, the separator between the panels, the legend and the strip's plots: the same in every frame.
+void FrameRenderer::draw_background_text(cairo_t* cr) {
+    const Solution& s = scene_.solution();
+    const double k = points_to_pixels_;
+    auto pt = [k](double pixels) { return pixels / k; };
+
+    // Panel titles in the design's colour, with its peaks under them.
+    for (int panel : {kInitialPanel, kBalancedPanel}) {
+        const PixelBox& box = scene_.panel(panel);
+        const DesignSolution& d = scene_.design(panel);
+        TextStyle title;
+        title.size = 11.0;
+        title.colour = scene_.colour(panel);
+        title.v = VAlign::Baseline;
+        const string name = panel == kInitialPanel ? "Initial design <i>z</i>_{0}"
+                                                   : "Balanced design (" + kNu + " = " + number(s.nu, 2) + ")";
+        draw_text(cr, name, pt(box.x) + 10, pt(scene_.title_band().bottom()) - 6, title);
+        double peak_force = 0;
+        for (const Screw& w : d.shaking) peak_force = std::max(peak_force, Eigen::Vector2d(w[1], w[2]).norm());
+        TextStyle note;
+        note.size = kTickLabelSize;
+        note.colour = kLinkageColour;
+        note.v = VAlign::Top;
+        draw_text(cr,
+                  "peak |<i>F</i>_{sh}| " + number(peak_force, 0) + string(kThinSpace) + "N, peak |" + kTau + "_{sh}| " +
+                      number(d.peak.torque, decimals_for(d.peak.torque)) + string(kThinSpace) + kNm,
+                  pt(box.x) + 10, pt(box.y) + 2, note);
+    }
+    // A hairline between the panels.
+    set_colour(cr, kGridColour);
+    cairo_set_line_width(cr, 0.6);
+    const double middle = pt(scene_.panel(kBalancedPanel).x);
+    cairo_move_to(cr, middle, pt(scene_.panel(0).y) + 4);
+    cairo_line_to(cr, middle, pt(scene_.panel(0).bottom()) - 4);
+    cairo_stroke(cr);
+
+    // The legend: what the symbols are, the force scale, the designs' line styles.
+    {
+        const PixelBox& band = scene_.legend_band();
+        const double y = pt(band.y + 0.5 * band.height);
+        TextStyle text;
+        text.size = kTickLabelSize + 0.5;
+        text.v = VAlign::Middle;
+        double x = 10;
+        auto label = [&](const string& markup) {
+            const TextBox b = draw_text(cr, markup, x, y, text);
+            x += b.width + 14;
+        };
+        const double disc = pt(scene_.disc_radius(1.0));
+        set_colour(cr, kLinkageColour);
+        cairo_set_line_width(cr, 0.7);
+        cairo_arc(cr, x + disc, y, disc, 0, 2 * M_PI);
+        cairo_stroke(cr);
+        cairo_arc(cr, x + 3 * disc + 2, y, disc, 0, 2 * M_PI);
+        cairo_fill(cr);
+        x += 4 * disc + 6;
+        label("equimomental point masses, <i>m</i>/3 each (area " + string("\u221D") + " mass)");
+        draw_marker(cr, Marker::CentreOfMass, x + 3, y, 6, kLinkageColour, true);
+        x += 10;
+        label("centre of mass: link, mechanism (and its locus)");
+        // Force scale: an arrow of a round number of newtons, at the scale of both panels.
+        if (scene_.force_scale() > 0) {
+            const double newtons = round_down_nice(50.0 * scene_.unit() / scene_.force_scale());
+            const double length = pt(newtons * scene_.force_scale());
+            set_colour(cr, kTextColour);
+            cairo_set_line_width(cr, pt(3.2 * scene_.unit()));
+            cairo_move_to(cr, x, y);
+            cairo_line_to(cr, x + length - pt(13 * scene_.unit()), y);
+            cairo_stroke(cr);
+            cairo_move_to(cr, x + length, y);
+            cairo_line_to(cr, x + length - pt(13 * scene_.unit()), y - pt(6 * scene_.unit()));
+            cairo_line_to(cr, x + length - pt(13 * scene_.unit()), y + pt(6 * scene_.unit()));
+            cairo_close_path(cr);
+            cairo_fill(cr);
+            x += length + 5;
+            label("shaking force on the base, " + force_label(newtons) + "; arc: moment about " +
+                  s.points[static_cast<std::size_t>(scene_.pivot())].name);
+        }
+        std::vector<LegendEntry> designs = {{"initial", kInitialColour, kInitialDash},
+                                            {"balanced", kBalancedColour, kBalancedDash}};
+        PlotStyle style;
+        style.label_size = text.size;
+        const Rect size = legend_size(cr, designs, true, style);
+        draw_legend(cr, designs, pt(band.right()) - 10 - size.width, y - 0.5 * size.height, true, style);
+    }
+
+    // The strip: Fig. 3's three panels, their axes aligned.
+    {
+        const PixelBox& strip = scene_.strip();
+        const double pad = 6, gap = 14;
+        const double width = (pt(strip.width) - 2 * pad - 2 * gap) / 3;
+        std::vector<Plot> plots;
+        std::vector<Rect> outer;
+        Margins margins{0, 0, 0, 0};
+        for (int c = 0; c < 3; ++c) {
+            plots.push_back(strip_panel(s, c));
+            outer.push_back({pad + c * (width + gap), pt(strip.y) + 2, width, pt(strip.height) - 6});
+            const Margins m = plot_margins(cr, plots.back(), outer.back());
+            margins = {std::max(margins.left, m.left), std::max(margins.right, m.right), std::max(margins.top, m.top),
+                       std::max(margins.bottom, m.bottom)};
+        }
+        strip_axes_.clear();
+        for (int c = 0; c < 3; ++c) strip_axes_.push_back(draw_plot(cr, plots[c], outer[c], PlotStyle{}, margins));
+    }
+}
+
+// The crank angle, each panel's current loads, the strip's cursor and current values.
+void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
+    const double k = points_to_pixels_;
+    auto pt = [k](double pixels) { return pixels / k; };
+    const double angle = scene_.crank_angle_deg(frame);
+
+    TextStyle big;
+    big.size = 12.0;
+    big.v = VAlign::Baseline;
+    const double centre = pt(0.5 * scene_.width()), baseline = pt(scene_.title_band().bottom()) - 6;
+    big.h = HAlign::Right;
+    draw_text(cr, kVarphi + " = ", centre, baseline, big);
+    big.h = HAlign::Left;
+    draw_text(cr, number(angle, angle == std::round(angle) ? 0 : 1) + string(kDegree), centre, baseline, big);
+
+    const string pivot = scene_.solution().points[static_cast<std::size_t>(scene_.pivot())].name;
+    for (int panel : {kInitialPanel, kBalancedPanel}) {
+        const PixelBox& box = scene_.panel(panel);
+        const DesignPose pose = scene_.pose(panel, frame);
+        TextStyle text;
+        text.size = kLabelSize;
+        text.v = VAlign::Baseline;
+        const double x = pt(box.x) + 10, y = pt(box.bottom()) - 6;
+        const double force = pose.force.norm();
+        draw_text(cr, "|<i>F</i>_{sh}| = " + number(force, 0) + string(kThinSpace) + "N", x, y - 11, text);
+        draw_text(cr,
+                  kTau + "_{" + pivot + "} = " + number(pose.moment, decimals_for(scene_.largest_moment())) +
+                      string(kThinSpace) + kNm,
+                  x, y, text);
+    }
+
+    // The cursor through the strip at the current angle, a dot on each curve at its current value.
+    for (std::size_t c = 0; c < strip_axes_.size(); ++c) {
+        const Frame& f = strip_axes_[c];
+        const double x = f.px(angle);
+        set_colour(cr, kTextColour);
+        cairo_set_line_width(cr, 0.6);
+        cairo_move_to(cr, x, f.box.y);
+        cairo_line_to(cr, x, f.box.bottom());
+        cairo_stroke(cr);
+        for (int panel : {kInitialPanel, kBalancedPanel}) {
+            const double value = shaking_component(scene_.pose(panel, frame).shaking, static_cast<int>(c));
+            const double y = std::clamp(f.py(value), f.box.y, f.box.bottom());
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, x, y, 2.2, 0, 2 * M_PI);
+            set_colour(cr, kBackgroundColour);
+            cairo_fill_preserve(cr);
+            set_colour(cr, scene_.colour(panel));
+            cairo_set_line_width(cr, 1.0);
+            if (panel == kBalancedPanel) cairo_fill_preserve(cr);
+            cairo_stroke(cr);
+        }
+    }
+}
+
+}  // namespace equibal::render
