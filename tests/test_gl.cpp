@@ -2,6 +2,7 @@
 // analytic coverage against closed-form areas, agreement with 4x MSAA and between the backends).
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -248,4 +249,21 @@ TEST_CASE("EGL and OSMesa draw the same pixels", "[gl]") {
     if (auto osmesa = try_open(Backend::osmesa)) osmesa_pixels = draw(*osmesa, shapes, 100, 90).pixels;
     if (egl_pixels.empty() || osmesa_pixels.empty()) return;
     CHECK(egl_pixels == osmesa_pixels);
+}
+
+TEST_CASE("the binary links neither libGL, libOpenGL, libEGL nor libOSMesa", "[gl]") {
+    // Both backends are opened with dlopen; the GL entry points come from their get-proc-address. ldd lists
+    // every library the binary loads at start, its dependencies' dependencies included.
+    const std::string command = std::string("ldd '") + EQUIBAL_EXECUTABLE + "'";
+    std::FILE* pipe = popen(command.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    std::string needed;
+    char buffer[512];
+    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) needed += buffer;
+    REQUIRE(pclose(pipe) == 0);
+    CHECK_THAT(needed, Contains("libc.so"));  // the listing is there
+    for (const char* library : {"libGL.so", "libOpenGL.so", "libEGL.so", "libOSMesa.so", "libGLX", "libGLdispatch"}) {
+        INFO(library);
+        CHECK(needed.find(library) == std::string::npos);
+    }
 }

@@ -232,14 +232,14 @@ public:
         if (terminal_) {
             constexpr int kWidth = 30;
             const int filled = p.total > 0 ? kWidth * p.encoded / p.total : kWidth;
-            fmt::print(stderr, "\r[{:=<{}}{:<{}}] {}/{} frames rendered, {} encoded{}", "", filled, "", kWidth - filled,
+            fmt::print(stderr, "\r[{:=<{}}{:<{}}] {}/{} frames rendered, {} encoded{}\x1b[K", "", filled, "", kWidth - filled,
                        p.rendered, p.total, p.encoded, p.finishing ? ", writing the MP4 and GIF" : "");
             if (p.finishing && p.encoded == p.total) finished_line_ = true;
             std::fflush(stderr);
             return;
         }
         const int quarter = p.total > 0 ? 4 * p.encoded / p.total : 4;
-        if (quarter > last_quarter_ && !p.finishing) {
+        if (quarter > last_quarter_) {
             last_quarter_ = quarter;
             fmt::print(stderr, "{}/{} frames rendered, {} encoded\n", p.rendered, p.total, p.encoded);
         }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -125,84 +126,138 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
     const double k = points_to_pixels_;
     auto pt = [k](double pixels) { return pixels / k; };
 
-    // Panel titles in the design's colour, with its peaks under them.
+    // Panel titles in the design's colour, centred over their panel (the crank angle sits between them),
+    // each design's peaks under its title.
     for (int panel : {kInitialPanel, kBalancedPanel}) {
         const PixelBox& box = scene_.panel(panel);
         const DesignSolution& d = scene_.design(panel);
+        const double centre = pt(box.x + 0.5 * box.width);
         TextStyle title;
         title.size = 11.0;
         title.colour = scene_.colour(panel);
+        title.h = HAlign::Centre;
         title.v = VAlign::Baseline;
         const string name = panel == kInitialPanel ? "Initial design <i>z</i>_{0}"
                                                    : "Balanced design (" + kNu + " = " + number(s.nu, 2) + ")";
-        draw_text(cr, name, pt(box.x) + 10, pt(scene_.title_band().bottom()) - 6, title);
+        draw_text(cr, name, centre, pt(scene_.title_band().bottom()) - 8, title);
         double peak_force = 0;
         for (const Screw& w : d.shaking) peak_force = std::max(peak_force, Eigen::Vector2d(w[1], w[2]).norm());
         TextStyle note;
         note.size = kTickLabelSize;
         note.colour = kLinkageColour;
+        note.h = HAlign::Centre;
         note.v = VAlign::Top;
         draw_text(cr,
-                  "peak |<i>F</i>_{sh}| " + number(peak_force, 0) + string(kThinSpace) + "N, peak |" + kTau + "_{sh}| " +
+                  "peak |<i>F</i>_{sh}| = " + number(peak_force, 0) + string(kThinSpace) + "N, peak |" + kTau + "_{sh}| = " +
                       number(d.peak.torque, decimals_for(d.peak.torque)) + string(kThinSpace) + kNm,
-                  pt(box.x) + 10, pt(box.y) + 2, note);
+                  centre, pt(scene_.title_band().bottom()) - 4, note);
     }
     // A hairline between the panels.
     set_colour(cr, kGridColour);
     cairo_set_line_width(cr, 0.6);
     const double middle = pt(scene_.panel(kBalancedPanel).x);
-    cairo_move_to(cr, middle, pt(scene_.panel(0).y) + 4);
+    cairo_move_to(cr, middle, pt(scene_.panel(0).y) + 14);
     cairo_line_to(cr, middle, pt(scene_.panel(0).bottom()) - 4);
     cairo_stroke(cr);
 
-    // The legend: what the symbols are, the force scale, the designs' line styles.
+    // The legend: each symbol of the panels and the strip's two line styles, spread across the band.
     {
         const PixelBox& band = scene_.legend_band();
         const double y = pt(band.y + 0.5 * band.height);
+        const double u = scene_.unit();
         TextStyle text;
         text.size = kTickLabelSize + 0.5;
         text.v = VAlign::Middle;
-        double x = 10;
-        auto label = [&](const string& markup) {
-            const TextBox b = draw_text(cr, markup, x, y, text);
-            x += b.width + 14;
+        struct Item {
+            double symbol_width;  // [pt]
+            std::function<void(double x)> symbol;
+            string label;
         };
+        std::vector<Item> items;
         const double disc = pt(scene_.disc_radius(1.0));
-        set_colour(cr, kLinkageColour);
-        cairo_set_line_width(cr, 0.7);
-        cairo_arc(cr, x + disc, y, disc, 0, 2 * M_PI);
-        cairo_stroke(cr);
-        cairo_arc(cr, x + 3 * disc + 2, y, disc, 0, 2 * M_PI);
-        cairo_fill(cr);
-        x += 4 * disc + 6;
-        label("equimomental point masses, <i>m</i>/3 each (area " + string("\u221D") + " mass)");
-        draw_marker(cr, Marker::CentreOfMass, x + 3, y, 6, kLinkageColour, true);
-        x += 10;
-        label("centre of mass: link, mechanism (and its locus)");
-        // Force scale: an arrow of a round number of newtons, at the scale of both panels.
+        items.push_back({4 * disc + 3,
+                         [&, disc](double x) {
+                             set_colour(cr, kLinkageColour);
+                             cairo_set_line_width(cr, 0.8);
+                             cairo_new_sub_path(cr);
+                             cairo_arc(cr, x + disc, y, disc, 0, 2 * M_PI);
+                             cairo_stroke(cr);
+                             cairo_new_sub_path(cr);
+                             cairo_arc(cr, x + 3 * disc + 3, y, disc, 0, 2 * M_PI);
+                             cairo_fill(cr);
+                         },
+                         "point masses (<i>m</i>/3)"});
+        items.push_back({pt(10 * u),
+                         [&](double x) { draw_marker(cr, Marker::CentreOfMass, x + pt(5 * u), y, pt(10 * u), kLinkageColour, true); },
+                         "link's centre of mass"});
+        items.push_back({pt(36 * u),
+                         [&](double x) {
+                             const Colour locus{0.75, 0.75, 0.75};
+                             set_colour(cr, locus);
+                             cairo_set_line_width(cr, pt(1.8 * u));
+                             cairo_move_to(cr, x, y);
+                             cairo_line_to(cr, x + pt(36 * u), y);
+                             cairo_stroke(cr);
+                             draw_marker(cr, Marker::CentreOfMass, x + pt(18 * u), y, pt(16 * u), kLinkageColour, true);
+                         },
+                         "mechanism's centre of mass, its locus"});
         if (scene_.force_scale() > 0) {
-            const double newtons = round_down_nice(50.0 * scene_.unit() / scene_.force_scale());
+            const double newtons = round_down_nice(45.0 * u / scene_.force_scale());
             const double length = pt(newtons * scene_.force_scale());
-            set_colour(cr, kTextColour);
-            cairo_set_line_width(cr, pt(3.2 * scene_.unit()));
-            cairo_move_to(cr, x, y);
-            cairo_line_to(cr, x + length - pt(13 * scene_.unit()), y);
-            cairo_stroke(cr);
-            cairo_move_to(cr, x + length, y);
-            cairo_line_to(cr, x + length - pt(13 * scene_.unit()), y - pt(6 * scene_.unit()));
-            cairo_line_to(cr, x + length - pt(13 * scene_.unit()), y + pt(6 * scene_.unit()));
-            cairo_close_path(cr);
-            cairo_fill(cr);
-            x += length + 5;
-            label("shaking force on the base, " + force_label(newtons) + "; arc: moment about " +
-                  s.points[static_cast<std::size_t>(scene_.pivot())].name);
+            const double head = pt(13 * u), half = pt(6 * u);
+            items.push_back({length,
+                             [&, length, head, half](double x) {
+                                 set_colour(cr, kTextColour);
+                                 cairo_set_line_width(cr, pt(3.2 * u));
+                                 cairo_move_to(cr, x, y);
+                                 cairo_line_to(cr, x + length - head, y);
+                                 cairo_stroke(cr);
+                                 cairo_move_to(cr, x + length, y);
+                                 cairo_line_to(cr, x + length - head, y - half);
+                                 cairo_line_to(cr, x + length - head, y + half);
+                                 cairo_close_path(cr);
+                                 cairo_fill(cr);
+                             },
+                             "shaking force <i>F</i>_{sh} (" + force_label(newtons) + ")"});
         }
-        std::vector<LegendEntry> designs = {{"initial", kInitialColour, kInitialDash},
-                                            {"balanced", kBalancedColour, kBalancedDash}};
+        const string pivot = s.points[static_cast<std::size_t>(scene_.pivot())].name;
+        const double radius = pt(8 * u);
+        items.push_back({2 * radius + 2,
+                         [&, radius](double x) {
+                             // A counter-clockwise arc with its head, as the panels draw the moment.
+                             const double cx = x + radius + 1, start = 0.5 * M_PI, end = 1.9 * M_PI;
+                             set_colour(cr, kTextColour);
+                             cairo_set_line_width(cr, pt(2.4 * u));
+                             cairo_new_sub_path(cr);
+                             cairo_arc_negative(cr, cx, y, radius, -start, -end + 0.5);
+                             cairo_stroke(cr);
+                             const double tip = -end, tx = std::sin(tip), ty = -std::cos(tip);  // along the travel
+                             const double bx = cx + radius * std::cos(tip + 0.5), by = y + radius * std::sin(tip + 0.5);
+                             const double h = pt(8 * u), w = pt(4 * u);
+                             cairo_move_to(cr, bx + tx * h, by + ty * h);
+                             cairo_line_to(cr, bx - ty * w, by + tx * w);
+                             cairo_line_to(cr, bx + ty * w, by - tx * w);
+                             cairo_close_path(cr);
+                             cairo_fill(cr);
+                         },
+                         "shaking moment " + kTau + "_{" + pivot + "}"});
+        const std::vector<LegendEntry> designs = {{"initial", kInitialColour, kInitialDash},
+                                                  {"balanced", kBalancedColour, kBalancedDash}};
         PlotStyle style;
         style.label_size = text.size;
-        const Rect size = legend_size(cr, designs, true, style);
-        draw_legend(cr, designs, pt(band.right()) - 10 - size.width, y - 0.5 * size.height, true, style);
+        const Rect design_size = legend_size(cr, designs, true, style);
+
+        double used = design_size.width;
+        for (const Item& item : items) used += item.symbol_width + 3 + measure_text(cr, item.label, text).width;
+        const double left = 10, right = pt(band.right()) - 10;
+        const double gap = std::max(6.0, (right - left - used) / static_cast<double>(items.size()));
+        double x = left;
+        for (const Item& item : items) {
+            item.symbol(x);
+            x += item.symbol_width + 3;
+            x += draw_text(cr, item.label, x, y, text).width + gap;
+        }
+        draw_legend(cr, designs, x - 4, y - 0.5 * design_size.height, true, style);
     }
 
     // The strip: Fig. 3's three panels, their axes aligned.
@@ -234,7 +289,7 @@ void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
     TextStyle big;
     big.size = 12.0;
     big.v = VAlign::Baseline;
-    const double centre = pt(0.5 * scene_.width()), baseline = pt(scene_.title_band().bottom()) - 6;
+    const double centre = pt(0.5 * scene_.width()), baseline = pt(scene_.title_band().bottom()) - 8;
     big.h = HAlign::Right;
     draw_text(cr, kVarphi + " = ", centre, baseline, big);
     big.h = HAlign::Left;
