@@ -103,7 +103,7 @@ target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render equ
 equibal_target_defaults(equibal)
 
 add_executable(equibal-bench src/bench/bench.cpp)
-target_link_libraries(equibal-bench PRIVATE equibal_core equibal_animation benchmark::benchmark)
+target_link_libraries(equibal-bench PRIVATE equibal_core equibal_render equibal_animation benchmark::benchmark)
 equibal_target_defaults(equibal-bench)
 
 enable_testing()

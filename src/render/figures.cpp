@@ -55,12 +55,13 @@ double peak_of(const std::vector<double>& values) {
     return peak;
 }
 
-// The change of a peak in percent: "peak -35.20 %" when lowered, "+12.01 %" when raised.
-string change_note(double initial_peak, double balanced_peak) {
-    if (initial_peak <= 0.0) return "";
+// The change of a peak, on two short lines so that the note fits a corner of a narrow panel:
+// "peak reduced" / "by 35.20 %", or "peak raised" (in bold: balancing made it worse) / "by 12.01 %".
+std::vector<string> change_note(double initial_peak, double balanced_peak) {
+    if (initial_peak <= 0.0) return {};
     const double change = 100.0 * (balanced_peak / initial_peak - 1.0);
-    if (change <= 0.0) return "peak reduced by " + format_percent(-change);
-    return "peak <b>raised</b> by " + format_percent(change);
+    if (change <= 0.0) return {"peak reduced", "by " + format_percent(-change)};
+    return {"peak <b>raised</b>", "by " + format_percent(change)};
 }
 
 // A measuring context: text metrics do not depend on the surface (hint metrics off, text.hpp).
@@ -450,7 +451,7 @@ Series legend_only(const DesignLook& look, Marker marker, const string& label) {
 }  // namespace
 
 string format_percent(double percent) {
-    const double truncated = std::floor(std::abs(percent) * 100.0 + 1e-9) / 100.0;
+    const double truncated = std::floor(std::abs(percent) * 100.0) / 100.0;
     return number(percent < 0 ? -truncated : truncated, 2) + string(kThinSpace) + "%";
 }
 
@@ -469,14 +470,14 @@ Plot fig3_panel(const Solution& s, int component) {
     plot.y.label = c.axis_label;
     for (const DesignLook& look : designs_of(s))
         plot.series.push_back(curve(s.crank_angle_deg, shaking_component(*look.design, component), look));
-    plot.notes = {"peak reduced by " + format_percent(reduction_of(s, component))};
+    plot.notes = {"peak reduced", "by " + format_percent(reduction_of(s, component))};
     return plot;
 }
 
 std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& options) {
     const PlotStyle style = plot_style(options.preset);
     const double wide = double_width(options.preset), narrow = single_width(options.preset);
-    const double row_height = 0.34 * wide, panel_height = 0.74 * narrow;
+    const double row_height = options.preset.row_aspect * wide, panel_height = options.preset.panel_aspect * narrow;
     std::vector<Figure> figures;
 
     // Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
@@ -503,7 +504,7 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         p.x = crank_angle_axis();
         p.y.label = "Motor torque " + kTauSym + "_{m} [" + kNm + "]";
         for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, look.design->motor_torque, look));
-        p.notes = {change_note(peak_of(s.initial.motor_torque), peak_of(s.balanced.motor_torque))};
+        p.notes = change_note(peak_of(s.initial.motor_torque), peak_of(s.balanced.motor_torque));
         figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
                                        panel_height, std::move(p), style));
     }
@@ -587,12 +588,12 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
             for (const DesignLook& look : designs_of(s))
                 p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
             p.panel_label = string("(") + letter++ + ") " + joint.from + "\u2013" + joint.to;
-            p.notes = {change_note(peak_of(s.initial.joint_loads[k].force_magnitude), peak_of(s.balanced.joint_loads[k].force_magnitude))};
+            p.notes = change_note(peak_of(s.initial.joint_loads[k].force_magnitude), peak_of(s.balanced.joint_loads[k].force_magnitude));
             p.legend = false;
             panels.push_back(std::move(p));
         }
         figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide,
-                                     0.56 * wide, std::move(panels), 2, style, design_legend(s)));
+                                     1.65 * options.preset.row_aspect * wide, std::move(panels), 2, style, design_legend(s)));
     }
 
     // The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and Pi1..Pi3 (kinematic,
@@ -626,11 +627,14 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
             c.dash = kSeriesDashes[static_cast<std::size_t>(which - 1)];
             kinematic.series.push_back(std::move(c));
         }
-        kinematic.legend_above = true;  // three curves fill the panel: their legend goes above it
+        // Three curves fill the panel: their legend joins the designs' in the row above the panels.
+        kinematic.legend = false;
+        std::vector<LegendEntry> legend = design_legend(s);
+        for (const LegendEntry& e : legend_entries(kinematic.series)) legend.push_back(e);
         panels.push_back(std::move(kinematic));
         for (std::size_t k = 0; k < panels.size(); ++k) panels[k].panel_label = string("(") + static_cast<char>('a' + k) + ")";
         figures.push_back(panel_grid("coefficients", "Dimensionless coefficients over the cycle", wide, row_height,
-                                     std::move(panels), 3, style, design_legend(s)));
+                                     std::move(panels), 3, style, std::move(legend)));
     }
 
     // The linkage at one pose with both designs' point masses (discs of area proportional to mass), their
@@ -739,8 +743,13 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_n
     Plot p;
     p.x.label = "RMS " + kPiSym + "_{4} (force coefficient)";
     p.y.label = "RMS " + kPiSym + "_{5} (torque coefficient)";
-    p.x.include_zero = true;
-    p.y.include_zero = true;
+    // From zero (the ideal), a little below it on y so that markers on zero are not cut by the frame.
+    double x_max = 0.0, y_max = 0.0;
+    for (const ParetoPoint& q : front) x_max = std::max(x_max, q.rms_force_coefficient), y_max = std::max(y_max, q.rms_torque_coefficient);
+    if (!(x_max > 0)) x_max = 1.0;
+    if (!(y_max > 0)) y_max = 1.0;
+    p.x = {p.x.label, -0.03 * x_max, 1.12 * x_max, true, 0.0, false};
+    p.y = {p.y.label, -0.04 * y_max, 1.08 * y_max, true, 0.0, false};
     Series c;
     c.colour = kBalancedColour;
     c.marker = Marker::Circle;
@@ -752,7 +761,7 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_n
         if (std::abs(front[i].nu - highlighted_nu) < std::abs(front[highlighted].nu - highlighted_nu)) highlighted = i;
     if (!front.empty()) {
         Series ring;
-        ring.label = kNuSym + " = " + significant(front[highlighted].nu) + " (the file's)";
+        ring.label = kNuSym + " = " + significant(front[highlighted].nu) + " (this file)";
         ring.colour = kInitialColour;
         ring.line_width = 0.0;
         ring.marker = Marker::Circle;
@@ -784,7 +793,7 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_n
         }
     };
     return single_panel("pareto", "Force-moment trade-off of the balancing (Eq. 8 for nu from 0 to 1)", width,
-                        0.74 * width, std::move(p), style);
+                        options.preset.panel_aspect * width, std::move(p), style);
 }
 
 }  // namespace equibal::render
