@@ -17,6 +17,7 @@ constexpr double kLegendBand = 34.0;
 constexpr double kStripBand = 190.0;
 constexpr double kPanelMargin = 26.0;  // between the mechanism's extent and the panel's edge
 constexpr double kBlockHalfLength = 22.0, kBlockHalfHeight = 11.0;  // the slider's block
+constexpr double kMomentRadius = 30.0;  // of the shaking moment's arc around the pivot
 
 // The longest force arrow, as a fraction of the panel's height; the largest moment's arc sweep.
 constexpr double kLongestArrow = 0.30;
@@ -184,6 +185,7 @@ void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
     const PixelBox& box = panels_[static_cast<std::size_t>(panel)];
     const gl::Bounds clip = clip_box(panel);
     const double u = unit_;
+    const float uf = static_cast<float>(u);
     const Colour& colour = this->colour(panel);
     auto add = [&](gl::Shape shape) {
         shape.clip = clip;
@@ -234,10 +236,20 @@ void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
             add(gl::segment(px(d.centre_of_mass[j]), px(d.centre_of_mass[j + 1]), 1.8 * u, locus));
     }
 
+    // The moment's dial around the pivot: a faint circle with a tick where the arc of the shaking moment
+    // starts (straight above the pivot), so that a short arc still reads as a moment about the pivot.
+    {
+        const gl::Point o = px(pivot);
+        add(gl::arc(o, static_cast<float>(kMomentRadius * u), 0.f, static_cast<float>(2 * kPi), 1.0f * uf,
+                    tint(kLinkageColour, 0.30)));
+        add(gl::segment(offset(o, 0, -(kMomentRadius - 4) * u), offset(o, 0, -(kMomentRadius + 4) * u), 1.2f * uf,
+                        tint(kLinkageColour, 0.6)));
+    }
+
     // The ground pivot: a triangle under it on a hatched base.
     {
         const gl::Point o = px(pivot);
-        add(gl::triangle(o, offset(o, 9 * u, 15 * u), offset(o, -9 * u, 15 * u), rgba(kPartFill), 1.2f * static_cast<float>(u),
+        add(gl::triangle(o, offset(o, 9 * u, 15 * u), offset(o, -9 * u, 15 * u), rgba(kPartFill), 1.2f * uf,
                          rgba(kLinkageColour)));
         add(gl::segment(offset(o, -14 * u, 15.6 * u), offset(o, 14 * u, 15.6 * u), 1.4 * u, rgba(kLinkageColour)));
         for (int k = -2; k <= 2; ++k)
@@ -253,6 +265,7 @@ void AnimationScene::add_mechanism(gl::ShapeList& shapes, int panel, int frame) 
     const DesignPose pose = this->pose(panel, frame);
     const gl::Bounds clip = clip_box(panel);
     const double u = unit_;
+    const float uf = static_cast<float>(u);
     const Colour& colour = this->colour(panel);
     const bool balanced = panel == kBalancedPanel;
     auto add = [&](gl::Shape shape) {
@@ -297,7 +310,7 @@ void AnimationScene::add_mechanism(gl::ShapeList& shapes, int panel, int frame) 
         const Vector2d c = pose.points[static_cast<std::size_t>(s.point_index(slider.joints[0]))];
         const double angle = -std::atan2(g.direction.y(), g.direction.x());  // image frame
         add(gl::box(px(c), static_cast<float>(block_half_length), static_cast<float>(block_half_height),
-                    static_cast<float>(angle), 1.5f * static_cast<float>(u), rgba(kPartFill), 1.2f * static_cast<float>(u),
+                    static_cast<float>(angle), 1.5f * uf, rgba(kPartFill), 1.2f * uf,
                     rgba(kLinkageColour)));
     }
 
@@ -312,38 +325,35 @@ void AnimationScene::add_mechanism(gl::ShapeList& shapes, int panel, int frame) 
             if (d.point_masses[t].link == static_cast<int>(l)) corners.push_back(px(pose.point_masses[t]));
         add(gl::triangle(corners[0], corners[1], corners[2], rgba(colour, 0.10)));
         for (int k = 0; k < 3; ++k)
-            add(gl::segment(corners[static_cast<std::size_t>(k)], corners[static_cast<std::size_t>((k + 1) % 3)], 1.8f * static_cast<float>(u),
+            add(gl::segment(corners[static_cast<std::size_t>(k)], corners[static_cast<std::size_t>((k + 1) % 3)], 1.8f * uf,
                             edge, dash_on, dash_off));
     }
+    // The joints, then the point masses over them: a vertex can sit on a joint, and the slider's mass sits
+    // on C.
+    for (std::size_t k = 0; k < s.points.size(); ++k)
+        add(gl::disc(px(pose.points[k]), 4.0f * uf, kWhite, 1.4f * uf, rgba(kLinkageColour)));
     // The discs at the vertices (and the slider's mass at C): area proportional to mass; open for the
     // initial design, filled for the balanced one, as in the figures.
-    for (std::size_t t = 0; t < d.point_masses.size(); ++t) {
-        const float r = disc_radius(d.point_masses[t].mass);
-        add(gl::disc(px(pose.point_masses[t]), r, balanced ? edge : kWhite, 1.6f * static_cast<float>(u), edge));
-    }
+    for (std::size_t t = 0; t < d.point_masses.size(); ++t)
+        add(gl::disc(px(pose.point_masses[t]), disc_radius(d.point_masses[t].mass), balanced ? edge : kWhite, 1.6f * uf,
+                     edge));
     for (std::size_t l = 0; l < s.links.size(); ++l)
-        if (link_masses[l] == 3) add(gl::quartered_disc(px(link_centres[l]), 5.0f * static_cast<float>(u), edge, kWhite, 1.2f * static_cast<float>(u)));
-
-    // The joints.
-    for (const NamedPoint& p : s.points) {
-        const gl::Point q = px(pose.points[static_cast<std::size_t>(&p - s.points.data())]);
-        add(gl::disc(q, 4.0f * static_cast<float>(u), kWhite, 1.4f * static_cast<float>(u), rgba(kLinkageColour)));
-    }
+        if (link_masses[l] == 3) add(gl::quartered_disc(px(link_centres[l]), 5.0f * uf, edge, kWhite, 1.2f * uf));
 
     // The whole mechanism's centre of mass, larger than the links'.
-    add(gl::quartered_disc(px(pose.centre_of_mass), 8.0f * static_cast<float>(u), edge, kWhite, 1.6f * static_cast<float>(u)));
+    add(gl::quartered_disc(px(pose.centre_of_mass), 8.0f * uf, edge, kWhite, 1.6f * uf));
 
     // The loads on the base, at the pivot: the moment as an arc with a head (counter-clockwise in the world is
     // clockwise in the image's y-down frame, hence the minus), the force as an arrow.
     const gl::Point o = px(pivot);
     const double head = 13 * u, head_half_width = 6 * u;
     const double sweep = -pose.moment * moment_scale_;
-    const double radius = 30 * u;
+    const double radius = kMomentRadius * u;
     if (std::abs(sweep) * radius > head + 2 * u) {
         const double direction = sweep > 0 ? 1.0 : -1.0;
         const double start = -0.5 * kPi;  // the arc starts straight above the pivot
         const double body = sweep - direction * head / radius;
-        add(gl::arc(o, static_cast<float>(radius), static_cast<float>(start), static_cast<float>(body), 3.0f * static_cast<float>(u), kLoadColour));
+        add(gl::arc(o, static_cast<float>(radius), static_cast<float>(start), static_cast<float>(body), 3.0f * uf, kLoadColour));
         const double end = start + body;
         const gl::Point base = offset(o, radius * std::cos(end), radius * std::sin(end));
         const double tx = -std::sin(end) * direction, ty = std::cos(end) * direction;  // along the travel
@@ -355,7 +365,7 @@ void AnimationScene::add_mechanism(gl::ShapeList& shapes, int panel, int frame) 
         const double ux = pose.force.x() / pose.force.norm(), uy = -pose.force.y() / pose.force.norm();  // image frame
         const gl::Point tip = offset(o, ux * length, uy * length);
         const gl::Point base = offset(o, ux * (length - head), uy * (length - head));
-        add(gl::segment(o, base, 3.2f * static_cast<float>(u), kLoadColour));
+        add(gl::segment(o, base, 3.2f * uf, kLoadColour));
         add(gl::triangle(tip, offset(base, -uy * head_half_width, ux * head_half_width),
                          offset(base, uy * head_half_width, -ux * head_half_width), kLoadColour));
     }
