@@ -107,6 +107,7 @@ BENCHMARK(BM_Figures_Paper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseR
 #include "core/describe.hpp"
 #include "render/animation.hpp"
 #include "render/animation_encoders.hpp"
+#include "render/gl/shape_renderer.hpp"
 
 namespace {
 
@@ -141,6 +142,22 @@ void BM_AnimationFrame_GL(benchmark::State& state) {
     state.SetLabel(msaa ? "msaa4" : "analytic");
 }
 BENCHMARK(BM_AnimationFrame_GL)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// An empty 1280 x 720 frame, cleared and read back, single-sampled or 4x multisampled: the difference is
+// what the MSAA resolve (a blit) costs by itself, whatever is drawn.
+void BM_EmptyFrame_GL(benchmark::State& state) {
+    const bool msaa = state.range(0) == 1;
+    const auto context = render::gl::open_context(render::gl::Backend::automatic).context;
+    render::gl::ShapeRenderer renderer(*context, kWidth, kHeight,
+                                       msaa ? render::gl::Antialiasing::msaa4 : render::gl::Antialiasing::analytic);
+    std::vector<std::uint32_t> pixels(static_cast<std::size_t>(kWidth * kHeight));
+    for (auto _ : state) {
+        renderer.render({}, {1, 1, 1, 1}, pixels.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetLabel(msaa ? "msaa4" : "analytic");
+}
+BENCHMARK(BM_EmptyFrame_GL)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // A whole frame: the GL part, then the overlay, the crank angle, the loads and the strip's cursor.
 void BM_AnimationFrame(benchmark::State& state) {

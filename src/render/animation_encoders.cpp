@@ -1,13 +1,16 @@
 #include "animation_encoders.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
+#include <condition_variable>
 #include <csetjmp>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <png.h>
@@ -38,25 +41,29 @@ void append_to_string(png_structp png, png_bytep data, png_size_t length) {
     static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
 }
 
-// libpng reports errors by longjmp to here: only trivially destructible locals live in this frame.
-bool write_png_rows(png_structp png, png_infop info, png_bytep* rows, int width, int height, int level) {
+// libpng reports errors by longjmp to here: only trivially destructible locals live in this frame. Each row
+// goes to libpng as R, G, B bytes packed here from the 0xAARRGGBB words (whatever the byte order): a tight
+// loop that costs a fraction of libpng's own swap-and-strip transformations.
+bool write_png_rows(png_structp png, png_infop info, FrameView frame, png_bytep row, int level) {
     if (setjmp(png_jmpbuf(png))) return false;
-    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(frame.width), static_cast<png_uint_32>(frame.height), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, level);
     // No row filter: on flat colour and line art deflate alone packs as well as the "up" filter (99 kB
     // against 114 kB for a 1280 x 720 frame) in two thirds of the time, and libpng's adaptive choice
     // among five filters costs several times more.
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     png_write_info(png, info);
-    // Our words are B, G, R, A in memory on a little-endian machine (A, R, G, B on a big-endian one).
-    if constexpr (std::endian::native == std::endian::little) {
-        png_set_bgr(png);
-        png_set_filler(png, 0, PNG_FILLER_AFTER);  // writing: strip the fourth byte
-    } else {
-        png_set_filler(png, 0, PNG_FILLER_BEFORE);
+    for (int y = 0; y < frame.height; ++y) {
+        const std::uint32_t* pixels = frame.pixels + static_cast<std::ptrdiff_t>(y) * frame.width;
+        for (int x = 0; x < frame.width; ++x) {
+            const std::uint32_t p = pixels[x];
+            row[3 * x] = static_cast<png_byte>(p >> 16);
+            row[3 * x + 1] = static_cast<png_byte>(p >> 8);
+            row[3 * x + 2] = static_cast<png_byte>(p);
+        }
+        png_write_row(png, row);
     }
-    png_write_image(png, rows);
     png_write_end(png, info);
     return true;
 }
@@ -211,6 +218,43 @@ void encode(AVCodecContext* codec, AVStream* stream, AVFormatContext* format, co
     }
 }
 
+// RGB to Y'CbCr 4:2:0 with the BT.709 matrix, limited range (Y' 16..235, Cb and Cr 16..240), as the MP4's
+// tags say: Y' = 16 + 219/255 (0.2126 R + 0.7152 G + 0.0722 B), Cb and Cr from the 2 x 2 block's mean
+// colour, 224/255 (B - Y') / 1.8556 and 224/255 (R - Y') / 1.5748 around 128. Fixed point with 16 fraction
+// bits; each row of coefficients of Cb and Cr sums to 0, so grey stays exactly 128. (swscale does the same
+// in 5 ms a 720p frame; this takes about a third of that.)
+void rgb_to_yuv420_bt709(FrameView frame, AVFrame* yuv) {
+    constexpr std::int32_t kYr = 11966, kYg = 40254, kYb = 4064;         // 0.2126, 0.7152, 0.0722 x 219/255
+    constexpr std::int32_t kCbR = -6596, kCbG = -22189, kCbB = 28785;    // / 1.8556 x 224/255
+    constexpr std::int32_t kCrR = 28785, kCrG = -26145, kCrB = -2640;    // / 1.5748 x 224/255
+    constexpr std::int32_t kHalf = 1 << 15, kLumaOffset = 16 << 16, kChromaOffset = 128 << 16;
+    auto r = [](std::uint32_t p) { return static_cast<std::int32_t>((p >> 16) & 0xFF); };
+    auto g = [](std::uint32_t p) { return static_cast<std::int32_t>((p >> 8) & 0xFF); };
+    auto b = [](std::uint32_t p) { return static_cast<std::int32_t>(p & 0xFF); };
+    auto luma = [&](std::uint32_t p) {
+        return static_cast<std::uint8_t>((kYr * r(p) + kYg * g(p) + kYb * b(p) + kLumaOffset + kHalf) >> 16);
+    };
+    for (int y = 0; y < frame.height; y += 2) {
+        const std::uint32_t* top = frame.pixels + static_cast<std::ptrdiff_t>(y) * frame.width;
+        const std::uint32_t* bottom = top + frame.width;
+        std::uint8_t* luma_top = yuv->data[0] + static_cast<std::ptrdiff_t>(y) * yuv->linesize[0];
+        std::uint8_t* luma_bottom = luma_top + yuv->linesize[0];
+        std::uint8_t* cb = yuv->data[1] + static_cast<std::ptrdiff_t>(y / 2) * yuv->linesize[1];
+        std::uint8_t* cr = yuv->data[2] + static_cast<std::ptrdiff_t>(y / 2) * yuv->linesize[2];
+        for (int x = 0; x < frame.width; x += 2) {
+            const std::uint32_t a = top[x], b1 = top[x + 1], c = bottom[x], d = bottom[x + 1];
+            luma_top[x] = luma(a);
+            luma_top[x + 1] = luma(b1);
+            luma_bottom[x] = luma(c);
+            luma_bottom[x + 1] = luma(d);
+            const std::int32_t rs = r(a) + r(b1) + r(c) + r(d), gs = g(a) + g(b1) + g(c) + g(d),
+                               bs = b(a) + b(b1) + b(c) + b(d);  // four times the block's mean
+            cb[x / 2] = static_cast<std::uint8_t>((kCbR * rs + kCbG * gs + kCbB * bs + 4 * (kChromaOffset + kHalf)) >> 18);
+            cr[x / 2] = static_cast<std::uint8_t>((kCrR * rs + kCrG * gs + kCrB * bs + 4 * (kChromaOffset + kHalf)) >> 18);
+        }
+    }
+}
+
 }  // namespace
 
 std::string encode_png(FrameView frame, int zlib_level) {
@@ -222,11 +266,8 @@ std::string encode_png(FrameView frame, int zlib_level) {
     std::string bytes;
     bytes.reserve(static_cast<std::size_t>(frame.width) * frame.height / 4);
     png_set_write_fn(w.png, &bytes, append_to_string, nullptr);
-    std::vector<png_bytep> rows(static_cast<std::size_t>(frame.height));
-    for (int y = 0; y < frame.height; ++y)
-        rows[static_cast<std::size_t>(y)] =
-            reinterpret_cast<png_bytep>(const_cast<std::uint32_t*>(frame.pixels + static_cast<std::ptrdiff_t>(y) * frame.width));
-    if (!write_png_rows(w.png, w.info, rows.data(), frame.width, frame.height, zlib_level))
+    std::vector<png_byte> row(static_cast<std::size_t>(frame.width) * 3);
+    if (!write_png_rows(w.png, w.info, frame, row.data(), zlib_level))
         throw std::runtime_error("libpng could not encode a frame");
     return bytes;
 }
@@ -238,7 +279,6 @@ struct Mp4Encoder::State {
     MemoryMuxer muxer{"mp4"};
     CodecContextPtr codec;
     AVStream* stream = nullptr;
-    SwsPtr to_yuv;
     FramePtr yuv;
     PacketPtr packet{av_packet_alloc()};
     std::int64_t next_pts = 0;
@@ -267,17 +307,17 @@ Mp4Encoder::Mp4Encoder(int width, int height, double fps) : state_(std::make_uni
     c->color_trc = AVCOL_TRC_BT709;
     c->colorspace = AVCOL_SPC_BT709;
     c->color_range = AVCOL_RANGE_MPEG;
+    c->chroma_sample_location = AVCHROMA_LOC_CENTER;  // chroma is each 2 x 2 block's mean
     if (s.muxer.needs_global_header()) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    // superfast: x264's fastest preset that keeps CABAC and the 8x8 transform (ultrafast drops them and
-    // the files grow by a third). No B-frames: for frames that are mostly still they save nothing here
-    // (the file came out 4 % smaller without) and each one in flight holds a frame (26 MB less at the peak).
-    // No partitions below 16x16 for inter blocks: a quarter less time for 2 % more bytes. One thread: the
-    // animation already runs one encoder per core.
+    // superfast, the fastest preset that keeps CABAC and the 8x8 transform: ultrafast takes a fifth fewer
+    // instructions (valgrind, 12 frames) for a third more bytes. No B-frames: on frames that are mostly
+    // still they save nothing (the file came out 4 % smaller without), and each one in flight holds a frame
+    // (26 MB less at the peak). No partitions below 16 x 16 for inter blocks: a quarter less time for 2 %
+    // more bytes. One thread: the animation already runs one encoder per core.
     c->thread_count = 1;
     AVDictionary* options = nullptr;
     av_dict_set(&options, "preset", "superfast", 0);
     av_dict_set(&options, "crf", "20", 0);
-    av_dict_set(&options, "profile", "high", 0);
     av_dict_set(&options, "x264-params", "bframes=0:partitions=none", 0);
     const int opened = avcodec_open2(c, x264, &options);
     av_dict_free(&options);
@@ -290,12 +330,6 @@ Mp4Encoder::Mp4Encoder(int width, int height, double fps) : state_(std::make_uni
     s.stream->avg_frame_rate = rate;
     check(avformat_write_header(s.muxer.format(), nullptr), "cannot write the MP4 header");
 
-    // RGB to Y'CbCr with the BT.709 matrix into limited range, as the tags say (swscale's default is BT.601).
-    s.to_yuv.reset(sws_getContext(width, height, AV_PIX_FMT_RGB32, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
-                                  nullptr, nullptr, nullptr));
-    if (!s.to_yuv) throw std::runtime_error("swscale cannot convert RGB to yuv420p");
-    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    sws_setColorspaceDetails(s.to_yuv.get(), bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
     s.yuv = allocate_frame(AV_PIX_FMT_YUV420P, width, height);
     s.yuv->color_primaries = AVCOL_PRI_BT709;
     s.yuv->color_trc = AVCOL_TRC_BT709;
@@ -309,9 +343,7 @@ void Mp4Encoder::add(FrameView frame) {
     State& s = *state_;
     if (frame.width != s.width || frame.height != s.height) throw std::invalid_argument("a frame of another size");
     check(av_frame_make_writable(s.yuv.get()), "cannot reuse the video frame");
-    const std::uint8_t* source[1] = {reinterpret_cast<const std::uint8_t*>(frame.pixels)};
-    const int stride[1] = {frame.width * 4};
-    sws_scale(s.to_yuv.get(), source, stride, 0, frame.height, s.yuv->data, s.yuv->linesize);
+    rgb_to_yuv420_bt709(frame, s.yuv.get());
     s.yuv->pts = s.next_pts++;
     AVCodecContext* c = s.codec.get();
     AVStream* stream = s.stream;
@@ -619,22 +651,69 @@ std::string GifEncoder::finish() {
     palette->pts = 0;
     mapping.push(1, palette.get());
     mapping.push(1, nullptr);
-    std::vector<std::uint32_t>& frame = s.current;
-    for (std::size_t k = 0; k < s.held.size(); ++k) {
-        apply_difference(s.held[k], frame.data());
-        std::vector<std::uint32_t>().swap(s.held[k]);  // freed as it goes
-        FramePtr f = s.frame_of(frame, static_cast<std::int64_t>(k));
-        mapping.push(0, f.get());
-        while (mapping.pull(s.filtered.get())) {
-            s.encode_paletted(s.filtered.get());
-            av_frame_unref(s.filtered.get());
+
+    // Mapping the frames to the palette and encoding them run on two threads: they take about the same
+    // time, and when this runs every other encoder is done, so the second core is free.
+    std::mutex mutex;
+    std::condition_variable changed;
+    std::deque<FramePtr> mapped;
+    bool mapping_done = false, stop = false;
+    std::exception_ptr mapping_error;
+    std::thread mapper([&] {
+        try {
+            std::vector<std::uint32_t>& frame = s.current;
+            auto hand_over = [&] {
+                for (;;) {
+                    FramePtr out(av_frame_alloc());
+                    if (!out) throw std::bad_alloc();
+                    if (!mapping.pull(out.get())) return;
+                    std::lock_guard lock(mutex);
+                    mapped.push_back(std::move(out));
+                    changed.notify_one();
+                }
+            };
+            for (std::size_t k = 0; k < s.held.size(); ++k) {
+                {
+                    std::lock_guard lock(mutex);
+                    if (stop) break;
+                }
+                apply_difference(s.held[k], frame.data());
+                std::vector<std::uint32_t>().swap(s.held[k]);  // freed as it goes
+                FramePtr f = s.frame_of(frame, static_cast<std::int64_t>(k));
+                mapping.push(0, f.get());
+                hand_over();
+            }
+            mapping.push(0, nullptr);
+            hand_over();
+        } catch (...) {
+            mapping_error = std::current_exception();
         }
+        std::lock_guard lock(mutex);
+        mapping_done = true;
+        changed.notify_one();
+    });
+    try {
+        for (;;) {
+            FramePtr next;
+            {
+                std::unique_lock lock(mutex);
+                changed.wait(lock, [&] { return !mapped.empty() || mapping_done; });
+                if (mapped.empty()) break;
+                next = std::move(mapped.front());
+                mapped.pop_front();
+            }
+            s.encode_paletted(next.get());
+        }
+    } catch (...) {
+        {
+            std::lock_guard lock(mutex);
+            stop = true;
+        }
+        mapper.join();
+        throw;
     }
-    mapping.push(0, nullptr);
-    while (mapping.pull(s.filtered.get())) {
-        s.encode_paletted(s.filtered.get());
-        av_frame_unref(s.filtered.get());
-    }
+    mapper.join();
+    if (mapping_error) std::rethrow_exception(mapping_error);
     encode(s.codec.get(), s.stream, s.muxer.format(), nullptr, s.packet.get(), [](AVPacket*) {});
     check(av_write_trailer(s.muxer.format()), "cannot finish the GIF");
     return s.muxer.take();

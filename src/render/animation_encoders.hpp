@@ -22,7 +22,7 @@ struct FrameView {
 // for a few percent.
 std::string encode_png(FrameView frame, int zlib_level = 1);
 
-// H.264 (libx264, High profile, yuv420p) in an MP4, tagged BT.709 (primaries, transfer and matrix, limited
+// H.264 (libx264, yuv420p) in an MP4, tagged BT.709 (primaries, transfer and matrix, limited
 // range) so that browsers and slide software show the colours the frames have. Width and height must be
 // even (4:2:0 chroma). Each packet carries its duration: FFmpeg 5.1 leaves it 0 otherwise and the file
 // comes out a frame short in time.

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <functional>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -15,6 +15,8 @@ namespace equibal::render {
 namespace {
 
 using std::string;
+
+constexpr double kPi = std::numbers::pi;
 
 const string kTau(greek::kTau);
 const string kVarphi(greek::kVarphi);
@@ -43,10 +45,10 @@ double round_down_nice(double value) {
     return power;
 }
 
+// "500 N", "1 kN", "2.5 kN".
 string force_label(double newtons) {
-    return newtons >= 1000 ? number(newtons / 1000, newtons >= 10000 ? 0 : (std::fmod(newtons, 1000) == 0 ? 0 : 1)) +
-                                 string(kThinSpace) + "kN"
-                           : number(newtons, 0) + string(kThinSpace) + "N";
+    if (newtons < 1000) return number(newtons, 0) + string(kThinSpace) + "N";
+    return number(newtons / 1000, std::fmod(newtons, 1000) == 0 ? 0 : 1) + string(kThinSpace) + "kN";
 }
 
 // The strip's panels: Fig. 3's, with short axis labels (the strip is short) and no legend or notes of their
@@ -180,10 +182,10 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
                              set_colour(cr, kLinkageColour);
                              cairo_set_line_width(cr, 0.8);
                              cairo_new_sub_path(cr);
-                             cairo_arc(cr, x + disc, y, disc, 0, 2 * M_PI);
+                             cairo_arc(cr, x + disc, y, disc, 0, 2 * kPi);
                              cairo_stroke(cr);
                              cairo_new_sub_path(cr);
-                             cairo_arc(cr, x + 3 * disc + 3, y, disc, 0, 2 * M_PI);
+                             cairo_arc(cr, x + 3 * disc + 3, y, disc, 0, 2 * kPi);
                              cairo_fill(cr);
                          },
                          "point masses (<i>m</i>/3)"});
@@ -225,7 +227,7 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
         items.push_back({2 * radius + 2,
                          [&, radius](double x) {
                              // A counter-clockwise arc with its head, as the panels draw the moment.
-                             const double cx = x + radius + 1, start = 0.5 * M_PI, end = 1.9 * M_PI;
+                             const double cx = x + radius + 1, start = 0.5 * kPi, end = 1.9 * kPi;
                              set_colour(cr, kTextColour);
                              cairo_set_line_width(cr, pt(2.4 * u));
                              cairo_new_sub_path(cr);
@@ -324,7 +326,7 @@ void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
             const double value = shaking_component(scene_.pose(panel, frame).shaking, static_cast<int>(c));
             const double y = std::clamp(f.py(value), f.box.y, f.box.bottom());
             cairo_new_sub_path(cr);
-            cairo_arc(cr, x, y, 2.2, 0, 2 * M_PI);
+            cairo_arc(cr, x, y, 2.2, 0, 2 * kPi);
             set_colour(cr, kBackgroundColour);
             cairo_fill_preserve(cr);
             set_colour(cr, scene_.colour(panel));
