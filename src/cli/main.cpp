@@ -407,6 +407,9 @@ int run(int argc, char** argv) {
     const CLI::Option* run_states_option = run_app->add_option("--states", run_states, "crank angles over one turn, >= 3");
     run_app->add_option("--nu-steps", run_options.nu_steps, "number of values of nu in the sweep, >= 2")->capture_default_str();
     run_app->add_flag("-q,--quiet", run_options.quiet, "no progress; print only the reports' paths");
+    bool run_no_animation = false;
+    run_app->add_flag("--no-animation", run_no_animation, "no animation (where OpenGL cannot start)");
+    run_app->add_flag("--frames", run_options.frames, "also write every frame of the animation to frames/ (as equibal animate does)");
 
     SolveOptions solve;
     double nu = 0.0;
@@ -466,6 +469,7 @@ int run(int argc, char** argv) {
     if (run_app->parsed()) {
         set_if_given(run_nu_option, run_nu, run_options.nu);
         set_if_given(run_states_option, run_states, run_options.states);
+        run_options.animation = !run_no_animation;
         return cli::run_command(run_options);
     }
     if (solve_app->parsed()) {

@@ -46,7 +46,7 @@ void Progress::begin(std::string_view stage, std::string_view doing) {
     doing_ = doing;
     fraction_ = 0.0;
     stage_start_ = Clock::now();
-    if (mode_ == Mode::Lines) {
+    if (mode_ == Mode::Lines && !doing.empty()) {
         fmt::print(stream_, "equibal: {}\n", doing);
         std::fflush(stream_);
     }
@@ -73,6 +73,19 @@ void Progress::close() {
     }
 }
 
+void Progress::background_begin(std::string_view stage) {
+    background_ = stage;
+    background_done_ = 0.0;
+}
+
+void Progress::background_fraction(double done) { background_done_ = std::clamp(done, 0.0, 1.0); }
+
+void Progress::background_end(std::string_view detail, double seconds) {
+    times_.push_back({background_, std::string(detail), seconds});
+    background_done_ = 1.0;
+    draw(true);
+}
+
 double Progress::total_seconds() const { return std::chrono::duration<double>(Clock::now() - run_start_).count(); }
 
 void Progress::draw(bool force) {
@@ -80,12 +93,17 @@ void Progress::draw(bool force) {
     const auto now = Clock::now();
     if (!force && now - last_draw_ < kRedrawInterval) return;
     last_draw_ = now;
-    const double done = total_weight_ > 0.0
-                            ? (weight_before(current_) + fraction_ * weight_of(current_)) / total_weight_
-                            : 0.0;
+    // The stages before the current one are done, the current one by its fraction; the background stage
+    // (left out of that order) by its own.
+    const double background = background_.empty() ? 0.0 : background_done_ * weight_of(background_);
+    const double before = weight_before(current_) -
+                          (!background_.empty() && weight_before(background_) < weight_before(current_) ? weight_of(background_) : 0.0);
+    const double done = total_weight_ > 0.0 ? (before + fraction_ * weight_of(current_) + background) / total_weight_ : 0.0;
     const int filled = std::clamp(static_cast<int>(done * kBarWidth + 0.5), 0, kBarWidth);
-    fmt::print(stream_, "\r\033[K[{}{}] {:3.0f} %  {}", std::string(static_cast<std::size_t>(filled), '#'),
-               std::string(static_cast<std::size_t>(kBarWidth - filled), '.'), 100.0 * done, doing_);
+    const bool animating = !background_.empty() && background_done_ < 1.0;
+    fmt::print(stream_, "\r\033[K[{}{}] {:3.0f} %  {}{}", std::string(static_cast<std::size_t>(filled), '#'),
+               std::string(static_cast<std::size_t>(kBarWidth - filled), '.'), 100.0 * done, doing_,
+               animating ? fmt::format(" ({} {:.0f} %)", background_, 100.0 * background_done_.load()) : std::string());
     std::fflush(stream_);
     drawn_ = true;
 }

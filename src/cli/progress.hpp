@@ -2,6 +2,7 @@
 // Progress and timing of the stages of `equibal run`, on stderr: a bar redrawn in place when stderr is a
 // terminal, one plain line per stage otherwise (a log, CI), nothing with --quiet. Every stage is timed
 // whatever the mode, for the summary on stdout.
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -28,9 +29,19 @@ public:
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
 
-    void begin(std::string_view stage, std::string_view doing);  // "rendering the figures"
+    // "drawing the figures"; an empty `doing` prints no line (reading the input: a bad input's message is then
+    // the only line on stderr).
+    void begin(std::string_view stage, std::string_view doing);
     void fraction(double done);                                 // of the current stage, in [0, 1]
     void end(std::string_view detail = "");                     // the stage is done
+    // A stage that runs on another thread alongside the others (the animation): its share of the bar moves
+    // with background_fraction(), which any thread may call; the main thread records its time at the end.
+    void background_begin(std::string_view stage);
+    void background_fraction(double done);
+    void background_end(std::string_view detail, double seconds);
+    // Redraws the bar if it is due (the main thread, while it waits).
+    void tick() { draw(false); }
+
     // Clears the bar (after the last stage, or when the run fails).
     void close();
 
@@ -51,6 +62,8 @@ private:
     std::chrono::steady_clock::time_point run_start_, stage_start_, last_draw_;
     std::vector<StageTime> times_;
     bool drawn_ = false;
+    std::string background_;
+    std::atomic<double> background_done_{0.0};
 };
 
 }  // namespace equibal::cli

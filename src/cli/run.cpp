@@ -1,9 +1,13 @@
 #include "run.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <future>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -13,6 +17,8 @@
 #include "io/mechanism_file.hpp"
 #include "io/paper_toml.hpp"  // generated: the paper's case, echoed in the report when no file is given
 #include "io/results.hpp"
+#include "render/animation.hpp"
+#include "render/animation_encoders.hpp"
 #include "render/figures.hpp"
 #include "render/report.hpp"
 #include "render/report_html.hpp"
@@ -25,6 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using std::string;
+using Clock = std::chrono::steady_clock;
 
 string creator() { return string("equibal ") + EQUIBAL_VERSION; }
 
@@ -50,8 +57,8 @@ bool is_paper_case(const Problem& p) {
 }
 
 string size_text(std::size_t bytes) {
-    if (bytes >= 1000 * 1000) return fmt::format("{:.1f} MB", bytes / 1e6);
-    if (bytes >= 1000) return fmt::format("{:.0f} kB", bytes / 1e3);
+    if (bytes >= 1000 * 1000) return fmt::format("{:.1f} MB", static_cast<double>(bytes) / 1e6);
+    if (bytes >= 1000) return fmt::format("{:.0f} kB", static_cast<double>(bytes) / 1e3);
     return fmt::format("{} B", bytes);
 }
 
@@ -61,12 +68,73 @@ string time_text(double seconds) {
     return fmt::format("{:.2f} s", seconds);
 }
 
-// One stage: the hook, the progress, the timing.
+// One stage on the main thread: the hook, the progress, the timing (`work` calls progress.end()).
 template <class Work>
-auto stage(Progress& progress, const StageHook& hook, std::string_view name, std::string_view doing, Work&& work) {
+void stage(Progress& progress, const StageHook& hook, std::string_view name, std::string_view doing, Work&& work) {
     progress.begin(name, doing);
     if (hook) hook(name);
-    return work();
+    work();
+}
+
+// What the animation stage makes.
+struct Animation {
+    render::AnimationInfo info;
+    render::AnimationMedia media;            // the MP4 and the poster, for report.html
+    std::vector<render::KeyFrame> key_frames;  // for report.pdf
+    std::string gif;
+    std::vector<std::string> frames_png;     // with --frames
+    std::string backend;                     // which GL context drew it
+    double seconds = 0.0;
+};
+
+// The defaults of equibal animate: 72 frames of 1280 x 720 at 24 fps.
+render::AnimationInfo animation_info() {
+    const render::FrameSettings frame;
+    const render::EncoderSettings encoder;
+    return {frame.frames, encoder.fps, frame.width, frame.height};
+}
+
+// Renders and encodes the animation (on its own thread: the GL context is current there). The poster is
+// the pose of the mechanism's drawing (60 degrees), the key frames a quarter turn apart.
+Animation make_animation(const Solution& solution, bool png_frames, Progress& progress, const StageHook& hook) {
+    const auto start = Clock::now();
+    if (hook) hook("animation");
+    render::FrameSettings frame_settings;
+    std::unique_ptr<render::FrameRenderer> renderer;
+    try {
+        renderer = std::make_unique<render::FrameRenderer>(solution, frame_settings);
+    } catch (const render::gl::ContextError& e) {
+        throw std::runtime_error(fmt::format("animation: {} (equibal run --no-animation makes everything else)", e.what()));
+    }
+    render::EncoderSettings encoder_settings;
+    encoder_settings.png_frames = png_frames;
+    render::AnimationFiles made = render::render_animation(*renderer, encoder_settings, [&](const render::Progress& p) {
+        progress.background_fraction(p.total > 0 ? 0.9 * (0.5 * p.rendered + 0.5 * p.encoded) / p.total : 0.0);
+    });
+    Animation a;
+    a.info = animation_info();
+    const int frames = frame_settings.frames, width = frame_settings.width, height = frame_settings.height;
+    const auto frame_at = [&](double degrees) { return static_cast<int>(std::lround(degrees / 360.0 * frames)) % frames; };
+    std::vector<std::uint32_t> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+    renderer->render(frame_at(60.0), pixels.data());
+    a.media.poster_png = render::encode_png({pixels.data(), width, height});
+    for (double degrees : {0.0, 90.0, 180.0, 270.0}) {
+        const int k = frame_at(degrees);
+        render::KeyFrame key;
+        key.argb.resize(pixels.size());
+        renderer->render(k, key.argb.data());
+        key.width = width;
+        key.height = height;
+        key.crank_angle_deg = renderer->scene().crank_angle_deg(k);
+        a.key_frames.push_back(std::move(key));
+    }
+    a.backend = renderer->context().description();
+    a.media.mp4 = std::move(made.mp4);
+    a.gif = std::move(made.gif);
+    a.frames_png = std::move(made.frames);
+    progress.background_fraction(1.0);
+    a.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return a;
 }
 
 }  // namespace
@@ -79,7 +147,7 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     // read
     Problem problem;
     string input_text;
-    stage(progress, hook, "read", "reading the mechanism", [&] {
+    stage(progress, hook, "read", "", [&] {
         problem = options.file.empty() ? io::paper_problem() : io::read_problem(options.file);
         io::apply_overrides(problem, options.nu, options.states);
         input_text = options.file.empty() ? string(io::kPaperToml) : read_text(options.file);
@@ -107,6 +175,18 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     summary.force_x_reduction = solution.reduction_percent.force_x;
     summary.force_y_reduction = solution.reduction_percent.force_y;
     summary.global = solution.optimizer.global;
+
+    // animation: on its own thread from here on, while the sweep, the figures and the PDF's first pages are
+    // made here; the PDF's strip of key frames and report.html wait for it. Its exception, if any, comes out
+    // of get(); a failure here first still waits for it (the future's destructor), so nothing outlives run().
+    std::shared_future<Animation> animation;
+    if (options.animation) {
+        progress.background_begin("animation");
+        animation = std::async(std::launch::async, make_animation, std::cref(solution), options.frames,
+                               std::ref(progress), std::cref(hook))
+                        .share();
+    }
+    summary.animation = options.animation;
 
     // sweep
     std::vector<ParetoPoint> front;
@@ -140,12 +220,11 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         progress.end(fmt::format("{} figures, each as PDF, SVG and {} dpi PNG; fig3.tex", figures.size(), render::kDefaultDpi));
     });
 
-    // animation: not yet wired (the animation library is on its own branch); the reports say so.
-    std::optional<render::ReportAnimation> animation;
-    stage(progress, hook, "animation", "animating", [&] { progress.end("not made in this build"); });
-    summary.animation = animation.has_value();
-
     // reports
+    auto wait_for_animation = [&]() -> const Animation& {
+        while (animation.wait_for(std::chrono::milliseconds(60)) != std::future_status::ready) progress.tick();
+        return animation.get();
+    };
     stage(progress, hook, "reports", "writing the reports", [&] {
         render::ReportInputs inputs;
         inputs.solution = &solution;
@@ -154,13 +233,14 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         inputs.input_text = input_text;
         inputs.paper_case = is_paper_case(problem);
         inputs.version = EQUIBAL_VERSION;
-        inputs.animation = animation;
+        if (options.animation) inputs.animation = animation_info();
         const render::Report report = render::build_report(inputs);
+        string pdf = render::report_pdf(report, figures, creator(), [&] { return wait_for_animation().key_frames; });
         render::HtmlAssets assets;
         assets.figures = std::move(svgs);
         assets.font_css = render::latin_modern_font_faces();
+        if (options.animation) assets.animation = &wait_for_animation().media;
         string html = render::report_html(report, assets);
-        string pdf = render::report_pdf(report, figures, creator());
         summary.html_bytes = html.size();
         summary.pdf_bytes = pdf.size();
         files.push_back({"report.html", std::move(html)});
@@ -168,14 +248,43 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         progress.end(fmt::format("report.html ({}), report.pdf ({})", size_text(summary.html_bytes), size_text(summary.pdf_bytes)));
     });
 
-    // write: all files or none
+    std::vector<io::OutputFile> frame_files;  // frames/frame_NNNN.png, with --frames
+    if (options.animation) {
+        const Animation& a = wait_for_animation();
+        files.push_back({render::kMp4FileName, a.media.mp4});
+        files.push_back({render::kGifFileName, a.gif});
+        for (std::size_t k = 0; k < a.frames_png.size(); ++k)
+            frame_files.push_back({fs::path(render::frame_file_name(static_cast<int>(k))).filename().string(), a.frames_png[k]});
+        progress.background_end(fmt::format("{} frames of {}x{} at {} fps ({}): animation.mp4, animation.gif{}", a.info.frames,
+                                            a.info.width, a.info.height, a.info.fps, a.backend,
+                                            frame_files.empty() ? "" : ", frames/"),
+                                a.seconds);
+    }
+
+    // write: all files or none. io::write_files on main takes plain names in one folder, so frames/ (only
+    // with --frames) is its own call, first; once io::write_files is the staging-folder transaction (branch
+    // robust), the frames go into `files` as "frames/frame_NNNN.png" and this is one call.
     stage(progress, hook, "write", "writing the files", [&] {
+        if (!frame_files.empty()) {
+            io::write_files(summary.folder / "frames", frame_files);
+            // Frames of an earlier, longer animation would pass for this one's.
+            std::error_code ignored;
+            for (int k = static_cast<int>(frame_files.size());; ++k) {
+                const fs::path stale = summary.folder / render::frame_file_name(k);
+                if (!fs::exists(stale, ignored)) break;
+                fs::remove(stale, ignored);
+            }
+        }
         io::write_files(summary.folder, files);
+        for (const io::OutputFile& f : frame_files) {
+            summary.files.push_back("frames/" + f.name);
+            summary.bytes += f.content.size();
+        }
         for (const io::OutputFile& f : files) {
             summary.files.push_back(f.name);
             summary.bytes += f.content.size();
         }
-        progress.end(fmt::format("{} files, {}", files.size(), size_text(summary.bytes)));
+        progress.end(fmt::format("{} files, {}", summary.files.size(), size_text(summary.bytes)));
     });
     summary.stages = progress.times();
     summary.seconds = progress.total_seconds();
@@ -183,8 +292,9 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
 }
 
 int run_command(const RunOptions& options) {
-    std::vector<std::pair<string, double>> weights = {{"read", 1},     {"solve", 1},     {"sweep", 1}, {"figures", 40},
-                                                      {"animation", 35}, {"reports", 18}, {"write", 4}};
+    // The bar's scale: the stages' usual shares of the run (the animation runs alongside the others).
+    std::vector<std::pair<string, double>> weights = {{"read", 1},     {"solve", 1},    {"sweep", 1}, {"figures", 25},
+                                                      {"animation", 50}, {"reports", 20}, {"write", 2}};
     RunSummary s;
     {
         Progress progress(Progress::mode_for(options.quiet), std::move(weights));
@@ -202,7 +312,9 @@ int run_command(const RunOptions& options) {
         return 0;
     }
     fmt::print("equibal {}: run of {} from {} (nu = {}, {} states)\n\n", EQUIBAL_VERSION, s.name, s.source, s.nu, s.states);
-    for (const StageTime& t : s.stages) fmt::print("  {:<10}{:>9}   {}\n", t.name, time_text(t.seconds), t.detail);
+    for (const StageTime& t : s.stages)
+        fmt::print("  {:<10}{:>9}   {}{}\n", t.name, time_text(t.seconds), t.detail,
+                   t.name == "animation" ? " (alongside sweep, figures and reports)" : "");
     fmt::print("  {:<10}{:>9}\n\n", "total", time_text(s.seconds));
     fmt::print("peak shaking reduced by {} (torque), {} (force x), {} (force y); {}\n\n",
                render::format_percent(s.torque_reduction), render::format_percent(s.force_x_reduction),
@@ -211,18 +323,22 @@ int run_command(const RunOptions& options) {
 
     // Where everything went, grouped.
     std::vector<string> figures;
+    std::size_t frames = 0;
     for (const string& f : s.files) {
         const fs::path p(f);
         if (p.extension() == ".svg") figures.push_back(p.stem().string());
+        if (f.rfind("frames/", 0) == 0) ++frames;
     }
-    fmt::print("wrote {} files ({}) to {}/\n", s.files.size(), size_text(s.bytes), s.folder.string());
-    fmt::print("  report.html            the report, self-contained (open it in a browser; it loads nothing)\n");
-    fmt::print("  report.pdf             the same on A4 pages\n");
-    fmt::print("  results.json           every result; curves.csv, pareto.csv: the curves and the sweep\n");
     string list;
     for (const string& f : figures) list += (list.empty() ? "" : ", ") + f;
-    fmt::print("  <figure>.pdf/.svg/.png {} figures: {}; fig3.tex\n", figures.size(), list);
-    if (!s.animation) fmt::print("  (no animation in this build)\n");
+    fmt::print("wrote {} files ({}) to {}/\n", s.files.size(), size_text(s.bytes), s.folder.string());
+    fmt::print("  report.html          the report, self-contained: open it in a browser (it loads nothing)\n");
+    fmt::print("  report.pdf           the same on A4 pages\n");
+    fmt::print("  results.json         every result; curves.csv and pareto.csv: the curves and the sweep\n");
+    fmt::print("  *.pdf, *.svg, *.png  {} figures: {}; and fig3.tex\n", figures.size(), list);
+    if (s.animation)
+        fmt::print("  animation.mp4, .gif  both designs over one turn{}\n",
+                   frames > 0 ? fmt::format("; frames/: its {} frames as PNG", frames) : string());
     fmt::print("\nopen {}\n", html.string());
     return 0;
 }

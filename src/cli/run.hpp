@@ -1,7 +1,8 @@
 #pragma once
 // equibal run: the tool's main job. From a mechanism file (or the paper's case) to everything the other
 // commands write and the two reports, in stages:
-//   read -> solve -> sweep -> figures -> animation -> reports -> write
+//   read -> solve -> sweep -> figures -> reports -> write, with the animation on its own thread from the
+//   solve to the reports (the PDF's key frames and the HTML's video wait for it)
 // Each stage makes its files in memory; the last writes them all with one io::write_files call, so that a
 // failure in any stage writes nothing and leaves the earlier outputs of the folder as they were.
 #include <filesystem>
@@ -22,9 +23,11 @@ struct RunOptions {
     std::optional<int> states;
     int nu_steps = 11;
     bool quiet = false;
+    bool animation = true;  // --no-animation: the reports without the video and the key frames
+    bool frames = false;    // --frames: also every frame as frames/frame_NNNN.png (equibal animate writes them too)
 };
 
-// The stages, in order, with their usual share of the run's time (the progress bar's scale).
+// The stages (the names the hook sees).
 inline constexpr std::string_view kStages[] = {"read", "solve", "sweep", "figures", "animation", "reports", "write"};
 
 // Called at the start of every stage with its name. Tests make a stage fail by throwing from it.

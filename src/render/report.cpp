@@ -948,11 +948,14 @@ Report build_report(const ReportInputs& in) {
     r.fig3 = fig3_item(s);
     r.animation = in.animation;
     if (in.animation) {
-        const ReportAnimation& a = *in.animation;
-        r.animation_caption.text("Both designs over one turn, " + std::to_string(a.frames) + " frames at " +
-                                 input_number(a.fps) + " frames per second (animation.mp4), with the shaking curves "
-                                 "of Fig. 3 under the linkage and a cursor at the current crank angle. Look for the "
-                                 "balanced design's loads staying small where the initial one's peak.");
+        const AnimationInfo& a = *in.animation;
+        r.animation_caption
+            .text("The initial design (left) and the balanced one (right) over one turn, " + std::to_string(a.frames) +
+                  " frames at " + input_number(a.fps) +
+                  " frames per second, looped: the point masses, the mechanism's centre of mass and its path, the "
+                  "shaking force (arrow) and moment (arc) on the base, and the curves of Fig. 3 with a cursor at the "
+                  "crank angle. Look for the balanced centre of mass nearly still, and its arrow and arc staying "
+                  "small.");
     }
     r.figures.text.push_back(paragraph(
         Rich()

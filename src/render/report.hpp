@@ -5,6 +5,7 @@
 // documents carry the same tables, numbers, captions and words.
 //
 // Like every renderer, this reads the description (core/solution.hpp) and nothing of the solver.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -16,19 +17,24 @@
 
 namespace equibal::render {
 
-// The animation as the reports use it, bytes from the animation library (render/animation.hpp): the MP4
-// for the HTML's <video>, its poster frame, and a few key frames for the PDF's strip.
-struct ReportAnimation {
-    std::string mp4;         // H.264 in MP4
-    std::string poster_png;  // the frame the <video> shows before it plays
-    struct KeyFrame {
-        std::string png;
-        double crank_angle_deg = 0.0;
-    };
-    std::vector<KeyFrame> key_frames;
+// The animation as the reports describe it (captions) and show it: the HTML's <video> with the MP4 and a
+// poster frame, the PDF's strip of key frames. The media come from the animation library
+// (render/animation.hpp) and may arrive after the rest of the report is laid out.
+struct AnimationInfo {
     int frames = 0;
     double fps = 0.0;
     int width = 0, height = 0;  // [px]
+};
+
+struct KeyFrame {
+    std::vector<std::uint32_t> argb;  // Cairo's ARGB32, width * height, top row first, opaque
+    int width = 0, height = 0;
+    double crank_angle_deg = 0.0;
+};
+
+struct AnimationMedia {
+    std::string mp4;         // H.264 in MP4
+    std::string poster_png;  // the frame the <video> shows before it plays
 };
 
 // What the paper reports for its case (Table 2 and Sec. 4), as printed there, shown beside our numbers
@@ -47,7 +53,7 @@ struct ReportInputs {
     std::string input_text;   // the mechanism file, echoed in the report
     bool paper_case = false;  // the inputs are the paper's: show its reported values beside ours
     std::string version;      // the tool's
-    std::optional<ReportAnimation> animation;  // absent: the reports say that no animation was made
+    std::optional<AnimationInfo> animation;  // absent: the reports say that no animation was made
 };
 
 // A paragraph, or a display equation with its number (the paper's, where it has one).
@@ -104,7 +110,7 @@ struct Report {
 
     Section figures;
     FigureItem fig3;
-    std::optional<ReportAnimation> animation;
+    std::optional<AnimationInfo> animation;
     Rich animation_caption;
     std::vector<FigureItem> other_figures;
 

@@ -258,9 +258,10 @@ std::string report_html(const Report& r, const HtmlAssets& assets) {
     d.set("figures", section(r.figures, 5));
     d.set("fig3", figure(r.fig3, assets, "wide"));
     if (r.animation) {
+        if (assets.animation == nullptr) throw std::runtime_error("report.html: the animation's video was not made");
         mustache::data a;
-        a.set("mp4_uri", "data:video/mp4;base64," + base64(r.animation->mp4));
-        a.set("poster_uri", "data:image/png;base64," + base64(r.animation->poster_png));
+        a.set("mp4_uri", "data:video/mp4;base64," + base64(assets.animation->mp4));
+        a.set("poster_uri", "data:image/png;base64," + base64(assets.animation->poster_png));
         a.set("width", std::to_string(r.animation->width));
         a.set("height", std::to_string(r.animation->height));
         a.set("caption_html", r.animation_caption.html());

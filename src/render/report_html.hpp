@@ -23,6 +23,7 @@ struct HtmlFigure {
 struct HtmlAssets {
     std::map<std::string, HtmlFigure> figures;  // by Figure::name: every name of report_figure_names()
     std::string font_css;                       // @font-face rules, latin_modern_font_faces()
+    const AnimationMedia* animation = nullptr;  // needed when the report has an animation
 };
 
 // @font-face rules embedding Latin Modern Roman (regular, italic, bold) and Latin Modern Math as data:

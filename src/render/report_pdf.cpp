@@ -607,19 +607,6 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
     return CAIRO_STATUS_SUCCESS;
 }
 
-struct PngSource {
-    std::string_view bytes;
-    std::size_t at = 0;
-};
-
-cairo_status_t read_from_string(void* closure, unsigned char* data, unsigned int length) {
-    auto* source = static_cast<PngSource*>(closure);
-    if (source->at + length > source->bytes.size()) return CAIRO_STATUS_READ_ERROR;
-    std::copy_n(source->bytes.data() + source->at, length, data);
-    source->at += length;
-    return CAIRO_STATUS_SUCCESS;
-}
-
 class Document {
 public:
     Document(string& bytes, const Report& report, std::string_view creator) : report_(report) {
@@ -835,21 +822,20 @@ private:
     double y_ = kTopMargin;
 };
 
-SurfacePtr decode_png(std::string_view png) {
-    PngSource source{png, 0};
-    SurfacePtr image(cairo_image_surface_create_from_png_stream(read_from_string, &source));
-    if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS)
-        throw std::runtime_error("report.pdf: a key frame is not a PNG");
-    return image;
-}
-
-// A key frame at `width` x `height` points, downsampled to 200 dpi first so the PDF stays small.
-void draw_key_frame(cairo_t* cr, std::string_view png, double x, double y, double width, double height) {
-    const SurfacePtr image = decode_png(png);
-    const int w = cairo_image_surface_get_width(image.get()), h = cairo_image_surface_get_height(image.get());
+// A key frame at `width` x `height` points, downsampled to 200 dpi first so that the PDF stays small.
+void draw_key_frame(cairo_t* cr, const KeyFrame& frame, double x, double y, double width, double height) {
+    const int w = frame.width, h = frame.height;
+    if (w <= 0 || h <= 0 || frame.argb.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
+        throw std::runtime_error("report.pdf: a key frame has no pixels");
+    const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, w);
+    std::vector<unsigned char> pixels(static_cast<std::size_t>(stride) * static_cast<std::size_t>(h));
+    for (int row = 0; row < h; ++row)
+        std::copy_n(reinterpret_cast<const unsigned char*>(frame.argb.data() + static_cast<std::size_t>(row) * w),
+                    static_cast<std::size_t>(w) * 4, pixels.data() + static_cast<std::size_t>(row) * stride);
+    const SurfacePtr image(cairo_image_surface_create_for_data(pixels.data(), CAIRO_FORMAT_RGB24, w, h, stride));
     const int target_w = std::min(w, static_cast<int>(std::lround(width / 72.0 * 200.0)));
     const int target_h = std::max(1, static_cast<int>(std::lround(static_cast<double>(h) * target_w / w)));
-    SurfacePtr small(cairo_image_surface_create(CAIRO_FORMAT_RGB24, target_w, target_h));
+    const SurfacePtr small(cairo_image_surface_create(CAIRO_FORMAT_RGB24, target_w, target_h));
     {
         const CairoPtr scaler(cairo_create(small.get()));
         cairo_scale(scaler.get(), static_cast<double>(target_w) / w, static_cast<double>(target_h) / h);
@@ -867,7 +853,8 @@ void draw_key_frame(cairo_t* cr, std::string_view png, double x, double y, doubl
 
 }  // namespace
 
-std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std::string_view creator) {
+std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std::string_view creator,
+                       const KeyFrameSource& key_frame_source) {
     require_fonts();
     string bytes;
     Document doc(bytes, r, creator);
@@ -936,8 +923,9 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
         const int id = doc.heading(r.figures, ++number);
         doc.blocks(r.figures.text);
         doc.figures({&r.fig3}, id);
-        if (r.animation && !r.animation->key_frames.empty()) {
-            const auto& frames = r.animation->key_frames;
+        const std::vector<KeyFrame> frames =
+            r.animation && key_frame_source ? key_frame_source() : std::vector<KeyFrame>{};
+        if (!frames.empty()) {
             const int columns = frames.size() >= 4 ? 2 : static_cast<int>(frames.size());
             const double gap = 10.0, label = 12.0;
             const double w = (kTextWidth - gap * (columns - 1)) / columns;
@@ -951,7 +939,7 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
             for (std::size_t k = 0; k < frames.size(); ++k) {
                 const int row = static_cast<int>(k) / columns, col = static_cast<int>(k) % columns;
                 const double x = kMargin + col * (w + gap), y = doc.y() + row * (h + label + gap);
-                draw_key_frame(cr, frames[k].png, x, y, w, h);
+                draw_key_frame(cr, frames[k], x, y, w, h);
                 TextStyle s = paragraph_style(kCaptionSize, w, HAlign::Centre);
                 draw_text(cr, math_letter("phi") + " = " + fixed(frames[k].crank_angle_deg, 0) + "\u00B0", x, y + h + 2.0, s);
             }

@@ -6,6 +6,7 @@
 // author, subject, keywords, creator; a date only with SOURCE_DATE_EPOCH, as the figures).
 //
 // User text (the mechanism's name, the input file) is escaped for Pango markup (g_markup_escape_text).
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,8 +16,12 @@
 
 namespace equibal::render {
 
-// `figures` must hold every name of report_figure_names(report).
-std::string report_pdf(const Report& report, const std::vector<Figure>& figures, std::string_view creator);
+// `figures` must hold every name of report_figure_names(report). When the report has an animation,
+// `key_frames` gives its strip; it is called only when the writer reaches it, so the animation can still
+// be encoding while the pages before it are drawn.
+using KeyFrameSource = std::function<std::vector<KeyFrame>()>;
+std::string report_pdf(const Report& report, const std::vector<Figure>& figures, std::string_view creator,
+                       const KeyFrameSource& key_frames = {});
 
 // A4 [pt]
 inline constexpr double kA4Width = 595.2756, kA4Height = 841.8898;

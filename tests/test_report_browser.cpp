@@ -1,0 +1,202 @@
+// report.html in a real browser: headless Chromium (the Debian package chromium, installed by .ci/install;
+// these tests install nothing and fail, not skip, when it is missing). The page must render the tables and
+// figures (probed in a screenshot), make no network request (Chromium's own net log), print no console
+// message, link only to data:, #anchors and the run's own files, and play its video (the duration read by
+// a probe in a copy of the page).
+#include <cairo.h>
+
+#include <regex>
+#include <set>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "report_support.hpp"
+
+using namespace equibal;
+namespace fs = std::filesystem;
+using equibal::test::paper_run;
+using equibal::test::read_bytes;
+using equibal::test::ScratchFolder;
+
+namespace {
+
+void require_chromium() {
+    if (!test::on_path("chromium"))
+        FAIL("chromium is not installed: bash .ci/install installs it (Debian package chromium); the browser tests "
+             "need it and install nothing themselves");
+}
+
+struct BrowserRun {
+    int exit_code = 0;
+    std::string out, err;
+    std::vector<std::string> page_requests;     // URLs the page asked for (not data:, not file:)
+    std::vector<std::string> console_messages;  // anything the page logged
+};
+
+// The requests made for a page (their network isolation key is the file:// page's) other than data: and
+// file: URLs, from Chromium's net log. Chromium's own background requests have other keys.
+std::vector<std::string> page_requests(const std::string& netlog_text) {
+    std::vector<std::string> urls;
+    const nlohmann::json log = nlohmann::json::parse(netlog_text, nullptr, false);
+    if (log.is_discarded()) return {"<the net log does not parse>"};
+    int start_job = -1;
+    for (const auto& [name, id] : log["constants"]["logEventTypes"].items())
+        if (name == "URL_REQUEST_START_JOB") start_job = id.get<int>();
+    for (const auto& event : log["events"]) {
+        if (event.value("type", -2) != start_job || !event.contains("params")) continue;
+        const auto& p = event["params"];
+        const std::string url = p.value("url", ""), key = p.value("network_isolation_key", "");
+        if (url.empty() || key.find("file://") == std::string::npos) continue;
+        if (url.rfind("data:", 0) == 0 || url.rfind("file:", 0) == 0) continue;
+        urls.push_back(url);
+    }
+    return urls;
+}
+
+// Headless Chromium on `page` with the flags the issue names, a fresh profile, no name resolution (so no
+// request can leave the machine even if the page made one), logging to stderr and a net log.
+BrowserRun chromium(const ScratchFolder& folder, const fs::path& page, const std::string& action) {
+    const fs::path netlog = folder.path() / "net.json", profile = folder.path() / "profile";
+    const std::string command =
+        "chromium --headless --no-sandbox --disable-gpu --disable-background-networking --no-first-run "
+        "--disable-extensions --disable-component-update --disable-sync --hide-scrollbars "
+        "--host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir='" + profile.string() + "' --enable-logging=stderr --v=0 "
+        "--log-net-log='" + netlog.string() + "' --virtual-time-budget=8000 " + action + " 'file://" + page.string() + "'";
+    const test::ProgramRun r = folder.shell("timeout 120 " + command);
+    BrowserRun b{r.exit_code, r.out, r.err, page_requests(read_bytes(netlog)), {}};
+    std::istringstream lines(r.err);
+    for (std::string line; std::getline(lines, line);)
+        if (line.find(":CONSOLE") != std::string::npos) b.console_messages.push_back(line);
+    return b;
+}
+
+struct Rgb {
+    int r, g, b;
+};
+
+// Pixels of `png` within `tolerance` of `colour` in every channel.
+long pixels_near(cairo_surface_t* image, Rgb colour, int tolerance) {
+    const int w = cairo_image_surface_get_width(image), h = cairo_image_surface_get_height(image);
+    const int stride = cairo_image_surface_get_stride(image);
+    const unsigned char* data = cairo_image_surface_get_data(image);
+    long n = 0;
+    for (int y = 0; y < h; ++y) {
+        const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+        for (int x = 0; x < w; ++x) {
+            const int r = (row[x] >> 16) & 0xFF, g = (row[x] >> 8) & 0xFF, b = row[x] & 0xFF;
+            if (std::abs(r - colour.r) <= tolerance && std::abs(g - colour.g) <= tolerance && std::abs(b - colour.b) <= tolerance) ++n;
+        }
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("report.html links to nothing but data:, #anchors and the run's own files", "[browser][report]") {
+    REQUIRE(paper_run().result.exit_code == 0);
+    const std::string html = read_bytes(paper_run().out() / "report.html");
+    REQUIRE(html.size() > 100'000);
+    const std::set<std::string> own = {"results.json", "curves.csv", "pareto.csv"};
+    // Every attribute that can load or link something, and every CSS url(), scanned by hand (the page is
+    // megabytes: too long for std::regex's recursion).
+    auto allowed = [&](const std::string& target) {
+        return target.rfind("data:", 0) == 0 || target.rfind("#", 0) == 0 || own.count(target) == 1;
+    };
+    int checked = 0;
+    for (const std::string attribute : {" src=\"", " href=\"", " poster=\"", ":href=\"", " srcset=\"", " action=\""}) {
+        for (std::size_t at = html.find(attribute); at != std::string::npos; at = html.find(attribute, at + 1)) {
+            const std::size_t begin = at + attribute.size(), end = html.find('"', begin);
+            REQUIRE(end != std::string::npos);
+            const std::string target = html.substr(begin, end - begin);
+            INFO(attribute << target.substr(0, 60));
+            CHECK(allowed(target));
+            ++checked;
+        }
+    }
+    CHECK(checked > 20);
+    for (std::size_t at = html.find("url("); at != std::string::npos; at = html.find("url(", at + 1)) {
+        std::size_t begin = at + 4;
+        while (begin < html.size() && (html[begin] == ' ' || html[begin] == '"' || html[begin] == '\'')) ++begin;
+        const std::string target = html.substr(begin, 5);
+        INFO("url(" << target);
+        CHECK((target.rfind("data:", 0) == 0 || target.rfind("#", 0) == 0));
+    }
+    CHECK(html.find("<script") == std::string::npos);
+    CHECK(html.find("@import") == std::string::npos);
+    CHECK(html.find("<link") == std::string::npos);
+    CHECK(html.find("<iframe") == std::string::npos);
+}
+
+TEST_CASE("report.html in headless Chromium: tables and figures shown, no request, no console message", "[browser][report]") {
+    require_chromium();
+    REQUIRE(paper_run().result.exit_code == 0);
+    ScratchFolder folder("browser");
+    const fs::path shot = folder.path() / "shot.png";
+    const BrowserRun b = chromium(folder, paper_run().out() / "report.html", "--window-size=1280,7000 --screenshot='" + shot.string() + "'");
+    INFO(b.err);
+    REQUIRE(fs::exists(shot));
+    CHECK(b.page_requests.empty());
+    for (const std::string& r : b.page_requests) INFO("request: " << r);
+    CHECK(b.console_messages.empty());
+    for (const std::string& m : b.console_messages) INFO("console: " << m);
+
+    const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> image(
+        cairo_image_surface_create_from_png(shot.string().c_str()), &cairo_surface_destroy);
+    REQUIRE(cairo_surface_status(image.get()) == CAIRO_STATUS_SUCCESS);
+    CHECK(cairo_image_surface_get_width(image.get()) == 1280);
+    // The figures' two designs (Okabe-Ito blue and vermillion, style.hpp), the highlighted table rows
+    // (--mark), the text, and a page that is mostly paper.
+    const long blue = pixels_near(image.get(), {0, 114, 178}, 30), vermillion = pixels_near(image.get(), {213, 94, 0}, 30);
+    const long marked = pixels_near(image.get(), {255, 243, 196}, 4), ink = pixels_near(image.get(), {17, 17, 17}, 40);
+    const long white = pixels_near(image.get(), {255, 255, 255}, 2);
+    const long all = 1280L * cairo_image_surface_get_height(image.get());
+    // (1 pt curves, anti-aliased: only their cores match; the blue edge of the highlights box is ~500 pixels)
+    CHECK(blue > 3'000);
+    CHECK(vermillion > 1'500);
+    CHECK(marked > 5'000);   // Table 2's row of r1 and Table 4's row of this nu
+    CHECK(ink > 100'000);
+    CHECK(white > all / 2);
+}
+
+TEST_CASE("report.html: the video plays in Chromium and lasts one turn", "[browser][report]") {
+    require_chromium();
+    REQUIRE(paper_run().result.exit_code == 0);
+    ScratchFolder folder("browser-video");
+    // A copy of the page with a probe that writes the video's duration into the DOM (the report itself has
+    // no script, and its policy refuses one: the copy allows inline scripts).
+    std::string html = read_bytes(paper_run().out() / "report.html");
+    REQUIRE(html.find("<video") != std::string::npos);
+    const std::string policy = "default-src 'none';";
+    REQUIRE(html.find(policy) != std::string::npos);
+    html.replace(html.find(policy), policy.size(), "default-src 'none'; script-src 'unsafe-inline';");
+    const std::string probe =
+        "<script>const v = document.querySelector('video');"
+        "const put = t => document.body.setAttribute('data-probe', t);"
+        "v.addEventListener('loadedmetadata', () => put('duration=' + v.duration + ' width=' + v.videoWidth));"
+        "v.addEventListener('error', () => put('error=' + (v.error && v.error.code)));"
+        "if (v.readyState >= 1) put('duration=' + v.duration + ' width=' + v.videoWidth);</script>";
+    html.replace(html.rfind("</body>"), 7, probe + "</body>");
+    const fs::path page = folder.path() / "probe.html";
+    test::write_bytes(page, html);
+    const BrowserRun b = chromium(folder, page, "--dump-dom");
+    std::smatch m;
+    INFO(b.out.substr(0, 200) << "\n" << b.err);
+    REQUIRE(std::regex_search(b.out, m, std::regex(R"re(data-probe="duration=([0-9.]+) width=([0-9]+)")re")));
+    CHECK(std::stod(m[1]) == Approx(72.0 / 24.0).margin(0.05));  // 72 frames at 24 fps: one turn
+    CHECK(std::stoi(m[2]) == 1280);
+    CHECK(b.page_requests.empty());
+}
+
+TEST_CASE("the browser checks see a request and a console message when a page makes them", "[browser]") {
+    require_chromium();
+    ScratchFolder folder("browser-control");
+    const fs::path page = folder.path() / "control.html";
+    test::write_bytes(page, "<!DOCTYPE html><html><body><img src=\"http://example.invalid/x.png\">"
+                            "<script>console.error('boom');</script></body></html>");
+    const BrowserRun b = chromium(folder, page, "--dump-dom");
+    REQUIRE(b.page_requests.size() == 1);
+    CHECK(b.page_requests[0] == "http://example.invalid/x.png");
+    REQUIRE(b.console_messages.size() == 1);
+    CHECK(b.console_messages[0].find("boom") != std::string::npos);
+}

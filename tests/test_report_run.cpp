@@ -1,0 +1,144 @@
+// equibal run end to end: every output and both reports, the summary and the progress lines, --quiet,
+// bad input, a hostile name through the command line, and a stage made to fail (in-process, through the
+// stage hook) leaving the folder exactly as it was.
+#include <regex>
+#include <set>
+#include <stdexcept>
+
+#include <catch2/catch.hpp>
+
+#include "cli/run.hpp"
+#include "render/figures.hpp"
+#include "report_support.hpp"
+
+using namespace equibal;
+namespace fs = std::filesystem;
+using equibal::test::count;
+using equibal::test::read_bytes;
+using equibal::test::ScratchFolder;
+
+using equibal::test::paper_run;
+using equibal::test::PaperRun;
+
+TEST_CASE("run: the paper's case writes every output, both reports and the animation", "[run][cli]") {
+    const PaperRun& run = paper_run();
+    INFO(run.result.err);
+    REQUIRE(run.result.exit_code == 0);
+    std::set<std::string> names;
+    for (const auto& entry : fs::directory_iterator(run.out())) names.insert(entry.path().filename().string());
+    for (const char* f : {"report.html", "report.pdf", "results.json", "curves.csv", "pareto.csv", "fig3.tex",
+                          "animation.mp4", "animation.gif"})
+        CHECK(names.count(f) == 1);
+    for (const char* figure : {"fig3", "fig3a_torque", "fig3b_force_x", "fig3c_force_y", "motor_torque", "shaking_force_polar",
+                               "centre_of_mass", "joint_loads", "coefficients", "mechanism", "pareto"})
+        for (const char* ext : {".pdf", ".svg", ".png"}) CHECK(names.count(std::string(figure) + ext) == 1);
+    for (const std::string& n : names) CHECK(n.find(".tmp") == std::string::npos);
+
+    // The same numbers as `solve` writes: results.json's optimum and curves.csv (no timing in it) agree.
+    ScratchFolder other("run-solve");
+    REQUIRE(other.equibal("solve --out out").exit_code == 0);
+    CHECK(read_bytes(run.out() / "curves.csv") == read_bytes(other.path() / "out" / "curves.csv"));
+    // The figures are those `plot` writes (byte-identical: no timestamps).
+    REQUIRE(other.equibal("plot --out out").exit_code == 0);
+    CHECK(read_bytes(run.out() / "fig3.pdf") == read_bytes(other.path() / "out" / "fig3.pdf"));
+    CHECK(read_bytes(run.out() / "mechanism.svg") == read_bytes(other.path() / "out" / "mechanism.svg"));
+
+    // The summary names every stage with its time and where the report is; progress went to stderr as
+    // plain lines (stderr is not a terminal here).
+    for (const char* stage : {"read", "solve", "sweep", "figures", "animation", "reports", "write", "total"})
+        CHECK(std::regex_search(run.result.out, std::regex(std::string("\\n  ") + stage + R"( +[0-9.]+ (ms|s)\b)")));
+    CHECK(run.result.out.find("open out/report.html") != std::string::npos);
+    CHECK(run.result.out.find("99.99\u2009% (torque), 65.93\u2009% (force x), 98.70\u2009% (force y)") != std::string::npos);
+    CHECK(run.result.err.find("equibal: drawing the figures\n") != std::string::npos);
+    CHECK(run.result.err.find('\r') == std::string::npos);
+}
+
+TEST_CASE("run: --quiet prints the reports' paths and nothing else", "[run][cli]") {
+    ScratchFolder folder("run-quiet");
+    const test::ProgramRun r = folder.equibal("run --quiet --no-animation --out q");
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out == "q/report.html\nq/report.pdf\n");
+    CHECK(r.err.empty());
+    CHECK(fs::exists(folder.path() / "q" / "report.pdf"));
+    CHECK(!fs::exists(folder.path() / "q" / "animation.mp4"));
+}
+
+TEST_CASE("run: bad input is one line, exit code 2, and nothing written", "[run][cli]") {
+    ScratchFolder folder("run-bad");
+    for (const char* arguments : {"run --nu 2 --out o", "run missing.toml --out o", "run --nu-steps 1 --out o",
+                                  "run --states 2 --out o"}) {
+        INFO(arguments);
+        const test::ProgramRun r = folder.equibal(arguments);
+        CHECK(r.exit_code == 2);
+        CHECK(count(r.err, "\n") == 1);
+        CHECK(r.err.rfind("equibal: error: ", 0) == 0);
+        CHECK(!fs::exists(folder.path() / "o"));
+    }
+}
+
+TEST_CASE("run: a name with <script>, quotes and & goes through the command line as text", "[run][cli]") {
+    ScratchFolder folder("run-name");
+    const std::string name = "<script>alert(\"x & 'y'\")<script>";  // a plain file name: no slash
+    std::string toml = read_bytes(fs::path(EQUIBAL_SOURCE_DIR) / "examples" / "paper.toml");
+    toml = std::regex_replace(toml, std::regex(R"(name = "paper")"), R"(name = "<script>alert(\"x & 'y'\")<script>")");
+    REQUIRE(toml.find("name = \"<script>") != std::string::npos);
+    test::write_bytes(folder.path() / "hostile.toml", toml);
+    const test::ProgramRun r = folder.equibal("run hostile.toml --no-animation --out o");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const std::string html = read_bytes(folder.path() / "o" / "report.html");
+    CHECK(html.find("<script") == std::string::npos);
+    CHECK(count(html, "&lt;script&gt;alert(&quot;x &amp; &apos;y&apos;&quot;)&lt;script&gt;") >= 2);  // title, heading
+    CHECK(html.find("name = &quot;&lt;script&gt;alert(\\&quot;x &amp; &apos;y&apos;\\&quot;)&lt;script&gt;&quot;") != std::string::npos);  // the echo
+    if (!test::on_path("pdftotext")) FAIL("pdftotext is not installed: bash .ci/install installs poppler-utils");
+    const test::ProgramRun text = folder.shell("pdftotext -raw o/report.pdf -");
+    CHECK(text.out.find("Dynamic balancing of " + name) != std::string::npos);
+}
+
+TEST_CASE("run: a stage made to fail leaves the folder as it was and no half-written report", "[run]") {
+    ScratchFolder folder("run-fail");
+    const fs::path out = folder.path() / "out";
+    // Earlier outputs, and a file of another command that run does not write.
+    {
+        cli::RunOptions first;
+        first.out = out.string();
+        first.animation = false;
+        cli::Progress quiet(cli::Progress::Mode::Quiet, {});
+        cli::run(first, quiet);
+    }
+    test::write_bytes(out / "notes.txt", "mine");
+    const auto before = test::snapshot(out);
+    REQUIRE(before.count("report.html") == 1);
+    REQUIRE(before.count("report.pdf") == 1);
+
+    for (std::string_view stage : cli::kStages) {
+        // The animation runs beside the other stages: with it on, a failure elsewhere must also wait for it.
+        for (bool animation : {false, true}) {
+            if (stage == "animation" && !animation) continue;
+            if (animation && stage != "animation" && stage != "figures" && stage != "reports") continue;
+            {
+                INFO("failing stage: " << stage << (animation ? " (with the animation)" : ""));
+                cli::RunOptions options;
+                options.out = out.string();
+                options.nu = 0.3;  // other results than the earlier run's: a partial write would show
+                options.animation = animation;
+                cli::Progress quiet(cli::Progress::Mode::Quiet, {});
+                const std::string failing(stage);
+                auto hook = [&](std::string_view s) {
+                    if (s == failing) throw std::runtime_error("injected failure in " + failing);
+                };
+                CHECK_THROWS_WITH(cli::run(options, quiet, hook), "injected failure in " + failing);
+                CHECK(test::snapshot(out) == before);
+            }
+        }
+    }
+    // Into a folder that did not exist: a failure leaves no folder.
+    cli::RunOptions options;
+    options.out = (folder.path() / "new" / "out").string();
+    options.animation = false;
+    cli::Progress quiet(cli::Progress::Mode::Quiet, {});
+    CHECK_THROWS(cli::run(options, quiet, [](std::string_view s) {
+        if (s == "reports") throw std::runtime_error("injected");
+    }));
+    CHECK(!fs::exists(folder.path() / "new"));
+}
