@@ -53,7 +53,8 @@ HtmlAssets placeholder_assets(const Report& report, const AnimationMedia* media)
 
 // Times and the version change from run to run: replaced by fixed words.
 std::string normalised(std::string html) {
-    html = std::regex_replace(html, std::regex(R"(<span class="num">[0-9.]+\u2009ms</span>)"), "<span class=\"num\">TIME</span>");
+    html = std::regex_replace(html, std::regex(std::string(R"(<span class="num">[0-9.]+)") + "\u2009" + "ms</span>"),
+                              "<span class=\"num\">TIME</span>");
     html = std::regex_replace(html, std::regex(std::string("equibal ") + EQUIBAL_VERSION), "equibal VERSION");
     return html;
 }

@@ -167,6 +167,7 @@ std::vector<Rich> highlights_of(const Solution& s) {
 Table parameter_table(const Solution& s) {
     Table t;
     t.id = "table-1";
+    t.title = "Table 1: the mechanism";
     t.caption.text("Table 1. The mechanism: lengths, masses, speed and slide line (the inputs; ")
         .math(M::mi("e"))
         .text(", ")
@@ -376,6 +377,7 @@ Table design_table(const Solution& s, bool paper_case) {
     const PaperReported paper;
     Table t;
     t.id = "table-2";
+    t.title = "Table 2: design variables";
     t.caption.text("Table 2. Design variables: bounds, initial guess ")
         .math(M::sub(z_bold(), M::mn("0")))
         .text(" and optimum")
@@ -434,6 +436,7 @@ Table shaking_table(const Solution& s, bool paper_case) {
     const PaperReported paper;
     Table t;
     t.id = "table-3";
+    t.title = "Table 3: shaking torque and force";
     t.caption.text("Table 3. The shaking screw (Eq. 5): peak (largest absolute value over the turn) and RMS, initial "
                    "and balanced, and the reduction")
         .text(paper_case ? ", beside the reductions the paper reports (Sec. 4)." : ".");
@@ -687,6 +690,7 @@ std::vector<Block> pareto_text(const Solution& s, const std::vector<ParetoPoint>
 Table pareto_table(const Solution& s, const std::vector<ParetoPoint>& front) {
     Table t;
     t.id = "table-4";
+    t.title = "Table 4: the optima over \u03BD";
     t.caption.text("Table 4. The optima of the sweep over ")
         .math(nu())
         .text(" (pareto.csv): objective, RMS coefficients and the peak reductions; this run's ")
@@ -742,6 +746,7 @@ std::vector<JointPeaks> joint_peaks(const Solution& s) {
 Table loads_table(const Solution& s) {
     Table t;
     t.id = "table-5";
+    t.title = "Table 5: joint loads and motor torque";
     t.caption.text("Table 5. Joint loads and motor torque: peak and RMS over the turn, initial and balanced, and the "
                    "change of the peak (the force's magnitude at a joint, the torque of the motor).");
     t.header = {Rich("Joint"), Rich("Acts"), Rich("Peak, initial"), Rich("Peak, balanced"), Rich("Change"),
@@ -851,6 +856,7 @@ Table optimizer_table(const Solution& s) {
     const OptimizerReport& o = s.optimizer;
     Table t;
     t.id = "table-6";
+    t.title = "Table 6: the optimiser's record";
     t.caption.text("Table 6. The optimiser's record.");
     t.header = {Rich("Item"), Rich("Value")};
     t.align = "ll";

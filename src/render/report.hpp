@@ -67,6 +67,7 @@ inline Block equation(Math formula, std::string number = "") { return {{}, std::
 
 struct Table {
     std::string id;       // the HTML anchor
+    std::string title;    // plain, for the PDF's outline: "Table 1: the mechanism"
     Rich caption;         // "Table 1. ..."
     std::vector<Rich> header;
     std::string align;    // one letter per column: l, r or c

@@ -791,11 +791,7 @@ public:
 
     void set_figures(const std::vector<Figure>* figures) { figures_ = figures; }
 
-    static string table_label(const Table& t) {
-        string label = t.id;  // "table-2" -> "Table 2"
-        if (label.rfind("table-", 0) == 0) label = "Table " + label.substr(6);
-        return label;
-    }
+    static string table_label(const Table& t) { return t.title.empty() ? t.id : t.title; }
 
 private:
     void begin_page() {
