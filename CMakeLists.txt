@@ -54,6 +54,8 @@ configure_file(src/io/paper_toml.hpp.in ${CMAKE_BINARY_DIR}/generated/io/paper_t
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml)
 add_library(equibal_io
   src/io/mechanism_file.cpp
+  src/io/messages.cpp
+  src/io/output_transaction.cpp
   src/io/results.cpp)
 target_include_directories(equibal_io PRIVATE ${CMAKE_BINARY_DIR}/generated INTERFACE src)
 target_link_libraries(equibal_io PUBLIC equibal_description

@@ -16,6 +16,7 @@
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
+#include "io/messages.hpp"
 #include "io/results.hpp"
 
 namespace {
@@ -43,9 +44,13 @@ struct SweepOptions {
 // ---------------------------------------------------------------------------------------------------------
 // Input and output locations
 
+// An empty `file` is the paper's case: the command line refuses an empty argument, so "" is never given.
 Problem load_problem(const std::string& file) { return file.empty() ? io::paper_problem() : io::read_problem(file); }
 
-std::string source_label(const std::string& file) { return file.empty() ? "the paper's case (embedded)" : file; }
+std::string source_label(const std::string& file) {
+    if (file.empty()) return "the paper's case (embedded)";
+    return file == "-" ? "standard input" : io::escaped_path(file);
+}
 
 fs::path output_folder(const std::string& out, const Problem& problem) {
     return out.empty() ? io::default_output_folder(problem) : fs::path(out);
@@ -54,7 +59,7 @@ fs::path output_folder(const std::string& out, const Problem& problem) {
 void print_written(const fs::path& folder, const std::vector<io::OutputFile>& files) {
     std::string names;
     for (const io::OutputFile& f : files) names += fmt::format("{}{}", names.empty() ? "" : ", ", f.name);
-    fmt::print("\nwrote {} to {}\n", names, folder.string());
+    fmt::print("\nwrote {} to {}\n", names, io::escaped_path(folder.string()));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -108,7 +113,7 @@ int run_solve(const SolveOptions& options) {
     io::apply_overrides(problem, options.nu, options.states);
     const fs::path folder = output_folder(options.out, problem);
     io::check_output_folder(folder);
-    fmt::print("equibal {}: balancing {} from {} (nu = {}, {} states)\n", EQUIBAL_VERSION, problem.mechanism.name,
+    fmt::print("equibal {}: balancing {} from {} (nu = {}, {} states)\n", EQUIBAL_VERSION, io::escaped(problem.mechanism.name),
                source_label(options.file), problem.settings.nu, problem.settings.states);
     std::fflush(stdout);
 
@@ -143,7 +148,7 @@ int run_sweep(const SweepOptions& options) {
     const fs::path folder = output_folder(options.out, problem);
     io::check_output_folder(folder);
     fmt::print("equibal {}: force-moment trade-off of {} from {} ({} values of nu, {} states)\n", EQUIBAL_VERSION,
-               problem.mechanism.name, source_label(options.file), options.nu_steps, problem.settings.states);
+               io::escaped(problem.mechanism.name), source_label(options.file), options.nu_steps, problem.settings.states);
     std::fflush(stdout);
 
     const std::vector<ParetoPoint> front = pareto_front(prepare(problem), options.nu_steps);
@@ -175,6 +180,12 @@ void set_if_given(const CLI::Option* option, const T& value, std::optional<T>& t
     if (option->count() > 0) target = value;
 }
 
+// An empty argument is a mistake (an unset shell variable), never "the default": `solve ""` is not the
+// paper's case and `--nu ""` is not nu = 0.
+const CLI::Validator kNotEmpty(
+    [](const std::string& value) { return value.empty() ? std::string("must not be an empty argument") : std::string(); },
+    "", "NOT_EMPTY");
+
 int run(int argc, char** argv) {
     CLI::App app{"equibal: dimensionally consistent dynamic balancing of slider-crank mechanisms"};
     app.set_version_flag("--version", std::string("equibal ") + EQUIBAL_VERSION);
@@ -184,19 +195,25 @@ int run(int argc, char** argv) {
     double nu = 0.0;
     int states = 0;
     CLI::App* solve_app = app.add_subcommand("solve", "balance one mechanism and write results.json and curves.csv");
-    solve_app->add_option("file", solve.file, "mechanism file (TOML); default: the paper's case");
-    solve_app->add_option("-o,--out", solve.out, "output folder; default: output/<name>/");
-    const CLI::Option* nu_option = solve_app->add_option("--nu", nu, "weight of the shaking moment in Eq. 8, in [0, 1]");
-    const CLI::Option* states_option = solve_app->add_option("--states", states, "crank angles over one turn, >= 3");
+    solve_app->add_option("file", solve.file, "mechanism file (TOML), - for standard input; default: the paper's case")
+        ->check(kNotEmpty);
+    solve_app->add_option("-o,--out", solve.out, "output folder; default: output/<name>/")->check(kNotEmpty);
+    const CLI::Option* nu_option =
+        solve_app->add_option("--nu", nu, "weight of the shaking moment in Eq. 8, in [0, 1]")->check(kNotEmpty);
+    const CLI::Option* states_option =
+        solve_app->add_option("--states", states, "crank angles over one turn, >= 3")->check(kNotEmpty);
 
     SweepOptions sweep;
     int sweep_states = 0;
     CLI::App* sweep_app = app.add_subcommand("sweep", "optimum for nu = 0 ... 1: write pareto.csv");
-    sweep_app->add_option("file", sweep.file, "mechanism file (TOML); default: the paper's case");
-    sweep_app->add_option("-o,--out", sweep.out, "output folder; default: output/<name>/");
-    sweep_app->add_option("--nu-steps", sweep.nu_steps, "number of values of nu, >= 2")->capture_default_str();
+    sweep_app->add_option("file", sweep.file, "mechanism file (TOML), - for standard input; default: the paper's case")
+        ->check(kNotEmpty);
+    sweep_app->add_option("-o,--out", sweep.out, "output folder; default: output/<name>/")->check(kNotEmpty);
+    sweep_app->add_option("--nu-steps", sweep.nu_steps, "number of values of nu, >= 2")
+        ->capture_default_str()
+        ->check(kNotEmpty);
     const CLI::Option* sweep_states_option =
-        sweep_app->add_option("--states", sweep_states, "crank angles over one turn, >= 3");
+        sweep_app->add_option("--states", sweep_states, "crank angles over one turn, >= 3")->check(kNotEmpty);
 
     try {
         app.parse(argc, argv);

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <memory>
 #include <new>
+#include <stdexcept>
 #include <type_traits>
 
 #include <Eigen/Eigenvalues>
@@ -50,6 +52,13 @@ double halton(int k, int base) {
 
 constexpr double kPolishXtol = 1e-14;
 
+// A number in a report line, to 3 significant digits.
+std::string fmt_number(const std::string& text, double value) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3g", value);
+    return text + buffer;
+}
+
 // Whether z(i) is a radius: the first variable of a designed link's block.
 bool is_radius(const Mechanism& m, int i) {
     const auto links = designed_links(m);
@@ -67,38 +76,94 @@ std::vector<int> first_primes(std::size_t count) {
 // The NLopt handle, destroyed on every path out of optimize(), exceptions included.
 using OptimizerHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, decltype(&nlopt_destroy)>;
 
-// The optimiser works on the free variables with each radius r replaced by s = r^2. f depends on r only
-// through r^2 (pi_3 = m (r^2 + xC^2 + yC^2)), so this is the same problem on a box, without the spurious
-// stationary point that r = 0 is in z (df/dr = 2 r df/ds vanishes there whatever df/ds is).
+// The optimiser works on the free variables in dimensionless form, w = (s / L^2, xC / L, yC / L) per link,
+// L the coupler length, and on f / F, F = f(z0) (f itself is dimensionless, Eq. 8, but its size is the
+// mechanism's). Scaling every length by k, or every mass, leaves this problem the same to rounding, so the
+// tolerances below mean the same on every mechanism. Each radius r is replaced by s = r^2: f depends on r
+// only through r^2 (pi_3 = m (r^2 + xC^2 + yC^2)), so this is the same problem on a box, without the
+// spurious stationary point that r = 0 is in z (df/dr = 2 r df/ds vanishes there whatever df/ds is).
 struct Search {
     const ObjectiveForm& form;
     const Mechanism& mechanism;
-    nlopt_opt opt;  // stopped when a callback fails
-    std::vector<int> free;
-    DesignVector z;  // the fixed variables keep their values here
+    double length;           // L [m]
+    double objective_scale;  // F
+    std::vector<int> free;   // indices in z of the free variables
+    std::vector<char> radius;  // per free variable: whether it is a radius
+    nlopt_opt opt = nullptr;   // stopped when a callback fails
+    DesignVector z;            // the fixed variables keep their values here
     int evaluations = 0;
     std::exception_ptr error;
+    // The best point NLopt evaluated: whatever a run ends with, nothing better is lost.
+    std::vector<double> best_w;
+    double best_value = std::numeric_limits<double>::infinity();
+
+    // dz/dw for free variable k is L (or d r/d s L^2 for a radius, taken through the Jacobian in s).
+    double unit(std::size_t k) const { return radius[k] ? length * length : length; }
 
     void to_z(const double* w) {
         for (std::size_t k = 0; k < free.size(); ++k)
-            z(free[k]) = is_radius(mechanism, free[k]) ? std::sqrt(std::max(w[k], 0.0)) : w[k];
+            z(free[k]) = radius[k] ? length * std::sqrt(std::max(w[k], 0.0)) : length * w[k];
     }
-    double to_w(int i, double value) const { return is_radius(mechanism, i) ? value * value : value; }
+    double to_w(std::size_t k, double value) const {
+        const double scaled = value / length;
+        return radius[k] ? scaled * scaled : scaled;
+    }
+
+    // f / F at w and, where asked, its gradient in w.
+    double evaluate(const double* w, double* grad) {
+        to_z(w);
+        InertialParameters dfdpi;
+        const double f = form(inertial_parameters(mechanism, z), grad ? &dfdpi : nullptr) / objective_scale;
+        if (grad) {
+            // d pi / d w: d pi / d z with each radius column taken per s = r^2, times dz/dw.
+            const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(mechanism, z, RadiusVariable::Squared);
+            for (std::size_t k = 0; k < free.size(); ++k)
+                grad[k] = J.col(free[k]).dot(dfdpi) * unit(k) / objective_scale;
+        }
+        return f;
+    }
+
+    // f / F, its gradient and its Hessian in w: J^T (2 H) J plus the curvature of pi_3 = m (s + xC^2 + yC^2),
+    // 2 m in xC and yC, times df/dpi_3, each scaled by dz/dw.
+    double evaluate(const double* w, Eigen::VectorXd& gradient, Eigen::MatrixXd& hessian) {
+        const std::size_t n = free.size();
+        gradient.resize(static_cast<Eigen::Index>(n));
+        hessian.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+        to_z(w);
+        InertialParameters dfdpi;
+        const double f = form(inertial_parameters(mechanism, z), &dfdpi) / objective_scale;
+        const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(mechanism, z, RadiusVariable::Squared);
+        Eigen::Matrix<double, 6, 6> full = J.transpose() * (2.0 * form.H) * J;
+        for (const DesignedLink& link : designed_links(mechanism)) {
+            full(link.block + 1, link.block + 1) += 2.0 * link.mass * dfdpi(link.block + 2);
+            full(link.block + 2, link.block + 2) += 2.0 * link.mass * dfdpi(link.block + 2);
+        }
+        for (std::size_t a = 0; a < n; ++a) {
+            const auto i = static_cast<Eigen::Index>(a);
+            gradient(i) = J.col(free[a]).dot(dfdpi) * unit(a) / objective_scale;
+            for (std::size_t b = 0; b < n; ++b)
+                hessian(i, static_cast<Eigen::Index>(b)) = full(free[a], free[b]) * unit(a) * unit(b) / objective_scale;
+        }
+        return f;
+    }
+
+    // NLopt's truncated Newton (Luksan's PNET) also stops once its gradient is below an absolute 1e-8 (TOLG,
+    // fixed inside NLopt); it sees kNloptScale f / F, so that this stop lies at rounding (1e-14 of f(z0) per
+    // coupler length) and not at 1e-8, where the optimum would be known to 1e-8 coupler lengths only.
+    static constexpr double kNloptScale = 1e6;
 
     static double callback(unsigned n, const double* w, double* grad, void* data) {
         auto* self = static_cast<Search*>(data);
         try {
             ++self->evaluations;
-            self->to_z(w);
-            InertialParameters dfdpi;
-            const double f = self->form(inertial_parameters(self->mechanism, self->z), grad ? &dfdpi : nullptr);
-            if (grad) {
-                // d pi / d w: d pi / d z with each radius column taken per s = r^2.
-                const Eigen::Matrix<double, 6, 6> J =
-                    inertial_parameters_jacobian(self->mechanism, self->z, RadiusVariable::Squared);
-                for (unsigned k = 0; k < n; ++k) grad[k] = J.col(self->free[k]).dot(dfdpi);
+            const double f = self->evaluate(w, grad);
+            if (f < self->best_value) {
+                self->best_value = f;
+                self->best_w.assign(w, w + n);
             }
-            return f;
+            if (grad)
+                for (unsigned k = 0; k < n; ++k) grad[k] *= kNloptScale;
+            return kNloptScale * f;
         } catch (...) {
             self->error = std::current_exception();
             nlopt_force_stop(self->opt);
@@ -106,6 +171,101 @@ struct Search {
         }
     }
 };
+
+// The largest projected gradient of f / F in w that still counts as a KKT point: an absolute test, since
+// both f / F and w are dimensionless (a relative one, against f at the point, let a huge f pass with a huge
+// gradient). Newton's polish ends the paper's case near 1e-17, in every unit of length; rounding in the
+// gradient is about 1e-16.
+constexpr double kKktTolerance = 1e-10;
+
+// Whether w is on a bound, in the same dimensionless terms: within 1e-12 of a coupler length (of its square
+// for s), or of the bound's own size where that is larger.
+bool on_bound(double w, double bound) { return std::abs(w - bound) <= 1e-12 * std::max(1.0, std::abs(bound)); }
+
+// The rounding of f / F in the quadratic form's evaluation (its terms are of the order of f(z0) / F = 1).
+constexpr double kRoundingOfF = 1e-13;
+
+
+// Projected Newton in w from `w`, with the exact Hessian: quadratic convergence to rounding wherever the
+// local run stopped (a truncated Newton step short of it, an NLOPT_FAILURE far from it), and the same steps
+// in every unit, since Newton's method does not depend on the scale of its variables. The free set is
+// the variables not held by a bound their gradient pushes against; on it the Newton direction uses the
+// Hessian's eigenvalues in absolute value (a descent direction where f is not convex in w), and a flat
+// direction (an eigenvalue below 1e-12 of the largest: a family of equal optima) is not moved along.
+// Each step is projected on the box and halved until f decreases. Returns the number of steps taken.
+int polish(Search& search, const std::vector<double>& lower, const std::vector<double>& upper, std::vector<double>& w,
+           double& f) {
+    const std::size_t n = w.size();
+    auto projected_norm = [&](const std::vector<double>& at, const Eigen::VectorXd& gradient) {
+        double sum = 0.0;
+        for (std::size_t k = 0; k < n; ++k) {
+            double g = gradient(static_cast<Eigen::Index>(k));
+            if ((on_bound(at[k], lower[k]) && g > 0.0) || (on_bound(at[k], upper[k]) && g < 0.0)) g = 0.0;
+            sum += g * g;
+        }
+        return std::sqrt(sum);
+    };
+    Eigen::VectorXd gradient;
+    Eigen::MatrixXd hessian;
+    f = search.evaluate(w.data(), gradient, hessian);
+    int steps = 0;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+        ++search.evaluations;
+        std::vector<Eigen::Index> active_free;
+        for (std::size_t k = 0; k < n; ++k) {
+            const auto i = static_cast<Eigen::Index>(k);
+            const bool held = (on_bound(w[k], lower[k]) && gradient(i) >= 0.0) || (on_bound(w[k], upper[k]) && gradient(i) <= 0.0);
+            if (!held) active_free.push_back(i);
+        }
+        if (active_free.empty()) break;
+        const auto m = static_cast<Eigen::Index>(active_free.size());
+        Eigen::MatrixXd reduced(m, m);
+        Eigen::VectorXd g(m);
+        for (Eigen::Index a = 0; a < m; ++a) {
+            g(a) = gradient(active_free[static_cast<std::size_t>(a)]);
+            for (Eigen::Index b = 0; b < m; ++b)
+                reduced(a, b) = hessian(active_free[static_cast<std::size_t>(a)], active_free[static_cast<std::size_t>(b)]);
+        }
+        if (!(g.norm() > 0.0)) break;
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(reduced);
+        const Eigen::VectorXd& lambda = eigen.eigenvalues();
+        const double largest = lambda.cwiseAbs().maxCoeff();
+        Eigen::VectorXd coefficients = eigen.eigenvectors().transpose() * g;
+        for (Eigen::Index a = 0; a < m; ++a)
+            coefficients(a) = std::abs(lambda(a)) > 1e-12 * largest ? -coefficients(a) / std::abs(lambda(a)) : 0.0;
+        Eigen::VectorXd direction = eigen.eigenvectors() * coefficients;
+        if (!(direction.dot(g) < 0.0)) direction = -g / std::max(largest, 1e-300);  // steepest descent instead
+
+        bool decreased = false;
+        std::vector<double> trial(n);
+        for (double step = 1.0; step > 1e-20; step *= 0.5) {
+            trial = w;
+            for (Eigen::Index a = 0; a < m; ++a) {
+                const auto k = static_cast<std::size_t>(active_free[static_cast<std::size_t>(a)]);
+                trial[k] = std::clamp(w[k] + step * direction(a), lower[k], upper[k]);
+            }
+            Eigen::VectorXd trial_gradient;
+            Eigen::MatrixXd trial_hessian;
+            const double trial_f = search.evaluate(trial.data(), trial_gradient, trial_hessian);
+            // Near the optimum the decrease of f (|g|^2 / lambda) sinks below the rounding of f itself; there
+            // a full step that does not raise f beyond that rounding and shrinks the gradient is progress too.
+            const bool lower_f = trial_f < f;
+            const bool smaller_gradient = step == 1.0 && trial_f <= f + kRoundingOfF &&
+                                          projected_norm(trial, trial_gradient) < 0.5 * projected_norm(w, gradient);
+            if (lower_f || smaller_gradient) {
+                w = trial;
+                f = trial_f;
+                gradient = trial_gradient;
+                hessian = trial_hessian;
+                decreased = true;
+                break;
+            }
+        }
+        if (!decreased) break;  // at rounding: no step along the direction lowers f
+        ++steps;
+    }
+    return steps;
+}
 
 }  // namespace
 
@@ -177,23 +337,88 @@ double projected_gradient_norm(const DesignVector& gradient, const DesignVector&
 Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
                  const OptimizeOptions& options) {
     const auto started = std::chrono::steady_clock::now();
-    Optimum best{space.initial, std::numeric_limits<double>::infinity(), variables_without_effect(form, mechanism), {}};
+    const double f_initial = objective(form, mechanism, space.initial);
+    if (!std::isfinite(f_initial))  // the input checks keep every accepted mechanism away from this
+        throw std::runtime_error("the objective (Eq. 8) at the initial design is not finite: " + std::to_string(f_initial));
+    Optimum best{space.initial, f_initial, variables_without_effect(form, mechanism), {}};
+    best.report.status = "z0";
 
-    Search search{form, mechanism, nullptr, {}, space.initial, 0, nullptr};
-    for (int i = 0; i < kDesignSize; ++i)
-        if (std::find(best.no_effect.begin(), best.no_effect.end(), i) == best.no_effect.end() &&
-            space.lower(i) < space.upper(i))
-            search.free.push_back(i);
+    const double length = mechanism.coupler_length;
+    // f >= 0; with f(z0) = 0 z0 is optimal already, and any positive scale serves.
+    Search search{form, mechanism, length, f_initial > 0.0 ? f_initial : 1.0, {}, {}, nullptr, space.initial, 0, nullptr, {},
+                  std::numeric_limits<double>::infinity()};
+    int fixed_by_bounds = 0;
+    for (int i = 0; i < kDesignSize; ++i) {
+        const bool no_effect = std::find(best.no_effect.begin(), best.no_effect.end(), i) != best.no_effect.end();
+        if (no_effect) continue;
+        if (!(space.lower(i) < space.upper(i))) {
+            ++fixed_by_bounds;
+            continue;
+        }
+        search.free.push_back(i);
+        search.radius.push_back(is_radius(mechanism, i));
+    }
     const unsigned n = static_cast<unsigned>(search.free.size());
 
-    std::vector<double> lower(n), upper(n), w(n);
+    std::vector<double> lower(n), upper(n), w0(n);
     for (unsigned k = 0; k < n; ++k) {
-        lower[k] = search.to_w(search.free[k], space.lower(search.free[k]));
-        upper[k] = search.to_w(search.free[k], space.upper(search.free[k]));
+        lower[k] = search.to_w(k, space.lower(search.free[k]));
+        upper[k] = search.to_w(k, space.upper(search.free[k]));
+        w0[k] = std::clamp(search.to_w(k, space.initial(search.free[k])), lower[k], upper[k]);
     }
-    const std::vector<int> primes = first_primes(n);
 
-    if (n > 0) {
+    // The free variables on which a certificate fails, named for the report.
+    auto radius_at_upper_bound = [&](const std::vector<double>& w) -> std::string {
+        for (unsigned k = 0; k < n; ++k)
+            if (search.radius[k] && on_bound(w[k], upper[k]))
+                return std::string(kDesignNames[static_cast<std::size_t>(search.free[k])]);
+        return "";
+    };
+    // |P grad (f / F)| in w: components pushing against an active bound are dropped.
+    auto scaled_projected_gradient = [&](const std::vector<double>& w) {
+        std::vector<double> gradient(n);
+        search.evaluate(w.data(), gradient.data());
+        double sum = 0.0;
+        for (unsigned k = 0; k < n; ++k) {
+            double g = gradient[k];
+            if ((on_bound(w[k], lower[k]) && g > 0.0) || (on_bound(w[k], upper[k]) && g < 0.0)) g = 0.0;
+            sum += g * g;
+        }
+        return std::sqrt(sum);
+    };
+    // Why the best point is the global optimum ("certified: ..."), or why that cannot be shown ("" and `why`).
+    std::string why_not;
+    auto certificate = [&](const std::vector<double>& w, double f_scaled) -> std::string {
+        if (f_scaled <= 1e-14) return "certified: f is zero to rounding, and f >= 0";
+        // With pi = m (xC, yC, t), t = r^2 + xC^2 + yC^2, f is a convex quadratic in (xC, yC, t), and the box
+        // is convex in those variables but for r <= upper. Without that bound the problem is convex, so a
+        // KKT point at which no radius presses on its upper bound is the minimum of a problem whose feasible
+        // set contains ours: the global optimum.
+        if (const std::string r = radius_at_upper_bound(w); !r.empty()) {
+            why_not = r + " is at its upper bound, where the convex relaxation does not hold";
+            return "";
+        }
+        const double g = scaled_projected_gradient(w);
+        if (!(g <= kKktTolerance)) {
+            why_not = fmt_number("the projected gradient of f / f(z0) per coupler length is ", g) +
+                      fmt_number(", above ", kKktTolerance);
+            return "";
+        }
+        return fmt_number("certified: KKT point (projected gradient ", g) +
+               " of f / f(z0) per coupler length) with no radius at its upper bound (convex relaxation)";
+    };
+
+    if (n == 0) {
+        best.report.status = "no free variables";
+        const bool every_bound_closed = (space.lower.array() == space.upper.array()).all();
+        best.report.global = every_bound_closed
+                                 ? "certified: lower = upper for every design variable, so z0 is the only design"
+                             : fixed_by_bounds == 0 ? "certified: no design variable has an effect"
+                                                    : "certified: every design variable with an effect has lower = "
+                                                      "upper, so z0 is the only design that matters";
+    } else if (f_initial == 0.0) {
+        best.report.global = "certified: f is zero at z0, and f >= 0";
+    } else {
         const OptimizerHandle handle(nlopt_create(kLocalAlgorithm, n), &nlopt_destroy);
         if (!handle) throw std::bad_alloc();
         nlopt_opt opt = handle.get();
@@ -205,84 +430,69 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
         best.report.algorithm = nlopt_algorithm_name(kLocalAlgorithm);
         auto set_tolerance = [&](double xtol_rel) {
             nlopt_set_xtol_rel(opt, xtol_rel);
+            nlopt_set_xtol_abs1(opt, xtol_rel * 1e-3);  // in coupler lengths: for variables whose optimum is 0
             nlopt_set_ftol_rel(opt, xtol_rel < 1e-10 ? 1e-15 : 0.0);
         };
 
-        // One local run from `start`; keeps it if it is the best so far.
-        std::vector<double> best_w;
+        // The best point of all runs is search.best_w, whatever each run returned; z0 counts as evaluated.
+        search.best_w = w0;
+        search.best_value = 1.0;  // f(z0) / F
+        std::string status_of_best = "z0";
         auto run = [&](std::vector<double> start) {
+            const double before = search.best_value;
             double f = 0.0;
             const nlopt_result result = nlopt_optimize(opt, start.data(), &f);
             ++best.report.starts;
             if (search.error) std::rethrow_exception(search.error);
-            const bool converged = result > 0 || result == NLOPT_ROUNDOFF_LIMITED;
-            if (converged && f <= best.objective) {
-                best_w = start;
-                best.objective = f;
-                best.report.status = result_name(result);
-            }
-            return converged;
+            if (search.best_value < before || status_of_best == "z0") status_of_best = result_name(result);
+            return result;
         };
 
-        for (unsigned k = 0; k < n; ++k) w[k] = search.to_w(search.free[k], space.initial(search.free[k]));
+        // Newton from the best point so far, to rounding; kept only where it lowers f.
+        auto polish_best = [&] {
+            std::vector<double> w = search.best_w;
+            double f = search.best_value;
+            polish(search, lower, upper, w, f);
+            if (f <= search.best_value + kRoundingOfF) {  // the same f to rounding, and a smaller gradient
+                search.best_value = f;
+                search.best_w = w;
+            }
+        };
+
         set_tolerance(kPolishXtol);
-        const bool converged = run(w);
-        // With pi = m (xC, yC, t), t = r^2 + xC^2 + yC^2, f is a convex quadratic in (xC, yC, t), and the box
-        // is convex in those variables but for r <= upper. Without that bound the problem is convex, so a
-        // KKT point at which no radius presses on its upper bound is the minimum of a problem whose feasible
-        // set contains ours: the global optimum. Otherwise search the box from more starts.
-        auto radius_at_upper_bound = [&] {
-            for (unsigned k = 0; k < n; ++k)
-                if (is_radius(mechanism, search.free[k]) && w[k] >= upper[k] - 1e-9 * (upper[k] - lower[k])) return true;
-            return false;
-        };
-        w = best_w.empty() ? w : best_w;
-        const double f_initial = objective(form, mechanism, space.initial);
-        auto is_kkt_point = [&] {
-            search.to_z(w.data());
-            DesignVector gradient;
-            const double f = objective(form, mechanism, search.z, &gradient);
-            const double length = mechanism.coupler_length;  // makes the gradient dimensionless
-            return projected_gradient_norm(gradient, search.z, space, search.free) * length <= 1e-7 * f;
-        };
-        // Why the best point so far is the global optimum, or "" if that cannot be shown.
-        auto certificate = [&]() -> std::string {
-            if (best.objective <= 1e-14 * f_initial) return "certified: f is zero to rounding, and f >= 0";
-            if (!radius_at_upper_bound() && is_kkt_point())
-                return "certified: KKT point with no radius at its upper bound (convex relaxation)";
-            return "";
-        };
-        best.report.global = converged ? certificate() : "";
+        run(w0);
+        polish_best();
+        best.report.global = certificate(search.best_w, search.best_value);
         if (best.report.global.empty()) {
+            const std::vector<int> primes = first_primes(n);
             set_tolerance(options.explore_xtol);
             for (int start = 1; start <= options.extra_starts; ++start) {
                 // Halton points strictly inside the box.
+                std::vector<double> w(n);
                 for (unsigned k = 0; k < n; ++k) w[k] = lower[k] + (upper[k] - lower[k]) * halton(start, primes[k]);
                 run(w);
             }
             set_tolerance(kPolishXtol);
-            if (!best_w.empty()) {
-                run(best_w);
-                w = best_w;
-                best.report.global = certificate();
-            }
+            run(search.best_w);
+            polish_best();
+            best.report.global = certificate(search.best_w, search.best_value);
             if (best.report.global.empty())
-                best.report.global = "best of " + std::to_string(best.report.starts) + " local runs (not certified)";
+                best.report.global =
+                    "best of " + std::to_string(best.report.starts) + " local runs (not certified: " + why_not + ")";
         }
-        if (!best_w.empty()) {
-            search.to_z(best_w.data());
+        best.report.status = status_of_best;
+        if (search.best_value < 1.0) {  // never worse than z0: z0 stays unless something beat it
+            search.to_z(search.best_w.data());
             best.z = search.z;
         }
-    } else {
-        best.report.global = "certified: no design variable has an effect";
-    }
-    if (!std::isfinite(best.objective)) {  // nothing to optimise, or no start succeeded: z0 stands
-        best.z = space.initial;
-        if (best.report.status.empty()) best.report.status = n == 0 ? "no free variables" : "NLOPT_FAILURE";
     }
 
     DesignVector gradient;
     best.objective = objective(form, mechanism, best.z, &gradient);
+    if (!(best.objective <= f_initial)) {  // rounding of w -> z: z0 itself is then the better answer
+        best.z = space.initial;
+        best.objective = objective(form, mechanism, best.z, &gradient);
+    }
     best.report.evaluations = search.evaluations;
     best.report.objective = best.objective;
     best.report.projected_gradient_norm = projected_gradient_norm(gradient, best.z, space, search.free);

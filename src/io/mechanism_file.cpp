@@ -6,16 +6,20 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
 #include <numbers>
 #include <span>
-#include <sstream>
 #include <vector>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "io/paper_toml.hpp"
+#include "messages.hpp"
 
 namespace equibal::io {
 
@@ -41,23 +45,6 @@ constexpr std::string_view kRootValueKeys[] = {"name"};
 
 std::string full_key(std::string_view table, std::string_view leaf) {
     return table.empty() ? std::string(leaf) : fmt::format("{}.{}", table, leaf);
-}
-
-// ---------------------------------------------------------------------------------------------------------
-// Messages are one line: user text (keys, strings) is escaped before it goes into one.
-
-std::string escaped(std::string_view text, std::size_t max_length = 60) {
-    std::string out;
-    for (const char c : text.substr(0, max_length)) {
-        const auto u = static_cast<unsigned char>(c);
-        if (c == '\n') out += "\\n";
-        else if (c == '\t') out += "\\t";
-        else if (c == '"' || c == '\\') out += fmt::format("\\{}", c);
-        else if (u < 0x20 || u == 0x7f) out += fmt::format("\\x{:02x}", u);
-        else out += c;
-    }
-    if (text.size() > max_length) out += "...";
-    return out;
 }
 
 // What the user wrote, for "got ...".
@@ -97,6 +84,15 @@ Complaint not_positive(double v) {
 Complaint negative(double v) {
     if (v >= 0.0) return {};
     return fmt::format("must be a number >= 0, got {}", v);
+}
+
+// Where doubles stop being exact. Absolute ranges keep every product of Eq. 6-8 (m x omega^2, squared, and
+// m x^2 omega^2, squared) inside the normal range of doubles with decades to spare; the ranges relative to
+// the coupler length l2 keep the relative error of the kinematics (Newton to 1e-8 of the linkage's size,
+// then to rounding) below 1e-9. See README "Robustness".
+Complaint outside(double v, double low, double high, std::string_view unit) {
+    if (std::abs(v) >= low && std::abs(v) <= high) return {};
+    return fmt::format("must be between {:g} and {:g} {}, got {}", low, high, unit, v);
 }
 
 Complaint nu_out_of_range(double nu) {
@@ -162,7 +158,7 @@ struct Read {
 
 class Reader {
 public:
-    explicit Reader(const std::string& source) : source_(source) {}
+    explicit Reader(const std::string& source) : source_(escaped_path(source)) {}
 
     [[noreturn]] void fail(const toml::source_region* at, std::string_view key, std::string_view problem) const {
         if (at && at->begin.line > 0)
@@ -277,7 +273,7 @@ public:
     }
 
 private:
-    const std::string& source_;
+    std::string source_;  // escaped for messages
 };
 
 // ---------------------------------------------------------------------------------------------------------
@@ -295,33 +291,80 @@ std::string read_name(const Reader& reader, const toml::table& root, const std::
     return text->get();
 }
 
+// The scale of every length check: the coupler length l2, the longest link (l2 > l1 + e).
+constexpr double kMinLength = 1e-9, kMaxLength = 1e9;      // [m]: 1 nm to a million km
+constexpr double kMinCrankRatio = 1e-6;                   // l1 / l2: below, the slider's travel is lost in l2
+constexpr double kMaxReach = 1e6;                         // |coordinates| in coupler lengths
+constexpr double kMaxDesignReach = 1e9;                   // |z| in coupler lengths (tested to 1e10)
+constexpr double kMinMass = 1e-20, kMaxMass = 1e20;       // [kg]
+constexpr double kMinSpeed = 1e-9, kMaxSpeed = 1e9;       // [rpm]
+
 void read_mechanism(const Reader& reader, const toml::table& root, Mechanism& m) {
     const toml::table* t = reader.table(root, "mechanism", true);
     const Mechanism defaults;
 
     const Read<double> l1 = reader.number(t, "mechanism", "crank_length", std::nullopt);
     reader.check(l1.node, "mechanism.crank_length", not_positive(l1.value));
+    reader.check(l1.node, "mechanism.crank_length", outside(l1.value, kMinLength, kMaxLength, "m"));
     const Read<double> l2 = reader.number(t, "mechanism", "coupler_length", std::nullopt);
     reader.check(l2.node, "mechanism.coupler_length", not_positive(l2.value));
-    const Read<Vector2d> O = reader.point(t, "mechanism", "crank_pivot", defaults.crank_pivot);
-    const Read<Vector2d> A = reader.point(t, "mechanism", "slider_line_point", defaults.slider_line_point);
-    const Read<Vector2d> u = reader.point(t, "mechanism", "slider_line_direction", defaults.slider_line_direction);
-    if (!(u.value.squaredNorm() > 0.0))
+    reader.check(l2.node, "mechanism.coupler_length", outside(l2.value, kMinLength, kMaxLength, "m"));
+    if (!(l1.value >= kMinCrankRatio * l2.value))
+        reader.fail(l1.node, "mechanism.crank_length",
+                    fmt::format("must be at least {:g} of coupler_length ({:g} m) for the slider's travel to be "
+                                "computed exactly, got {}",
+                                kMinCrankRatio, kMinCrankRatio * l2.value, l1.value));
+
+    // Positions are absolute: far from the origin their digits go to the distance, not to the motion.
+    const double reach = kMaxReach * l2.value;
+    auto point = [&](std::string_view leaf, const Vector2d& fallback) {
+        const Read<Vector2d> p = reader.point(t, "mechanism", leaf, fallback);
+        for (int i = 0; i < 2; ++i)
+            if (!(std::abs(p.value(i)) <= reach))
+                reader.fail(Reader::element(p.node, i), fmt::format("mechanism.{}[{}]", leaf, i),
+                            fmt::format("must be within {:g} coupler lengths of the origin (|x| <= {:g} m), got {}",
+                                        kMaxReach, reach, p.value(i)));
+        return p;
+    };
+    const Read<Vector2d> O = point("crank_pivot", defaults.crank_pivot);
+    const Read<Vector2d> A = point("slider_line_point", defaults.slider_line_point);
+    Read<Vector2d> u = reader.point(t, "mechanism", "slider_line_direction", defaults.slider_line_direction);
+    if (!(u.value.cwiseAbs().maxCoeff() > 0.0))
         reader.fail(u.node, "mechanism.slider_line_direction",
                     fmt::format("must be a non-zero vector, got [{}, {}]", u.value.x(), u.value.y()));
+    // Any length means the same direction: scaled by a power of two (exact) to a largest component in [1, 2),
+    // so that normalising it can neither overflow ([1e200, 0]) nor underflow ([1e-200, 0]).
+    const int exponent = std::ilogb(u.value.cwiseAbs().maxCoeff());
+    u.value = Vector2d(std::ldexp(u.value.x(), -exponent), std::ldexp(u.value.y(), -exponent));
     const Read<double> rpm = reader.number(t, "mechanism", "speed_rpm", std::nullopt);
     reader.check(rpm.node, "mechanism.speed_rpm", not_positive(rpm.value));
+    reader.check(rpm.node, "mechanism.speed_rpm", outside(rpm.value, kMinSpeed, kMaxSpeed, "rpm"));
     const Read<double> orientation = reader.number(t, "mechanism", "triangle_orientation_deg", 0.0);
+    reader.check(orientation.node, "mechanism.triangle_orientation_deg",
+                 std::abs(orientation.value) <= 360.0 ? Complaint{}
+                                                      : fmt::format("must be in [-360, 360] deg, got {}", orientation.value));
 
     // The crank turns a full revolution only if the coupler reaches the slide line from every point of the
-    // crank circle: l2 > l1 + e, e the distance from O to the line. At l2 = l1 + e the linkage locks.
+    // crank circle: l2 > l1 + e, e the distance from O to the line. At l2 = l1 + e the linkage locks, and
+    // near it the loads grow without bound and lose digits: their relative error is about 1e-16 / margin
+    // (6.5 % at a margin of 1e-15 l2, below 1e-4 from 1e-12 l2 on), so a margin of kDeadPointMargin l2 keeps
+    // it below 1e-8, beyond the digits printed. The margin also dwarfs the rounding of e itself (below
+    // 1e-15 kMaxReach l2 = 1e-9 l2), so a linkage that only rounding lets through is refused.
     const Vector2d unit = u.value.normalized();
     const double e = std::abs(cross(unit, O.value - A.value));
-    if (!(l2.value > l1.value + e))
+    const double margin = (l2.value - l1.value) - e;
+    if (!(margin > 0.0))
         reader.fail(l2.node, "mechanism.coupler_length",
                     fmt::format("must be longer than crank_length + the distance from crank_pivot to the slide line "
                                 "({} + {} = {}) for the crank to turn a full revolution, got {}",
                                 l1.value, e, l1.value + e, l2.value));
+    if (!(margin >= kDeadPointMargin * l2.value))
+        reader.fail(l2.node, "mechanism.coupler_length",
+                    fmt::format("must exceed the dead point crank_length + the distance from crank_pivot to the slide "
+                                "line ({} + {} = {}) by at least {:g} coupler lengths ({:g} m) for the loads to be "
+                                "computed exactly, got {} (a margin of {:g} m)",
+                                l1.value, e, l1.value + e, kDeadPointMargin, kDeadPointMargin * l2.value, l2.value,
+                                margin));
 
     m.crank_length = l1.value;
     m.coupler_length = l2.value;
@@ -336,21 +379,36 @@ void read_mass(const Reader& reader, const toml::table& root, Mechanism& m) {
     const toml::table* t = reader.table(root, "mass", true);
     const Read<double> crank = reader.number(t, "mass", "crank", std::nullopt);
     reader.check(crank.node, "mass.crank", not_positive(crank.value));
+    reader.check(crank.node, "mass.crank", outside(crank.value, kMinMass, kMaxMass, "kg"));
     const Read<double> coupler = reader.number(t, "mass", "coupler", std::nullopt);
     reader.check(coupler.node, "mass.coupler", not_positive(coupler.value));
+    reader.check(coupler.node, "mass.coupler", outside(coupler.value, kMinMass, kMaxMass, "kg"));
     const Read<double> slider = reader.number(t, "mass", "slider", 0.0);
     reader.check(slider.node, "mass.slider", negative(slider.value));
+    if (slider.value != 0.0)
+        reader.check(slider.node, "mass.slider", outside(slider.value, kMinMass, kMaxMass, "kg (or 0)"));
     m.crank_mass = crank.value;
     m.coupler_mass = coupler.value;
     m.slider_mass = slider.value;
 }
 
-void read_design(const Reader& reader, const toml::table& root, DesignSpace& space) {
+void read_design(const Reader& reader, const toml::table& root, double coupler_length, DesignSpace& space) {
     const toml::table* t = reader.table(root, "design", true);
     const Read<DesignVector> initial = reader.design(t, "initial");
     const Read<DesignVector> lower = reader.design(t, "lower");
     const Read<DesignVector> upper = reader.design(t, "upper");
 
+    // The optimiser works in coupler lengths (core/optimize.hpp) and finds the same optimum to rounding in
+    // boxes up to 1e10 of them; beyond 1e9, pi = m (r^2 + ...) would hold more than 18 decades of a box.
+    const double reach = kMaxDesignReach * coupler_length;
+    for (const auto* read : {&initial, &lower, &upper}) {
+        const std::string_view leaf = read == &initial ? "initial" : read == &lower ? "lower" : "upper";
+        for (int i = 0; i < kDesignSize; ++i)
+            if (!(std::abs(read->value(i)) <= reach))
+                reader.fail(Reader::element(read->node, i), Reader::design_key(leaf, i),
+                            fmt::format("must be within {:g} coupler lengths of 0 (|z| <= {:g} m), got {}", kMaxDesignReach,
+                                        reach, read->value(i)));
+    }
     for (int i = 0; i < kDesignSize; ++i) {
         const std::string key = Reader::design_key("lower", i);
         const toml::node* at = Reader::element(lower.node, i);
@@ -400,19 +458,46 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
         return toml::parse(text, source);
     } catch (const toml::parse_error& e) {
         const toml::source_position& at = e.source().begin;
-        throw InputError(fmt::format("{}:{}:{}: {}", source, at.line, at.column, e.description()));
+        throw InputError(fmt::format("{}:{}:{}: {}", escaped_path(source), at.line, at.column,
+                                     escaped(e.description(), 300)));
     }
 }
 
+// The stem of the file's name, where it can name the output folder; else "mechanism".
 std::string default_name(const std::string& source) {
     std::string stem = std::filesystem::path(source).stem().string();
     return is_plain_file_name(stem) ? stem : std::string("mechanism");
 }
 
+// A file descriptor, closed on every path out of read_problem().
+struct ClosesOnExit {
+    int fd;
+    explicit ClosesOnExit(int descriptor) : fd(descriptor) {}
+    ~ClosesOnExit() { ::close(fd); }
+    ClosesOnExit(const ClosesOnExit&) = delete;
+    ClosesOnExit& operator=(const ClosesOnExit&) = delete;
+};
+
+// Reads at most kMaxFileBytes from `fd`; an InputError naming `label` beyond that or on a read error.
+std::string read_bounded(int fd, const std::string& label) {
+    std::string text;
+    char buffer[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buffer, sizeof buffer);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw InputError(fmt::format("{}: cannot read: {}", escaped_path(label), std::strerror(errno)));
+        if (n == 0) return text;
+        if (text.size() + static_cast<std::size_t>(n) > kMaxFileBytes)
+            throw InputError(fmt::format("{}: larger than {} bytes (1 MiB); a mechanism file is a few KB",
+                                         escaped_path(label), kMaxFileBytes));
+        text.append(buffer, static_cast<std::size_t>(n));
+    }
+}
+
 }  // namespace
 
 bool is_plain_file_name(std::string_view name) {
-    if (name.empty() || name == "." || name == "..") return false;
+    if (name.empty() || name == "." || name == ".." || name.size() > kMaxNameBytes || !is_valid_utf8(name)) return false;
     return std::none_of(name.begin(), name.end(), [](char c) {
         const auto u = static_cast<unsigned char>(c);
         return c == '/' || c == '\\' || u < 0x20 || u == 0x7f;
@@ -420,32 +505,44 @@ bool is_plain_file_name(std::string_view name) {
 }
 
 Problem parse_problem(std::string_view toml_text, const std::string& source) {
+    return parse_problem(toml_text, source, default_name(source));
+}
+
+Problem parse_problem(std::string_view toml_text, const std::string& source, const std::string& fallback_name) {
+    if (toml_text.size() > kMaxFileBytes)
+        throw InputError(fmt::format("{}: larger than {} bytes (1 MiB); a mechanism file is a few KB",
+                                     escaped_path(source), kMaxFileBytes));
     const toml::table root = parse_toml(toml_text, source);
     const Reader reader(source);
     reader.reject_unknown_keys(root);
 
     Problem problem;
-    problem.mechanism.name = read_name(reader, root, default_name(source));
+    problem.mechanism.name = read_name(reader, root, fallback_name);
     read_mechanism(reader, root, problem.mechanism);
     read_mass(reader, root, problem.mechanism);
-    read_design(reader, root, problem.design);
+    read_design(reader, root, problem.mechanism.coupler_length, problem.design);
     read_balancing(reader, root, problem.settings);
     return problem;
 }
 
 Problem read_problem(const std::filesystem::path& path) {
     const std::string source = path.string();
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (!std::filesystem::exists(status)) throw InputError(fmt::format("{}: no such file", escaped(source, 200)));
-    if (std::filesystem::is_directory(status))
-        throw InputError(fmt::format("{}: is a folder, not a mechanism file", escaped(source, 200)));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("{}: cannot open: {}", escaped(source, 200), std::strerror(errno)));
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw InputError(fmt::format("{}: cannot read: {}", escaped(source, 200), std::strerror(errno)));
-    return parse_problem(text.str(), source);
+    if (source.empty()) throw InputError("the mechanism file's name is empty (give a file, - for standard input, or none for the paper's case)");
+    if (source == "-") return parse_problem(read_bounded(STDIN_FILENO, "standard input"), "standard input", "stdin");
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0) {
+        const int error = errno;
+        if (error == ENOENT) throw InputError(fmt::format("{}: no such file", escaped_path(source)));
+        throw InputError(fmt::format("{}: cannot open: {}", escaped_path(source), std::strerror(error)));
+    }
+    const ClosesOnExit closer{fd};
+    struct stat status {};
+    if (::fstat(fd, &status) == 0 && S_ISDIR(status.st_mode))
+        throw InputError(fmt::format("{}: is a folder, not a mechanism file", escaped_path(source)));
+    if (::fstat(fd, &status) == 0 && S_ISREG(status.st_mode) && status.st_size > static_cast<off_t>(kMaxFileBytes))
+        throw InputError(fmt::format("{}: larger than {} bytes (1 MiB); a mechanism file is a few KB",
+                                     escaped_path(source), kMaxFileBytes));
+    return parse_problem(read_bounded(fd, source), source);
 }
 
 Problem paper_problem() { return parse_problem(kPaperToml, "paper.toml (embedded)"); }

@@ -6,18 +6,20 @@
 //
 //   name = "paper"                       # optional, default: the file's stem; becomes the output folder
 //   [mechanism]
-//   crank_length = 0.25                  # required, > 0 [m]
-//   coupler_length = 0.4                 # required, > crank_length + offset of the slide line from O [m]
-//   crank_pivot = [0.0, 0.0]             # optional, default [0, 0] [m]
-//   slider_line_point = [0.0, 0.0]       # optional, default [0, 0] [m]
+//   crank_length = 0.25                  # required, in [1e-9, 1e9] m and >= 1e-6 coupler_length
+//   coupler_length = 0.4                 # required, in [1e-9, 1e9] m, >= (crank_length + offset of the slide
+//                                        #   line from O) + kDeadPointMargin coupler_length
+//   crank_pivot = [0.0, 0.0]             # optional, default [0, 0] [m], |x| <= 1e6 coupler_length
+//   slider_line_point = [0.0, 0.0]       # optional, default [0, 0] [m], |x| <= 1e6 coupler_length
 //   slider_line_direction = [1.0, 0.0]   # optional, default [1, 0], any non-zero length
-//   speed_rpm = 500.0                    # required, > 0 (the crank turns counter-clockwise) [rpm]
-//   triangle_orientation_deg = 0.0       # optional, default 0 [deg]
+//   speed_rpm = 500.0                    # required, in [1e-9, 1e9] (the crank turns counter-clockwise) [rpm]
+//   triangle_orientation_deg = 0.0       # optional, default 0, in [-360, 360] [deg]
 //   [mass]                               # [kg]
-//   crank = 1.64346901                   # required, > 0
-//   coupler = 2.51946901                 # required, > 0
-//   slider = 0.0                         # optional, default 0, >= 0
-//   [design]                             # z = [r1, xC1, yC1, r2, xC2, yC2] [m], exactly 6 numbers each
+//   crank = 1.64346901                   # required, in [1e-20, 1e20]
+//   coupler = 2.51946901                 # required, in [1e-20, 1e20]
+//   slider = 0.0                         # optional, default 0, 0 or in [1e-20, 1e20]
+//   [design]                             # z = [r1, xC1, yC1, r2, xC2, yC2] [m], exactly 6 numbers each,
+//                                        #   each within 1e9 coupler lengths of 0
 //   initial = [...]                      # required, within [lower, upper]
 //   lower = [...]                        # required, lower <= upper, radii (r1, r2) >= 0
 //   upper = [...]                        # required
@@ -26,6 +28,7 @@
 //   states = 361                         # optional, default 361, an integer in [3, kMaxStates]
 //
 // Integers are accepted wherever a number is expected; NaN and infinities never are.
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -45,12 +48,20 @@ public:
 
 inline constexpr int kMaxStates = 100'000;  // 0.0036 deg steps; beyond, a typo (and results.json of GBs)
 inline constexpr int kMaxNuSteps = 1001;
+inline constexpr std::size_t kMaxFileBytes = 1 << 20;  // 1 MiB: a mechanism file is a few KB; refused beyond
+inline constexpr std::size_t kMaxNameBytes = 255;      // the longest file name of Linux file systems
+// The smallest accepted l2 - (l1 + e), in coupler lengths: closer to the dead point the loads lose digits.
+inline constexpr double kDeadPointMargin = 1e-8;
 
-// Parses and validates a mechanism file held in memory. `source` names it in messages (usually its
-// path); without a `name` key the problem is named after the stem of `source`.
+// Parses and validates a mechanism file held in memory (at most kMaxFileBytes). `source` names it in
+// messages (usually its path, escaped there); without a `name` key the problem is named after the stem of
+// `source` (or `fallback_name`), or "mechanism" where that stem cannot name a folder.
 Problem parse_problem(std::string_view toml_text, const std::string& source);
+Problem parse_problem(std::string_view toml_text, const std::string& source, const std::string& fallback_name);
 
-// Reads and parses a mechanism file; a missing or unreadable file is an InputError too.
+// Reads and parses a mechanism file, at most kMaxFileBytes of it (refused beyond, before parsing); "-" reads
+// standard input (named "stdin" without a `name` key). A missing, unreadable or empty-named file is an
+// InputError too, with the system's reason (no such file, permission denied, ...).
 Problem read_problem(const std::filesystem::path& path);
 
 // The paper's case (examples/paper.toml, embedded in the binary): the default when no file is given.
@@ -64,7 +75,7 @@ void check_nu_steps(int nu_steps);
 
 // Whether `name` can be used as the output folder's name: one plain path component, so that
 // output/<name>/ never escapes output/ (not empty, not "." or "..", no slash or backslash, no control
-// characters).
+// characters), valid UTF-8 (results.json holds it) and at most kMaxNameBytes bytes.
 bool is_plain_file_name(std::string_view name);
 
 }  // namespace equibal::io

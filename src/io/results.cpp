@@ -1,12 +1,13 @@
 #include "results.hpp"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <random>
+#include <cmath>
+#include <iterator>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include "messages.hpp"
+#include "output_transaction.hpp"
 
 namespace equibal::io {
 
@@ -14,6 +15,13 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+
+// The name of column `index` of a CSV header.
+std::string column_name(std::string_view header, std::size_t index) {
+    std::size_t begin = 0;
+    for (std::size_t i = 0; i < index; ++i) begin = header.find(',', begin) + 1;
+    return std::string(header.substr(begin, header.find(',', begin) - begin));
+}
 
 json point_json(const Vector2d& p) { return json::array({p.x(), p.y()}); }
 json peaks_json(const Peaks& p) { return {{"torque", p.torque}, {"force_x", p.force_x}, {"force_y", p.force_y}}; }
@@ -124,17 +132,24 @@ json optimizer_json(const OptimizerReport& r) {
             {"flat_directions", r.flat_directions}};
 }
 
-std::string random_suffix() {
-    static std::mt19937_64 generator{std::random_device{}()};
-    return fmt::format("{:016x}", generator());
+// Every number written must be finite: JSON has no inf or NaN (nlohmann writes null), and a CSV cell "inf"
+// is no result. A non-finite number means the input checks let through a mechanism that doubles cannot
+// compute; the run fails (exit 1) and nothing is written.
+void require_finite(const json& value, const std::string& where) {
+    if (value.is_number_float() && !std::isfinite(value.get<double>()))
+        throw NumericError(fmt::format("results.json: {} is {}, not a finite number", where, value.get<double>()));
+    if (value.is_object())
+        for (auto it = value.begin(); it != value.end(); ++it) require_finite(it.value(), where + "." + it.key());
+    if (value.is_array())
+        for (std::size_t i = 0; i < value.size(); ++i) require_finite(value[i], fmt::format("{}[{}]", where, i));
 }
 
-void write_whole_file(const fs::path& path, const std::string& content) {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) throw OutputError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
+// `value`, checked; `column()` names its column, only when needed.
+template <class Column>
+double finite(double value, std::string_view file, std::size_t row, Column column) {
+    if (!std::isfinite(value))
+        throw NumericError(fmt::format("{}: {} in row {} is {}, not a finite number", file, column(), row + 1, value));
+    return value;
 }
 
 }  // namespace
@@ -178,17 +193,23 @@ std::string results_json(const Solution& s) {
           {"joints_convention", joints_convention(s)}}},
         {"geometry", geometry_json(s)},
     };
-    return results.dump(2) + "\n";
+    for (auto it = results.begin(); it != results.end(); ++it) require_finite(it.value(), it.key());
+    // Strings are valid UTF-8 here (the name is checked on input); replace rather than throw if one is not.
+    return results.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string curves_csv(const Solution& s) {
     std::string out(kCurvesHeader);
     out += '\n';
     const DesignSolution &a = s.initial, &b = s.balanced;
-    for (std::size_t j = 0; j < s.crank_angle_deg.size(); ++j)
-        out += fmt::format("{},{},{},{},{},{},{},{},{}\n", s.crank_angle_deg[j], a.shaking[j](0), b.shaking[j](0),
-                           a.shaking[j](1), b.shaking[j](1), a.shaking[j](2), b.shaking[j](2), a.motor_torque[j],
-                           b.motor_torque[j]);
+    for (std::size_t j = 0; j < s.crank_angle_deg.size(); ++j) {
+        const double row[] = {s.crank_angle_deg[j], a.shaking[j](0), b.shaking[j](0),   a.shaking[j](1), b.shaking[j](1),
+                              a.shaking[j](2),      b.shaking[j](2), a.motor_torque[j], b.motor_torque[j]};
+        for (std::size_t c = 0; c < std::size(row); ++c)
+            out += fmt::format("{}{}", c ? "," : "",
+                               finite(row[c], "curves.csv", j, [&] { return column_name(kCurvesHeader, c); }));
+        out += '\n';
+    }
     return out;
 }
 
@@ -197,9 +218,19 @@ std::string pareto_csv(const std::vector<ParetoPoint>& front, const std::vector<
     for (const std::string& name : design_names) out += "," + name;
     out += '\n';
     for (const ParetoPoint& p : front) {
-        out += fmt::format("{},{},{},{},{},{},{}", p.nu, p.objective, p.rms_force_coefficient, p.rms_torque_coefficient,
-                           p.reduction_percent.torque, p.reduction_percent.force_x, p.reduction_percent.force_y);
-        for (double z : p.z) out += fmt::format(",{}", z);
+        std::vector<double> row = {p.nu,
+                                   p.objective,
+                                   p.rms_force_coefficient,
+                                   p.rms_torque_coefficient,
+                                   p.reduction_percent.torque,
+                                   p.reduction_percent.force_x,
+                                   p.reduction_percent.force_y};
+        row.insert(row.end(), p.z.begin(), p.z.end());
+        const std::size_t k = static_cast<std::size_t>(&p - front.data());
+        for (std::size_t c = 0; c < row.size(); ++c) {
+            auto column = [&] { return c < 7 ? column_name(kParetoHeader, c) : design_names.at(c - 7); };
+            out += fmt::format("{}{}", c ? "," : "", finite(row[c], "pareto.csv", k, column));
+        }
         out += '\n';
     }
     return out;
@@ -209,48 +240,14 @@ void check_output_folder(const fs::path& folder) {
     std::error_code ec;
     const fs::file_status status = fs::status(folder, ec);
     if (fs::exists(status) && !fs::is_directory(status))
-        throw OutputError(fmt::format("cannot write results to {}: it exists and is not a folder", folder.string()));
+        throw OutputError(fmt::format("cannot write results to {}: it exists and is not a folder",
+                                      escaped_path(folder.string())));
 }
 
 void write_files(const fs::path& folder, const std::vector<OutputFile>& files) {
-    check_output_folder(folder);
-    std::error_code ec;
-    const bool existed = fs::exists(fs::status(folder, ec));
-    if (!existed && !fs::create_directories(folder, ec) && ec)
-        throw OutputError(fmt::format("cannot create the output folder {}: {}", folder.string(), ec.message()));
-
-    std::vector<fs::path> temporaries;
-    auto clean_up = [&] {
-        std::error_code ignored;
-        for (const fs::path& t : temporaries) fs::remove(t, ignored);
-        if (!existed) fs::remove(folder, ignored);  // only if still empty: nothing of ours made it
-    };
-    try {
-        for (const OutputFile& file : files) {
-            temporaries.push_back(folder / fmt::format(".{}.{}.tmp", file.name, random_suffix()));
-            write_whole_file(temporaries.back(), file.content);
-        }
-    } catch (...) {
-        clean_up();
-        throw;
-    }
-    // A rename onto a folder would fail half-way through, after earlier files were replaced: refuse first.
-    for (const OutputFile& file : files) {
-        const fs::path target = folder / file.name;
-        if (fs::is_directory(fs::symlink_status(target, ec))) {
-            clean_up();
-            throw OutputError(fmt::format("cannot write {}: a folder of that name is in the way", target.string()));
-        }
-    }
-    for (std::size_t k = 0; k < files.size(); ++k) {
-        const fs::path target = folder / files[k].name;
-        fs::rename(temporaries[k], target, ec);
-        if (ec) {
-            temporaries.erase(temporaries.begin(), temporaries.begin() + static_cast<std::ptrdiff_t>(k));
-            clean_up();
-            throw OutputError(fmt::format("cannot write {}: {}", target.string(), ec.message()));
-        }
-    }
+    OutputTransaction transaction(folder);
+    for (const OutputFile& file : files) transaction.add(file.name, file.content);
+    transaction.commit();
 }
 
 std::filesystem::path default_output_folder(const Problem& problem) {

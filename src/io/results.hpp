@@ -20,6 +20,7 @@ public:
     explicit OutputError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// Each writer checks that every number it writes is finite (NumericError names the first that is not).
 // results.json, indented: name, design_variables, nu, states, initial and balanced ({z, objective, peak, rms,
 // rms coefficients}), bounds, reduction_percent, no_effect (names), optimizer, mechanism (inputs, units in
 // the key names), units, equibal_version, curves (per state: shaking screw, motor torque, Pi4, Pi5, every
@@ -39,14 +40,20 @@ inline constexpr std::string_view kParetoHeader =
     "reduction_force_x_percent,reduction_force_y_percent";
 std::string pareto_csv(const std::vector<ParetoPoint>& front, const std::vector<std::string>& design_names);
 
+// A written number that is not finite (an input the checks should have refused): a failure, exit 1.
+class NumericError : public std::runtime_error {
+public:
+    explicit NumericError(const std::string& message) : std::runtime_error(message) {}
+};
+
 struct OutputFile {
     std::string name;  // a plain file name inside the folder
     std::string content;
 };
 
-// Writes every file to a temporary file in `folder`, then renames each into place once all were written:
-// a failure (OutputError) leaves the files already there untouched and removes the temporaries. The folder
-// (and its parents) is created here, so call this only once the results exist.
+// Replaces `files` in `folder` as one transaction (io/output_transaction.hpp): on a failure (OutputError)
+// every file there is as it was and nothing of the run is left; concurrent runs into one folder leave all
+// files of one run. The folder (and its parents) is created here, so call this only once the results exist.
 void write_files(const std::filesystem::path& folder, const std::vector<OutputFile>& files);
 
 // Fails early (OutputError) when `folder` exists and is not a folder, so a run does not compute for nothing.

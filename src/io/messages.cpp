@@ -1,0 +1,68 @@
+#include "messages.hpp"
+
+#include <fmt/format.h>
+
+namespace equibal::io {
+
+namespace {
+
+// The length of the valid UTF-8 sequence at the start of `text`, or 0 if it does not start with one.
+std::size_t utf8_sequence_length(std::string_view text) {
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+    const unsigned char lead = byte(0);
+    if (lead < 0x80) return 1;
+    std::size_t length = 0;
+    unsigned char low = 0x80, high = 0xbf;  // the range of the second byte
+    if (lead >= 0xc2 && lead <= 0xdf) length = 2;
+    else if (lead == 0xe0) length = 3, low = 0xa0;        // no overlong forms
+    else if (lead == 0xed) length = 3, high = 0x9f;       // no surrogates
+    else if (lead >= 0xe1 && lead <= 0xef) length = 3;
+    else if (lead == 0xf0) length = 4, low = 0x90;
+    else if (lead == 0xf4) length = 4, high = 0x8f;       // nothing above U+10FFFF
+    else if (lead >= 0xf1 && lead <= 0xf3) length = 4;
+    else return 0;
+    if (text.size() < length) return 0;
+    if (byte(1) < low || byte(1) > high) return 0;
+    for (std::size_t i = 2; i < length; ++i)
+        if (byte(i) < 0x80 || byte(i) > 0xbf) return 0;
+    return length;
+}
+
+}  // namespace
+
+bool is_valid_utf8(std::string_view text) {
+    for (std::size_t i = 0; i < text.size();) {
+        const std::size_t length = utf8_sequence_length(text.substr(i));
+        if (length == 0) return false;
+        i += length;
+    }
+    return true;
+}
+
+std::string escaped(std::string_view text, std::size_t max_length) {
+    std::string out;
+    const std::string_view shown = text.substr(0, max_length);
+    for (std::size_t i = 0; i < shown.size();) {
+        const char c = shown[i];
+        const auto u = static_cast<unsigned char>(c);
+        const std::size_t length = utf8_sequence_length(shown.substr(i));
+        if (length > 1) {
+            out += shown.substr(i, length);
+            i += length;
+            continue;
+        }
+        if (c == '\n') out += "\\n";
+        else if (c == '\t') out += "\\t";
+        else if (c == '\r') out += "\\r";
+        else if (c == '"' || c == '\\') out += fmt::format("\\{}", c);
+        else if (length == 0 || u < 0x20 || u == 0x7f) out += fmt::format("\\x{:02x}", u);
+        else out += c;
+        ++i;
+    }
+    if (text.size() > max_length) out += "...";
+    return out;
+}
+
+std::string escaped_path(std::string_view path) { return escaped(path, 200); }
+
+}  // namespace equibal::io

@@ -1,0 +1,20 @@
+#pragma once
+// One-line messages about user text: keys, strings and file names are escaped before they go into one, so
+// that a newline, an escape sequence or a byte that is not UTF-8 cannot break or forge the line.
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace equibal::io {
+
+// `text` with \n, \t, ", \ and control characters escaped, and every byte that is not part of valid UTF-8
+// written as \xNN; cut after `max_length` bytes with "...".
+std::string escaped(std::string_view text, std::size_t max_length = 60);
+
+// A file name for a message: escaped, up to 200 bytes.
+std::string escaped_path(std::string_view path);
+
+// Whether `text` is valid UTF-8 (no overlong forms, no surrogates, nothing above U+10FFFF).
+bool is_valid_utf8(std::string_view text);
+
+}  // namespace equibal::io

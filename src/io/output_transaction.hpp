@@ -1,0 +1,67 @@
+#pragma once
+// The files of one run, replaced in an output folder as one transaction.
+//
+//   io::OutputTransaction out(folder);                 // touches nothing yet
+//   out.add("results.json", json_text);                // staged, not yet visible
+//   out.add("frames/frame_0000.png", png_bytes);       // subfolders are made as needed
+//   out.add_file("animation.mp4", encoder_output);     // a file written elsewhere, moved in (large outputs)
+//   out.commit();                                      // every file in place, or none (OutputError)
+//
+// Guarantees, for every file the transaction names:
+// - after a failure (an exception from add() or commit(), or the transaction destroyed uncommitted) every
+//   file of the folder is as it was, and neither the staging folder nor a folder that the transaction made
+//   (the output folder, its parents, subfolders like frames/) is left behind;
+// - after concurrent runs into one folder, every file named by both comes from the same run (the last to
+//   commit): commits hold an exclusive flock(2) on the output folder itself;
+// - files of the folder that the transaction does not name stay (what other commands wrote there).
+//
+// How: each file is written into a staging folder, <folder>/.equibal-staging-<random>/, on the folder's file
+// system. commit() takes the folder's lock, hard-links each file it replaces into the staging folder (which
+// fails for a file that cannot be replaced, e.g. an immutable one, before anything changed), writes a
+// journal, renames the staged files into place one by one (each rename atomic), and on a failure renames
+// the old files back. SIGINT, SIGTERM, SIGHUP and SIGQUIT wait while commit() runs. A run killed anyway
+// leaves a staging folder that no process holds a lock on: the next transaction in that folder rolls back
+// its half-done commit, if any, from the journal and removes it (and the temporaries .<name>.<16 hex>.tmp
+// that equibal 0.1 left when interrupted).
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace equibal::io {
+
+class OutputTransaction {
+public:
+    explicit OutputTransaction(std::filesystem::path folder);
+    ~OutputTransaction();  // not committed: everything staged and every folder made for it is removed
+    OutputTransaction(const OutputTransaction&) = delete;
+    OutputTransaction& operator=(const OutputTransaction&) = delete;
+
+    // Stages `content` as `name`, a relative path of plain components ("results.json",
+    // "frames/frame_0000.png"); each name once. OutputError if it cannot be written.
+    void add(std::string_view name, std::string_view content);
+    // Stages a file already written at `written` by moving it (renamed when on the folder's file system,
+    // else copied and removed). A large output can be written straight into scratch_folder() for that.
+    void add_file(std::string_view name, const std::filesystem::path& written);
+    // A folder inside the staging folder where large outputs can be written before add_file(); it goes
+    // with the staging folder.
+    std::filesystem::path scratch_folder();
+
+    // Puts every staged file in place (OutputError, and nothing changed, if that is not possible).
+    void commit();
+
+    const std::filesystem::path& folder() const { return folder_; }
+    const std::vector<std::string>& names() const { return names_; }
+
+private:
+    struct Staging;
+    void ensure_staging();
+
+    std::filesystem::path folder_;
+    std::vector<std::string> names_;
+    std::unique_ptr<Staging> staging_;
+    bool committed_ = false;
+};
+
+}  // namespace equibal::io
