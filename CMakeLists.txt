@@ -82,3 +82,8 @@ target_compile_definitions(equibal-tests PRIVATE
 add_dependencies(equibal-tests equibal)
 equibal_target_defaults(equibal-tests)
 catch_discover_tests(equibal-tests)
+
+# The libFuzzer target of the mechanism-file parser, where the compiler is clang (README "Robustness").
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(tests/fuzz)
+endif()

@@ -1,0 +1,27 @@
+# The libFuzzer target of the mechanism-file parser (clang only; see README "Robustness"). The parser and
+# the solver are compiled into it again, instrumented for coverage, AddressSanitizer and UBSan.
+set(EQUIBAL_FUZZ_SOURCES
+  fuzz_mechanism_file.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/mechanism_file.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/messages.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/mechanism.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/solution.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/equimomental.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/kinematics.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/davies.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/dynamics.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/objective.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/optimize.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/balance.cpp)
+add_executable(equibal-fuzz-mechanism ${EQUIBAL_FUZZ_SOURCES})
+target_include_directories(equibal-fuzz-mechanism PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(equibal-fuzz-mechanism PRIVATE Eigen3::Eigen NLopt::nlopt tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_features(equibal-fuzz-mechanism PRIVATE cxx_std_20)
+set(EQUIBAL_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+target_compile_options(equibal-fuzz-mechanism PRIVATE ${EQUIBAL_FUZZ_FLAGS} -g -O1 -Wall -Wextra -Wpedantic)
+target_link_options(equibal-fuzz-mechanism PRIVATE ${EQUIBAL_FUZZ_FLAGS})
+
+# A short smoke run in ctest: every seed once (the long runs are by hand, README).
+add_test(NAME fuzz_mechanism_file_seed_corpus
+         COMMAND equibal-fuzz-mechanism -runs=0 -dict=${CMAKE_CURRENT_SOURCE_DIR}/toml.dict
+                 ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
