@@ -448,7 +448,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             return result;
         };
 
-        // Newton from the best point so far, to rounding; kept only where it lowers f.
+        // Newton from the best point so far, to rounding; kept where f is lower or the same to rounding.
         auto polish_best = [&] {
             std::vector<double> w = search.best_w;
             double f = search.best_value;

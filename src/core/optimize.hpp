@@ -1,5 +1,5 @@
 #pragma once
-// Eq. 8 minimised within the box of Table 2 with NLopt, exact gradients and a multi-start.
+// Eq. 8 minimised within the box of Table 2 with NLopt and Newton, exact derivatives, and a multi-start.
 #include <string>
 #include <vector>
 
@@ -20,8 +20,11 @@ struct Optimum {
 // the collapsed quadratic form (at constant crank speed the crank's radius r1; with nu = 0 both radii).
 std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& mechanism);
 
-// The run from z0 goes to rounding. Only when it cannot be certified global (a radius at its upper bound)
-// do quasi-random starts explore the box, each to a loose tolerance, and the best is polished to rounding.
+// In dimensionless variables (each radius as s = r^2, lengths in coupler lengths, f over f(z0)): the run from
+// z0, then a projected Newton polish with the exact Hessian, to rounding. Only when the result cannot be
+// certified global (a radius at its upper bound) do quasi-random starts explore the box, each to a loose
+// tolerance, and the best is polished to rounding. The result is the best design evaluated, never worse than
+// z0; report.global says why it is the global optimum ("certified: ...") or why that cannot be shown.
 struct OptimizeOptions {
     int extra_starts = 12;       // quasi-random starts besides z0, when they are needed
     double explore_xtol = 1e-4;  // relative step tolerance of those starts
