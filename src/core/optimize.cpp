@@ -1,6 +1,7 @@
 #include "optimize.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -73,6 +74,10 @@ std::vector<int> first_primes(std::size_t count) {
     return primes;
 }
 
+// At most 6 free variables: Eigen's fixed-capacity types, no allocation in the Newton polish.
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kDesignSize, kDesignSize>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kDesignSize, 1>;
+
 // The NLopt handle, destroyed on every path out of optimize(), exceptions included.
 using OptimizerHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, decltype(&nlopt_destroy)>;
 
@@ -125,7 +130,7 @@ struct Search {
 
     // f / F, its gradient and its Hessian in w: J^T (2 H) J plus the curvature of pi_3 = m (s + xC^2 + yC^2),
     // 2 m in xC and yC, times df/dpi_3, each scaled by dz/dw.
-    double evaluate(const double* w, Eigen::VectorXd& gradient, Eigen::MatrixXd& hessian) {
+    double evaluate(const double* w, SmallVector& gradient, SmallMatrix& hessian) {
         const std::size_t n = free.size();
         gradient.resize(static_cast<Eigen::Index>(n));
         hessian.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
@@ -184,6 +189,8 @@ bool on_bound(double w, double bound) { return std::abs(w - bound) <= 1e-12 * st
 
 // The rounding of f / F in the quadratic form's evaluation (its terms are of the order of f(z0) / F = 1).
 constexpr double kRoundingOfF = 1e-13;
+// The polish stops at this projected gradient of f / F per coupler length: a few times its rounding.
+constexpr double kPolishedGradient = 1e-15;
 
 
 // Projected Newton in w from `w`, with the exact Hessian: quadratic convergence to rounding wherever the
@@ -196,73 +203,75 @@ constexpr double kRoundingOfF = 1e-13;
 int polish(Search& search, const std::vector<double>& lower, const std::vector<double>& upper, std::vector<double>& w,
            double& f) {
     const std::size_t n = w.size();
-    auto projected_norm = [&](const std::vector<double>& at, const Eigen::VectorXd& gradient) {
+    auto projected_norm = [&](const std::vector<double>& at, const double* gradient) {
         double sum = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
-            double g = gradient(static_cast<Eigen::Index>(k));
+            double g = gradient[k];
             if ((on_bound(at[k], lower[k]) && g > 0.0) || (on_bound(at[k], upper[k]) && g < 0.0)) g = 0.0;
             sum += g * g;
         }
         return std::sqrt(sum);
     };
-    Eigen::VectorXd gradient;
-    Eigen::MatrixXd hessian;
+    SmallVector gradient;
+    SmallMatrix hessian;
     f = search.evaluate(w.data(), gradient, hessian);
+    std::vector<double> trial(n), trial_gradient(n);
     int steps = 0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-        ++search.evaluations;
-        std::vector<Eigen::Index> active_free;
+    for (; steps < 50; ++steps) {
+        const double norm = projected_norm(w, gradient.data());
+        if (!(norm > kPolishedGradient)) break;
+        // The Newton system on the free set, padded to 6 x 6: a held or absent variable gets a unit row and
+        // column and a zero gradient, so that it does not move.
+        Eigen::Matrix<double, kDesignSize, kDesignSize> system = Eigen::Matrix<double, kDesignSize, kDesignSize>::Identity();
+        Eigen::Matrix<double, kDesignSize, 1> g = Eigen::Matrix<double, kDesignSize, 1>::Zero();
+        std::array<bool, kDesignSize> moving{};
         for (std::size_t k = 0; k < n; ++k) {
             const auto i = static_cast<Eigen::Index>(k);
-            const bool held = (on_bound(w[k], lower[k]) && gradient(i) >= 0.0) || (on_bound(w[k], upper[k]) && gradient(i) <= 0.0);
-            if (!held) active_free.push_back(i);
+            moving[k] = !((on_bound(w[k], lower[k]) && gradient(i) >= 0.0) || (on_bound(w[k], upper[k]) && gradient(i) <= 0.0));
         }
-        if (active_free.empty()) break;
-        const auto m = static_cast<Eigen::Index>(active_free.size());
-        Eigen::MatrixXd reduced(m, m);
-        Eigen::VectorXd g(m);
-        for (Eigen::Index a = 0; a < m; ++a) {
-            g(a) = gradient(active_free[static_cast<std::size_t>(a)]);
-            for (Eigen::Index b = 0; b < m; ++b)
-                reduced(a, b) = hessian(active_free[static_cast<std::size_t>(a)], active_free[static_cast<std::size_t>(b)]);
+        const double largest_diagonal = hessian.diagonal().cwiseAbs().maxCoeff();
+        for (std::size_t a = 0; a < n; ++a) {
+            if (!moving[a]) continue;
+            g(static_cast<Eigen::Index>(a)) = gradient(static_cast<Eigen::Index>(a));
+            for (std::size_t b = 0; b < n; ++b)
+                if (moving[b])
+                    system(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
+                        hessian(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) / largest_diagonal;
         }
-        if (!(g.norm() > 0.0)) break;
-        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(reduced);
-        const Eigen::VectorXd& lambda = eigen.eigenvalues();
-        const double largest = lambda.cwiseAbs().maxCoeff();
-        Eigen::VectorXd coefficients = eigen.eigenvectors().transpose() * g;
-        for (Eigen::Index a = 0; a < m; ++a)
-            coefficients(a) = std::abs(lambda(a)) > 1e-12 * largest ? -coefficients(a) / std::abs(lambda(a)) : 0.0;
-        Eigen::VectorXd direction = eigen.eigenvectors() * coefficients;
-        if (!(direction.dot(g) < 0.0)) direction = -g / std::max(largest, 1e-300);  // steepest descent instead
+        // Where the Hessian is clearly positive definite (the usual case near an optimum), its LDL^T; else its
+        // eigenvalues in absolute value, with flat directions (below 1e-12 of the largest) left alone.
+        Eigen::Matrix<double, kDesignSize, 1> direction;
+        const Eigen::LDLT<Eigen::Matrix<double, kDesignSize, kDesignSize>> ldlt(system);
+        const auto pivots = ldlt.vectorD();
+        if (ldlt.info() == Eigen::Success && pivots.minCoeff() > 1e-10 * pivots.maxCoeff()) {
+            direction = -ldlt.solve(g) / largest_diagonal;
+        } else {
+            const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kDesignSize, kDesignSize>> eigen(system);
+            const auto& lambda = eigen.eigenvalues();
+            const double largest = lambda.cwiseAbs().maxCoeff();
+            Eigen::Matrix<double, kDesignSize, 1> coefficients = eigen.eigenvectors().transpose() * g;
+            for (Eigen::Index a = 0; a < kDesignSize; ++a)
+                coefficients(a) = std::abs(lambda(a)) > 1e-12 * largest ? -coefficients(a) / std::abs(lambda(a)) : 0.0;
+            direction = eigen.eigenvectors() * coefficients / largest_diagonal;
+        }
+        if (!(direction.dot(g) < 0.0)) direction = -g / largest_diagonal;  // steepest descent instead
 
-        bool decreased = false;
-        std::vector<double> trial(n);
-        for (double step = 1.0; step > 1e-20; step *= 0.5) {
-            trial = w;
-            for (Eigen::Index a = 0; a < m; ++a) {
-                const auto k = static_cast<std::size_t>(active_free[static_cast<std::size_t>(a)]);
-                trial[k] = std::clamp(w[k] + step * direction(a), lower[k], upper[k]);
-            }
-            Eigen::VectorXd trial_gradient;
-            Eigen::MatrixXd trial_hessian;
-            const double trial_f = search.evaluate(trial.data(), trial_gradient, trial_hessian);
+        bool accepted = false;
+        double step = 1.0;
+        for (int halving = 0; halving < 40 && !accepted; ++halving, step *= 0.5) {
+            for (std::size_t k = 0; k < n; ++k)
+                trial[k] = moving[k] ? std::clamp(w[k] + step * direction(static_cast<Eigen::Index>(k)), lower[k], upper[k])
+                                     : w[k];
+            const double trial_f = search.evaluate(trial.data(), trial_gradient.data());
+            ++search.evaluations;
             // Near the optimum the decrease of f (|g|^2 / lambda) sinks below the rounding of f itself; there
-            // a full step that does not raise f beyond that rounding and shrinks the gradient is progress too.
-            const bool lower_f = trial_f < f;
-            const bool smaller_gradient = step == 1.0 && trial_f <= f + kRoundingOfF &&
-                                          projected_norm(trial, trial_gradient) < 0.5 * projected_norm(w, gradient);
-            if (lower_f || smaller_gradient) {
-                w = trial;
-                f = trial_f;
-                gradient = trial_gradient;
-                hessian = trial_hessian;
-                decreased = true;
-                break;
-            }
+            // a full step that does not raise f beyond that rounding and halves the gradient is progress too.
+            accepted = trial_f < f || (halving == 0 && trial_f <= f + kRoundingOfF &&
+                                       projected_norm(trial, trial_gradient.data()) < 0.5 * norm);
         }
-        if (!decreased) break;  // at rounding: no step along the direction lowers f
-        ++steps;
+        if (!accepted) break;  // at rounding: no step along the direction lowers f
+        w = trial;
+        f = search.evaluate(w.data(), gradient, hessian);
     }
     return steps;
 }
