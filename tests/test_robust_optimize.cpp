@@ -130,3 +130,15 @@ TEST_CASE("mass and speed scaling leave the optimum unchanged", "[robust][optimi
         }
     }
 }
+
+TEST_CASE("a sweep over nu in the widest box is balanced at every nu", "[robust][optimize]") {
+    // Issue 7: with the bounds at 1e8 m only nu = 0.5 failed (f = 5.6e32, reductions of -1.7e18 %).
+    const std::vector<ParetoPoint> front = pareto_front(prepare(wide_paper(2.5e8)), 5);
+    REQUIRE(front.size() == 5);
+    for (const ParetoPoint& p : front) {
+        INFO("nu = " << p.nu);
+        CHECK(p.objective < 1e-20);  // f(z0) = 78 at nu = 0.5; complete balance is in the box
+        CHECK(p.reduction_percent.force_x >= 0.0);
+        CHECK(p.reduction_percent.torque >= 0.0);
+    }
+}

@@ -83,11 +83,11 @@ private:
 std::string example(const std::string& name) { return read_text(fs::path(EQUIBAL_SOURCE_DIR) / "examples" / name); }
 
 // The paper's case at `rpm` and named `name`: each run of these writes different curves.
-std::string paper_at(double rpm, const std::string& name) {
+std::string paper_at(double rpm, const std::string& name, int states = 37) {
     std::string text = example("paper.toml");
     text.replace(text.find("name = \"paper\""), 14, fmt::format("name = \"{}\"", name));
     text.replace(text.find("speed_rpm = 500.0"), 17, fmt::format("speed_rpm = {}", rpm));
-    text.replace(text.find("states = 361"), 12, "states = 37");
+    text.replace(text.find("states = 361"), 12, fmt::format("states = {}", states));
     return text;
 }
 
@@ -135,11 +135,12 @@ TEST_CASE("concurrent runs into one folder leave all files of one run", "[robust
     constexpr int kRuns = 8;
     std::string commands;
     for (int k = 0; k < kRuns; ++k) {
-        write_text(box.path(fmt::format("m{}.toml", k)), paper_at(100.0 * (k + 1), fmt::format("m{}", k)));
+        // Full-size results (1 MB of JSON each), so that the runs overlap while they write.
+        write_text(box.path(fmt::format("m{}.toml", k)), paper_at(100.0 * (k + 1), fmt::format("m{}", k), 361));
         commands += fmt::format("'{}' solve m{}.toml --out shared > /dev/null 2>&1 & ", EQUIBAL_EXECUTABLE, k);
     }
     // Issue 7: in about 1 round in 10, results.json of one run and curves.csv of another.
-    for (int round = 0; round < 6; ++round) {
+    for (int round = 0; round < 20; ++round) {
         INFO("round " << round);
         REQUIRE(std::system(fmt::format("cd '{}' && {} wait", box.work().string(), commands).c_str()) == 0);
         CHECK(same_run(box.path("shared")));
