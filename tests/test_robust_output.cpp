@@ -256,6 +256,10 @@ TEST_CASE("a failed --out a/b/<name too long> leaves no folder behind", "[robust
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, StartsWith("equibal: error: "));
     CHECK_FALSE(fs::exists(box.path("a")));
+    // The writer itself, past that early check: the folders it made on the way are removed again.
+    CHECK_THROWS_AS(equibal::io::write_files(box.path("x") / "y" / std::string(300, 'c'), {{"results.json", "{}"}}),
+                    OutputError);
+    CHECK_FALSE(fs::exists(box.path("x")));
 }
 
 TEST_CASE("empty arguments are refused; - reads the mechanism from standard input", "[robust][cli]") {

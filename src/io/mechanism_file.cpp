@@ -459,7 +459,7 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
     } catch (const toml::parse_error& e) {
         const toml::source_position& at = e.source().begin;
         throw InputError(fmt::format("{}:{}:{}: {}", escaped_path(source), at.line, at.column,
-                                     escaped(e.description(), 300)));
+                                     one_line(e.description())));
     }
 }
 

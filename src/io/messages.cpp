@@ -39,7 +39,9 @@ bool is_valid_utf8(std::string_view text) {
     return true;
 }
 
-std::string escaped(std::string_view text, std::size_t max_length) {
+namespace {
+
+std::string escape(std::string_view text, std::size_t max_length, bool quotes) {
     std::string out;
     const std::string_view shown = text.substr(0, max_length);
     for (std::size_t i = 0; i < shown.size();) {
@@ -54,7 +56,7 @@ std::string escaped(std::string_view text, std::size_t max_length) {
         if (c == '\n') out += "\\n";
         else if (c == '\t') out += "\\t";
         else if (c == '\r') out += "\\r";
-        else if (c == '"' || c == '\\') out += fmt::format("\\{}", c);
+        else if (quotes && (c == '"' || c == '\\')) out += fmt::format("\\{}", c);
         else if (length == 0 || u < 0x20 || u == 0x7f) out += fmt::format("\\x{:02x}", u);
         else out += c;
         ++i;
@@ -62,6 +64,12 @@ std::string escaped(std::string_view text, std::size_t max_length) {
     if (text.size() > max_length) out += "...";
     return out;
 }
+
+}  // namespace
+
+std::string escaped(std::string_view text, std::size_t max_length) { return escape(text, max_length, true); }
+
+std::string one_line(std::string_view text, std::size_t max_length) { return escape(text, max_length, false); }
 
 std::string escaped_path(std::string_view path) { return escaped(path, 200); }
 

@@ -11,6 +11,10 @@ namespace equibal::io {
 // written as \xNN; cut after `max_length` bytes with "...".
 std::string escaped(std::string_view text, std::size_t max_length = 60);
 
+// `text` made one line: control characters and bytes that are not UTF-8 escaped, quotes and backslashes kept
+// (for text that is not quoted, such as a parser's own message); cut after `max_length` bytes.
+std::string one_line(std::string_view text, std::size_t max_length = 300);
+
 // A file name for a message: escaped, up to 200 bytes.
 std::string escaped_path(std::string_view path);
 

@@ -242,6 +242,11 @@ void check_output_folder(const fs::path& folder) {
     if (fs::exists(status) && !fs::is_directory(status))
         throw OutputError(fmt::format("cannot write results to {}: it exists and is not a folder",
                                       escaped_path(folder.string())));
+    // A folder name the file system cannot hold fails now, not after the computation.
+    for (const fs::path& part : folder)
+        if (part.native().size() > 255)
+            throw OutputError(fmt::format("cannot write results to {}: a folder name longer than 255 bytes",
+                                          escaped_path(folder.string())));
 }
 
 void write_files(const fs::path& folder, const std::vector<OutputFile>& files) {
