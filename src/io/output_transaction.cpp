@@ -233,7 +233,8 @@ void OutputTransaction::ensure_staging() {
     auto staging = std::make_unique<Staging>();
     // A concurrent run that fails may remove a folder it made between our mkdir and our lock: try again.
     for (int attempt = 0;; ++attempt) {
-        if (fs::exists(fs::symlink_status(folder_)) && !fs::is_directory(fs::status(folder_)))
+        std::error_code ec;
+        if (fs::exists(fs::symlink_status(folder_, ec)) && !fs::is_directory(fs::status(folder_, ec)))
             throw OutputError(fmt::format("cannot write results to {}: it exists and is not a folder",
                                           escaped_path(folder_.string())));
         const std::vector<fs::path> made = make_folders(folder_);
@@ -378,8 +379,11 @@ void OutputTransaction::commit() {
         }
     } catch (...) {
         undo();
+        ::unlink((staging_->path / "journal").c_str());  // undone: nothing for a later run to roll back
         throw;
     }
+    // The commit point: without its journal, a staging folder left by a process killed now is only removed.
+    ::unlink((staging_->path / "journal").c_str());
     committed_ = true;
     std::error_code ignored;
     fs::remove_all(staging_->path, ignored);
