@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <catch2/catch.hpp>
 
 #include "core/balance.hpp"
 #include "core/describe.hpp"
@@ -124,7 +124,8 @@ TEST_CASE("magnitudes where doubles stop being exact are refused, naming the key
     CHECK(refusal(replaced(valid, "[design]", "slider = 0\n[design]")).empty());
 }
 
-TEST_CASE("a pivot far away is refused naming it; any length of slide direction is the same direction", "[robust][io]") {
+TEST_CASE("a pivot far away is refused naming it; any length of slide direction is the same direction",
+          "[robust][io]") {
     CHECK_THAT(refusal(paper_file("crank_pivot = [1e9, 0.0]\nslider_line_point = [1e9, 0.0]\n")),
                Contains("mechanism.crank_pivot[0]") && Contains("coupler lengths"));
     CHECK_THAT(refusal(paper_file("slider_line_point = [0.0, -1e9]\n")), Contains("mechanism.slider_line_point[1]"));
@@ -146,7 +147,8 @@ TEST_CASE("design bounds are checked in coupler lengths", "[robust][io]") {
     CHECK(refusal(replaced(valid, "upper = [0.780044250948621", "upper = [1e8")).empty());  // 2.5e8 coupler lengths
     CHECK_THAT(refusal(replaced(valid, "upper = [0.780044250948621", "upper = [1e12")),
                Contains("design.upper[0] (r1)") && Contains("coupler lengths"));
-    CHECK_THAT(refusal(replaced(valid, "lower = [0.0, -0.25", "lower = [0.0, -1e300")), Contains("design.lower[1] (xC1)"));
+    CHECK_THAT(refusal(replaced(valid, "lower = [0.0, -0.25", "lower = [0.0, -1e300")),
+               Contains("design.lower[1] (xC1)"));
 }
 
 TEST_CASE("near the dead point: refused within the margin, exact beyond it", "[robust][io]") {
@@ -155,13 +157,14 @@ TEST_CASE("near the dead point: refused within the margin, exact beyond it", "[r
     const double l1 = 0.25, e = 0.15;
     for (const double l2 : {std::nextafter(0.4, 1.0), 0.4 + 1e-15, 0.4 + 1e-12, 0.4 * (1 + 0.9e-8)}) {
         INFO(fmt::format("l2 = {}", l2));
-        const std::string text = replaced(paper_file(offset), "coupler_length = 0.4", fmt::format("coupler_length = {}", l2));
+        const std::string text =
+            replaced(paper_file(offset), "coupler_length = 0.4", fmt::format("coupler_length = {}", l2));
         CHECK_THAT(refusal(text), Contains("mechanism.coupler_length") && Contains("dead point"));
     }
     // At l2 < l1 + e in decimal that rounding lets through (0.1 + 0.2 > 0.3 in doubles is the other way).
-    const std::string locked = replaced(replaced(paper_file("slider_line_point = [0.0, 0.2]\n"), "crank_length = 0.25",
-                                                 "crank_length = 0.1"),
-                                        "coupler_length = 0.4", "coupler_length = 0.30000000000000004");
+    const std::string locked =
+        replaced(replaced(paper_file("slider_line_point = [0.0, 0.2]\n"), "crank_length = 0.25", "crank_length = 0.1"),
+                 "coupler_length = 0.4", "coupler_length = 0.30000000000000004");
     CHECK_THAT(refusal(locked), Contains("mechanism.coupler_length"));
 
     // Past the margin the peak force agrees with the closed form; the margin was chosen so that it does.
@@ -169,7 +172,8 @@ TEST_CASE("near the dead point: refused within the margin, exact beyond it", "[r
         const double l2 = (l1 + e) * (1.0 + margin);
         INFO(fmt::format("margin {} of l2", margin));
         std::string text = replaced(paper_file(offset), "coupler_length = 0.4", fmt::format("coupler_length = {}", l2));
-        text = replaced(text, "lower = [0.0, -0.25, -0.25, 0.0, -0.4, -0.4]", "lower = [0.0, -0.25, -0.25, 0.0, -0.5, -0.5]");
+        text = replaced(text, "lower = [0.0, -0.25, -0.25, 0.0, -0.4, -0.4]",
+                        "lower = [0.0, -0.25, -0.25, 0.0, -0.5, -0.5]");
         text = replaced(text, "upper = [0.780044250948621, 0.25, 0.25, 0.630007166350541, 0.4, 0.4]",
                         "upper = [0.780044250948621, 0.25, 0.25, 0.630007166350541, 0.5, 0.5]");
         const Problem p = equibal::io::parse_problem(text, "case.toml");

@@ -83,7 +83,8 @@ TEST_CASE("the result is never worse than z0, however poor the local runs are", 
     const double f0 = objective(form, problem.mechanism, problem.design.initial);
     for (const double times : {1.0, 1e3, 1e6}) {
         const Problem wide = wide_paper(times);
-        const ObjectiveForm wide_form = collapse_objective(prepared.model, wide.settings.nu, Scales::of(wide.mechanism));
+        const ObjectiveForm wide_form =
+            collapse_objective(prepared.model, wide.settings.nu, Scales::of(wide.mechanism));
         OptimizeOptions options;
         options.extra_starts = 40;  // Halton starts all over a box of 1e6 coupler lengths
         const Optimum o = optimize(wide_form, wide.mechanism, wide.design, options);

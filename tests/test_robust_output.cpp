@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "io/output_transaction.hpp"
@@ -39,7 +39,8 @@ void write_text(const fs::path& path, const std::string& text) { std::ofstream(p
 // Every entry below `folder`, as paths relative to it, sorted.
 std::vector<std::string> tree(const fs::path& folder) {
     std::vector<std::string> out;
-    for (const auto& entry : fs::recursive_directory_iterator(folder)) out.push_back(fs::relative(entry.path(), folder).string());
+    for (const auto& entry : fs::recursive_directory_iterator(folder))
+        out.push_back(fs::relative(entry.path(), folder).string());
     std::sort(out.begin(), out.end());
     return out;
 }
@@ -116,7 +117,8 @@ TEST_CASE("a file that cannot be replaced leaves every file of the earlier resul
     write_text(box.path("a.toml"), paper_at(500.0, "a"));
     write_text(box.path("b.toml"), paper_at(900.0, "b"));
     REQUIRE(box.run("solve a.toml --out shared").exit_code == 0);
-    const std::string results = read_text(box.path("shared/results.json")), curves = read_text(box.path("shared/curves.csv"));
+    const std::string results = read_text(box.path("shared/results.json")),
+                      curves = read_text(box.path("shared/curves.csv"));
     if (!make_immutable(box.path("shared/curves.csv"))) {
         WARN("chattr +i is not available here (not root, or a file system without it): fault injection skipped");
         return;
@@ -218,7 +220,8 @@ TEST_CASE("a staging folder whose owner is alive is left alone, and both transac
     CHECK(tree(folder) == std::vector<std::string>{"curves.csv", "frames", "frames/frame_0000.png", "results.json"});
 }
 
-TEST_CASE("a transaction takes files in subfolders and moved files, and leaves nothing when dropped", "[robust][output]") {
+TEST_CASE("a transaction takes files in subfolders and moved files, and leaves nothing when dropped",
+          "[robust][output]") {
     const Sandbox box;
     const fs::path folder = box.path("a") / "b" / "c";
     {
@@ -226,7 +229,7 @@ TEST_CASE("a transaction takes files in subfolders and moved files, and leaves n
         dropped.add("frames/frame_0000.png", "png");
         write_text(dropped.scratch_folder() / "video.mp4", "mp4");
         dropped.add_file("animation.mp4", dropped.scratch_folder() / "video.mp4");
-    }  // never committed
+    }                                        // never committed
     CHECK_FALSE(fs::exists(box.path("a")));  // issue 7: a failed --out a/b/c left a/b behind
 
     OutputTransaction t(folder);
@@ -235,8 +238,8 @@ TEST_CASE("a transaction takes files in subfolders and moved files, and leaves n
     write_text(box.work() / "outside.mp4", "mp4");
     t.add_file("animation.mp4", box.work() / "outside.mp4");
     t.commit();
-    CHECK(tree(folder) == std::vector<std::string>{"animation.mp4", "frames", "frames/frame_0000.png",
-                                                   "frames/frame_0001.png"});
+    CHECK(tree(folder) ==
+          std::vector<std::string>{"animation.mp4", "frames", "frames/frame_0000.png", "frames/frame_0001.png"});
     CHECK(read_text(folder / "animation.mp4") == "mp4");
     CHECK_FALSE(fs::exists(box.work() / "outside.mp4"));
 
@@ -264,8 +267,8 @@ TEST_CASE("a failed --out a/b/<name too long> leaves no folder behind", "[robust
 
 TEST_CASE("empty arguments are refused; - reads the mechanism from standard input", "[robust][cli]") {
     const Sandbox box;
-    for (const char* arguments : {"solve ''", "solve --nu ''", "solve --states ''", "solve --out ''", "sweep ''",
-                                  "sweep --nu-steps ''"}) {
+    for (const char* arguments :
+         {"solve ''", "solve --nu ''", "solve --states ''", "solve --out ''", "sweep ''", "sweep --nu-steps ''"}) {
         INFO(arguments);
         const Run run = box.run(arguments);
         CHECK(run.exit_code == 2);

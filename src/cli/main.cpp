@@ -113,8 +113,9 @@ int run_solve(const SolveOptions& options) {
     io::apply_overrides(problem, options.nu, options.states);
     const fs::path folder = output_folder(options.out, problem);
     io::check_output_folder(folder);
-    fmt::print("equibal {}: balancing {} from {} (nu = {}, {} states)\n", EQUIBAL_VERSION, io::escaped(problem.mechanism.name),
-               source_label(options.file), problem.settings.nu, problem.settings.states);
+    fmt::print("equibal {}: balancing {} from {} (nu = {}, {} states)\n", EQUIBAL_VERSION,
+               io::escaped(problem.mechanism.name), source_label(options.file), problem.settings.nu,
+               problem.settings.states);
     std::fflush(stdout);
 
     const PreparedProblem prepared = prepare(problem);
@@ -148,7 +149,8 @@ int run_sweep(const SweepOptions& options) {
     const fs::path folder = output_folder(options.out, problem);
     io::check_output_folder(folder);
     fmt::print("equibal {}: force-moment trade-off of {} from {} ({} values of nu, {} states)\n", EQUIBAL_VERSION,
-               io::escaped(problem.mechanism.name), source_label(options.file), options.nu_steps, problem.settings.states);
+               io::escaped(problem.mechanism.name), source_label(options.file), options.nu_steps,
+               problem.settings.states);
     std::fflush(stdout);
 
     const std::vector<ParetoPoint> front = pareto_front(prepare(problem), options.nu_steps);
@@ -183,7 +185,9 @@ void set_if_given(const CLI::Option* option, const T& value, std::optional<T>& t
 // An empty argument is a mistake (an unset shell variable), never "the default": `solve ""` is not the
 // paper's case and `--nu ""` is not nu = 0.
 const CLI::Validator kNotEmpty(
-    [](const std::string& value) { return value.empty() ? std::string("must not be an empty argument") : std::string(); },
+    [](const std::string& value) {
+        return value.empty() ? std::string("must not be an empty argument") : std::string();
+    },
     "", "NOT_EMPTY");
 
 int run(int argc, char** argv) {

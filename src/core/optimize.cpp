@@ -222,12 +222,15 @@ int polish(Search& search, const std::vector<double>& lower, const std::vector<d
         if (!(norm > kPolishedGradient)) break;
         // The Newton system on the free set, padded to 6 x 6: a held or absent variable gets a unit row and
         // column and a zero gradient, so that it does not move.
-        Eigen::Matrix<double, kDesignSize, kDesignSize> system = Eigen::Matrix<double, kDesignSize, kDesignSize>::Identity();
+        using Square = Eigen::Matrix<double, kDesignSize, kDesignSize>;
+        Square system = Square::Identity();
         Eigen::Matrix<double, kDesignSize, 1> g = Eigen::Matrix<double, kDesignSize, 1>::Zero();
         std::array<bool, kDesignSize> moving{};
         for (std::size_t k = 0; k < n; ++k) {
             const auto i = static_cast<Eigen::Index>(k);
-            moving[k] = !((on_bound(w[k], lower[k]) && gradient(i) >= 0.0) || (on_bound(w[k], upper[k]) && gradient(i) <= 0.0));
+            const bool held = (on_bound(w[k], lower[k]) && gradient(i) >= 0.0) ||
+                              (on_bound(w[k], upper[k]) && gradient(i) <= 0.0);
+            moving[k] = !held;
         }
         const double largest_diagonal = hessian.diagonal().cwiseAbs().maxCoeff();
         for (std::size_t a = 0; a < n; ++a) {
@@ -241,12 +244,12 @@ int polish(Search& search, const std::vector<double>& lower, const std::vector<d
         // Where the Hessian is clearly positive definite (the usual case near an optimum), its LDL^T; else its
         // eigenvalues in absolute value, with flat directions (below 1e-12 of the largest) left alone.
         Eigen::Matrix<double, kDesignSize, 1> direction;
-        const Eigen::LDLT<Eigen::Matrix<double, kDesignSize, kDesignSize>> ldlt(system);
+        const Eigen::LDLT<Square> ldlt(system);
         const auto pivots = ldlt.vectorD();
         if (ldlt.info() == Eigen::Success && pivots.minCoeff() > 1e-10 * pivots.maxCoeff()) {
             direction = -ldlt.solve(g) / largest_diagonal;
         } else {
-            const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kDesignSize, kDesignSize>> eigen(system);
+            const Eigen::SelfAdjointEigenSolver<Square> eigen(system);
             const auto& lambda = eigen.eigenvalues();
             const double largest = lambda.cwiseAbs().maxCoeff();
             Eigen::Matrix<double, kDesignSize, 1> coefficients = eigen.eigenvectors().transpose() * g;
@@ -260,7 +263,8 @@ int polish(Search& search, const std::vector<double>& lower, const std::vector<d
         double step = 1.0;
         for (int halving = 0; halving < 40 && !accepted; ++halving, step *= 0.5) {
             for (std::size_t k = 0; k < n; ++k)
-                trial[k] = moving[k] ? std::clamp(w[k] + step * direction(static_cast<Eigen::Index>(k)), lower[k], upper[k])
+                trial[k] = moving[k] ? std::clamp(w[k] + step * direction(static_cast<Eigen::Index>(k)), lower[k],
+                                                  upper[k])
                                      : w[k];
             const double trial_f = search.evaluate(trial.data(), trial_gradient.data());
             ++search.evaluations;
@@ -348,14 +352,16 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
     const auto started = std::chrono::steady_clock::now();
     const double f_initial = objective(form, mechanism, space.initial);
     if (!std::isfinite(f_initial))  // the input checks keep every accepted mechanism away from this
-        throw std::runtime_error("the objective (Eq. 8) at the initial design is not finite: " + std::to_string(f_initial));
+        throw std::runtime_error("the objective (Eq. 8) at the initial design is not finite: " +
+                                 std::to_string(f_initial));
     Optimum best{space.initial, f_initial, variables_without_effect(form, mechanism), {}};
     best.report.status = "z0";
 
     const double length = mechanism.coupler_length;
     // f >= 0; with f(z0) = 0 z0 is optimal already, and any positive scale serves.
-    Search search{form, mechanism, length, f_initial > 0.0 ? f_initial : 1.0, {}, {}, nullptr, space.initial, 0, nullptr, {},
-                  std::numeric_limits<double>::infinity()};
+    Search search{form,    mechanism, length, f_initial > 0.0 ? f_initial : 1.0,
+                  {},      {},        nullptr, space.initial,
+                  0,       nullptr,   {},      std::numeric_limits<double>::infinity()};
     int fixed_by_bounds = 0;
     for (int i = 0; i < kDesignSize; ++i) {
         const bool no_effect = std::find(best.no_effect.begin(), best.no_effect.end(), i) != best.no_effect.end();

@@ -340,9 +340,9 @@ void read_mechanism(const Reader& reader, const toml::table& root, Mechanism& m)
     reader.check(rpm.node, "mechanism.speed_rpm", not_positive(rpm.value));
     reader.check(rpm.node, "mechanism.speed_rpm", outside(rpm.value, kMinSpeed, kMaxSpeed, "rpm"));
     const Read<double> orientation = reader.number(t, "mechanism", "triangle_orientation_deg", 0.0);
-    reader.check(orientation.node, "mechanism.triangle_orientation_deg",
-                 std::abs(orientation.value) <= 360.0 ? Complaint{}
-                                                      : fmt::format("must be in [-360, 360] deg, got {}", orientation.value));
+    if (!(std::abs(orientation.value) <= 360.0))
+        reader.fail(orientation.node, "mechanism.triangle_orientation_deg",
+                    fmt::format("must be in [-360, 360] deg, got {}", orientation.value));
 
     // The crank turns a full revolution only if the coupler reaches the slide line from every point of the
     // crank circle: l2 > l1 + e, e the distance from O to the line. At l2 = l1 + e the linkage locks, and
@@ -406,8 +406,8 @@ void read_design(const Reader& reader, const toml::table& root, double coupler_l
         for (int i = 0; i < kDesignSize; ++i)
             if (!(std::abs(read->value(i)) <= reach))
                 reader.fail(Reader::element(read->node, i), Reader::design_key(leaf, i),
-                            fmt::format("must be within {:g} coupler lengths of 0 (|z| <= {:g} m), got {}", kMaxDesignReach,
-                                        reach, read->value(i)));
+                            fmt::format("must be within {:g} coupler lengths of 0 (|z| <= {:g} m), got {}",
+                                        kMaxDesignReach, reach, read->value(i)));
     }
     for (int i = 0; i < kDesignSize; ++i) {
         const std::string key = Reader::design_key("lower", i);
@@ -497,7 +497,8 @@ std::string read_bounded(int fd, const std::string& label) {
 }  // namespace
 
 bool is_plain_file_name(std::string_view name) {
-    if (name.empty() || name == "." || name == ".." || name.size() > kMaxNameBytes || !is_valid_utf8(name)) return false;
+    if (name.empty() || name == "." || name == ".." || name.size() > kMaxNameBytes) return false;
+    if (!is_valid_utf8(name)) return false;
     return std::none_of(name.begin(), name.end(), [](char c) {
         const auto u = static_cast<unsigned char>(c);
         return c == '/' || c == '\\' || u < 0x20 || u == 0x7f;
@@ -527,7 +528,9 @@ Problem parse_problem(std::string_view toml_text, const std::string& source, con
 
 Problem read_problem(const std::filesystem::path& path) {
     const std::string source = path.string();
-    if (source.empty()) throw InputError("the mechanism file's name is empty (give a file, - for standard input, or none for the paper's case)");
+    if (source.empty())
+        throw InputError("the mechanism file's name is empty (give a file, - for standard input, or none for the "
+                         "paper's case)");
     if (source == "-") return parse_problem(read_bounded(STDIN_FILENO, "standard input"), "standard input", "stdin");
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
     if (fd < 0) {

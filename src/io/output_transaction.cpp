@@ -62,7 +62,8 @@ Descriptor open_folder(const fs::path& folder) {
 }
 
 bool same_file(int fd, const fs::path& path) {
-    struct stat a {}, b {};
+    struct stat a {
+    }, b{};
     return ::fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
@@ -124,11 +125,10 @@ void check_name(std::string_view name) {
     for (std::size_t begin = 0; plain && begin <= name.size();) {
         const std::size_t end = std::min(name.find('/', begin), name.size());
         const std::string_view part = name.substr(begin, end - begin);
-        plain = !part.empty() && part != "." && part != ".." &&
-                std::none_of(part.begin(), part.end(), [](char c) {
-                    const auto u = static_cast<unsigned char>(c);
-                    return c == '\\' || u < 0x20 || u == 0x7f;
-                });
+        plain = !part.empty() && part != "." && part != ".." && std::none_of(part.begin(), part.end(), [](char c) {
+            const auto u = static_cast<unsigned char>(c);
+            return c == '\\' || u < 0x20 || u == 0x7f;
+        });
         begin = end + 1;
     }
     if (!plain) throw OutputError(fmt::format("cannot write \"{}\": not a plain relative file name", escaped(name)));
@@ -157,9 +157,12 @@ void roll_back_abandoned(const fs::path& folder, const fs::path& staging) {
         std::string name(line);
         if (!name.empty() && name.back() == '\n') name.pop_back();
         if (name.empty()) continue;
-        const fs::path target = folder / name, previous = staging / "previous" / name, staged = staging / "files" / name;
-        if (exists_no_follow(previous)) ::rename(previous.c_str(), target.c_str());
-        else if (!exists_no_follow(staged)) ::unlink(target.c_str());
+        const fs::path target = folder / name, previous = staging / "previous" / name,
+                       staged = staging / "files" / name;
+        if (exists_no_follow(previous))
+            ::rename(previous.c_str(), target.c_str());
+        else if (!exists_no_follow(staged))
+            ::unlink(target.c_str());
     }
 }
 
@@ -169,8 +172,10 @@ void recover_abandoned(const fs::path& folder) {
     std::vector<fs::path> abandoned, temporaries;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
         const std::string name = it->path().filename().string();
-        if (name.starts_with(kStagingPrefix)) abandoned.push_back(it->path());
-        else if (is_old_temporary(name) && it->is_regular_file(ec)) temporaries.push_back(it->path());
+        if (name.starts_with(kStagingPrefix))
+            abandoned.push_back(it->path());
+        else if (is_old_temporary(name) && it->is_regular_file(ec))
+            temporaries.push_back(it->path());
     }
     for (const fs::path& staging : abandoned) {
         const Descriptor fd = open_folder(staging);
@@ -210,9 +215,9 @@ private:
 }  // namespace
 
 struct OutputTransaction::Staging {
-    fs::path path;                     // <folder>/.equibal-staging-<random>
-    Descriptor lock;                   // held while this transaction lives: the staging folder is in use
-    std::vector<fs::path> made_folders;  // the output folder and its parents, where this transaction made them
+    fs::path path;                             // <folder>/.equibal-staging-<random>
+    Descriptor lock;                           // held while this transaction lives: the staging folder is in use
+    std::vector<fs::path> made_folders;        // the output folder and its parents, where this transaction made them
     std::vector<std::string> made_subfolders;  // inside the staging folder's files/, already made
 };
 
@@ -280,8 +285,8 @@ void make_parents(const fs::path& root, std::string_view name, std::vector<fs::p
             if (made) made->push_back(prefix);
         } else if (errno != EEXIST || !is_folder_no_follow(prefix)) {
             if (errno == EEXIST)
-                throw OutputError(fmt::format("cannot write {}: a file of that name is in the way",
-                                              escaped_path(prefix.string())));
+                throw OutputError(
+                    fmt::format("cannot write {}: a file of that name is in the way", escaped_path(prefix.string())));
             fail("create the folder", prefix, errno);
         }
     }
@@ -314,8 +319,9 @@ void OutputTransaction::add_file(std::string_view name, const fs::path& written)
         if (errno != EXDEV) fail("move into the staging folder", written, errno);
         std::error_code ec;
         fs::copy_file(written, staged, ec);
-        if (ec) throw OutputError(fmt::format("cannot copy {} into the staging folder: {}",
-                                              escaped_path(written.string()), ec.message()));
+        if (ec)
+            throw OutputError(fmt::format("cannot copy {} into the staging folder: {}", escaped_path(written.string()),
+                                          ec.message()));
         fs::remove(written, ec);
     }
     names_.emplace_back(name);
@@ -346,8 +352,10 @@ void OutputTransaction::commit() {
     auto undo = [&] {
         for (std::size_t k = renamed; k-- > 0;) {
             const fs::path target = folder_ / names_[k];
-            if (had_previous[k]) ::rename((previous / names_[k]).c_str(), target.c_str());
-            else ::unlink(target.c_str());
+            if (had_previous[k])
+                ::rename((previous / names_[k]).c_str(), target.c_str());
+            else
+                ::unlink(target.c_str());
         }
         remove_made_folders(made_subfolders);
     };
@@ -359,8 +367,8 @@ void OutputTransaction::commit() {
             const fs::path target = folder_ / names_[k];
             make_parents(folder_, names_[k], &made_subfolders);
             if (is_folder_no_follow(target))
-                throw OutputError(fmt::format("cannot write {}: a folder of that name is in the way",
-                                              escaped_path(target.string())));
+                throw OutputError(
+                    fmt::format("cannot write {}: a folder of that name is in the way", escaped_path(target.string())));
             if (!exists_no_follow(target)) continue;
             make_parents(previous, names_[k], nullptr);
             if (::linkat(AT_FDCWD, target.c_str(), AT_FDCWD, (previous / names_[k]).c_str(), 0) != 0)

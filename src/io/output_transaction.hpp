@@ -19,10 +19,10 @@
 // system. commit() takes the folder's lock, hard-links each file it replaces into the staging folder (which
 // fails for a file that cannot be replaced, e.g. an immutable one, before anything changed), writes a
 // journal, renames the staged files into place one by one (each rename atomic) and removes the journal (the
-// commit point); on a failure it renames the old files back. SIGINT, SIGTERM, SIGHUP and SIGQUIT wait while commit() runs. A run killed anyway
-// leaves a staging folder that no process holds a lock on: the next transaction in that folder rolls back
-// its half-done commit, if any, from the journal and removes it (and the temporaries .<name>.<16 hex>.tmp
-// that equibal 0.1 left when interrupted).
+// commit point); on a failure it renames the old files back. SIGINT, SIGTERM, SIGHUP and SIGQUIT wait while
+// commit() runs. A run killed anyway leaves a staging folder that no process holds a lock on: the next
+// transaction in that folder rolls back its half-done commit, if any, from the journal and removes it (and the
+// temporaries .<name>.<16 hex>.tmp that equibal 0.1 left when interrupted).
 #include <filesystem>
 #include <memory>
 #include <string>

@@ -203,8 +203,9 @@ std::string curves_csv(const Solution& s) {
     out += '\n';
     const DesignSolution &a = s.initial, &b = s.balanced;
     for (std::size_t j = 0; j < s.crank_angle_deg.size(); ++j) {
-        const double row[] = {s.crank_angle_deg[j], a.shaking[j](0), b.shaking[j](0),   a.shaking[j](1), b.shaking[j](1),
-                              a.shaking[j](2),      b.shaking[j](2), a.motor_torque[j], b.motor_torque[j]};
+        const double row[] = {s.crank_angle_deg[j], a.shaking[j](0),   b.shaking[j](0),
+                              a.shaking[j](1),      b.shaking[j](1),   a.shaking[j](2),
+                              b.shaking[j](2),      a.motor_torque[j], b.motor_torque[j]};
         for (std::size_t c = 0; c < std::size(row); ++c)
             out += fmt::format("{}{}", c ? "," : "",
                                finite(row[c], "curves.csv", j, [&] { return column_name(kCurvesHeader, c); }));

@@ -28,7 +28,8 @@ void check_accepted(equibal::Problem problem) {
     const Mechanism& m = problem.mechanism;
     require(m.crank_length > 0.0 && m.coupler_length > 0.0, "positive lengths");
     const double e = std::abs(cross(m.slide_unit(), m.crank_pivot - m.slider_line_point));
-    require(m.coupler_length - m.crank_length - e >= 0.99 * io::kDeadPointMargin * m.coupler_length, "dead-point margin");
+    require(m.coupler_length - m.crank_length - e >= 0.99 * io::kDeadPointMargin * m.coupler_length,
+            "dead-point margin");
     require((problem.design.lower.array() <= problem.design.initial.array()).all() &&
                 (problem.design.initial.array() <= problem.design.upper.array()).all(),
             "z0 within the bounds");
