@@ -297,3 +297,29 @@ TEST_CASE("refused inputs exit 2 with one line naming the file and the key, and 
     CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
     CHECK(tree(box.work()) == std::vector<std::string>{"heavy\x1b[0m.toml"});
 }
+
+TEST_CASE("a permission error on a parent folder names its reason, not that the file is missing", "[robust][cli]") {
+    const Sandbox box;
+    fs::create_directories(box.path("locked"));
+    write_text(box.path("locked/case.toml"), example("paper.toml"));
+    fs::permissions(box.path("locked"), fs::perms::none);
+    // Root reads through any permission: run as nobody then, from a copy of the binary nobody can reach.
+    std::string as_user;
+    fs::path binary = EQUIBAL_EXECUTABLE;
+    if (::geteuid() == 0) {
+        if (std::system("command -v setpriv > /dev/null 2>&1") != 0) {
+            WARN("setpriv (util-linux) is missing: cannot drop root's permissions, test skipped");
+            return;
+        }
+        binary = box.work() / ".." / "equibal";
+        fs::copy_file(EQUIBAL_EXECUTABLE, binary);
+        as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    }
+    const fs::path err = box.work() / ".." / "permission.txt";
+    const std::string command = fmt::format("cd '{}' && {}'{}' solve locked/case.toml > /dev/null 2> '{}'",
+                                            box.work().string(), as_user, binary.string(), err.string());
+    const int status = std::system(command.c_str());
+    CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 2));
+    CHECK_THAT(read_text(err), Contains("locked/case.toml: cannot open: Permission denied"));
+    fs::permissions(box.path("locked"), fs::perms::owner_all);
+}
