@@ -215,9 +215,9 @@ void BM_EncodeGif_72(benchmark::State& state) {
 BENCHMARK(BM_EncodeGif_72)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // The default `equibal animate` of the paper's case, solving and file writing aside: the GL context and
-// overlay, 72 frames rendered and streamed to the PNG, MP4 and GIF encoders on their threads. peak_MB is
-// the process's peak resident memory so far: run this row alone (--benchmark_filter=BM_Animation_Paper)
-// for the animation's own figure.
+// the frames' background, 72 frames rendered and streamed to the PNG, MP4 and GIF encoders on their
+// threads. One iteration per process, so that peak_MB (the process's peak resident memory) is one run's:
+// run this row alone (--benchmark_filter=BM_Animation_Paper), several times for a median.
 void BM_Animation_Paper(benchmark::State& state) {
     for (auto _ : state) {
         render::FrameRenderer renderer(paper_solution(), frame_settings());
@@ -227,7 +227,7 @@ void BM_Animation_Paper(benchmark::State& state) {
     getrusage(RUSAGE_SELF, &usage);
     state.counters["peak_MB"] = static_cast<double>(usage.ru_maxrss) / 1024;
 }
-BENCHMARK(BM_Animation_Paper)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Animation_Paper)->Unit(benchmark::kMillisecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 

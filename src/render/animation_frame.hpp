@@ -31,7 +31,7 @@ struct FrameSettings {
 class FrameRenderer {
 public:
     // Opens the GL context (gl::ContextError when no backend starts), checks the fonts (FontError) and
-    // draws the overlay.
+    // draws the background image.
     FrameRenderer(const Solution& solution, const FrameSettings& settings);
     ~FrameRenderer();
     FrameRenderer(const FrameRenderer&) = delete;
@@ -58,7 +58,7 @@ private:
     AnimationScene scene_;
     gl::OpenedContext context_;
     std::unique_ptr<gl::ShapeRenderer> shapes_;  // uses the context: declared after it, destroyed before
-    double points_to_pixels_;  // the overlay's user space is points, as the figures'
+    double points_to_pixels_;  // the text's user space is points, as the figures'
     std::vector<render::Frame> strip_axes_;  // the strip's three panels, data to points
 };
 
