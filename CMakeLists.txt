@@ -77,8 +77,31 @@ target_include_directories(equibal_render INTERFACE src)
 target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO PRIVATE Threads::Threads)
 equibal_target_defaults(equibal_render)
 
+# Animations: OpenGL off-screen (EGL surfaceless or OSMesa, both opened with dlopen at run time so that the
+# binary links neither libGL nor libOpenGL and starts where only one exists; their headers are optional at
+# build time), the figures' Cairo/Pango layer for overlays, FFmpeg's libraries for MP4 and GIF. Reads the
+# description only. Its users write "render/animation.hpp".
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavfilter libswscale libavutil)
+add_library(equibal_animation
+  src/render/gl/dynamic_library.cpp
+  src/render/gl/functions.cpp
+  src/render/gl/context.cpp
+  src/render/gl/egl_context.cpp
+  src/render/gl/osmesa_context.cpp
+  src/render/gl/shapes.cpp
+  src/render/gl/shaders.cpp
+  src/render/gl/shape_renderer.cpp
+  src/render/animation_scene.cpp
+  src/render/animation_frame.cpp
+  src/render/animation_encoders.cpp
+  src/render/animation.cpp)
+target_include_directories(equibal_animation INTERFACE src)
+target_link_libraries(equibal_animation PUBLIC equibal_description equibal_render
+                                        PRIVATE PkgConfig::FFMPEG fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
+equibal_target_defaults(equibal_animation)
+
 add_executable(equibal src/cli/main.cpp)
-target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render CLI11::CLI11 fmt::fmt)
+target_link_libraries(equibal PRIVATE equibal_core equibal_io equibal_render equibal_animation CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal)
 # Build time: main only parses options and prints, and the tests only check; the work they call is in the
 # libraries, built with the full Release optimisation. -O1 here saves a third of their compile time.
@@ -86,14 +109,15 @@ set(EQUIBAL_LIGHT_OPTIMISATION $<$<CONFIG:Release>:-O1>)
 target_compile_options(equibal PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
 
 add_executable(equibal-bench src/bench/bench.cpp)
-target_link_libraries(equibal-bench PRIVATE equibal_core equibal_render benchmark::benchmark)
+target_link_libraries(equibal-bench PRIVATE equibal_core equibal_render equibal_animation benchmark::benchmark)
 equibal_target_defaults(equibal-bench)
 
 enable_testing()
 include(Catch)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
-target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render equibal_animation Catch2::Catch2
+                                            nlohmann_json::nlohmann_json fmt::fmt PkgConfig::FFMPEG)
 target_compile_definitions(equibal-tests PRIVATE
   EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
   EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
