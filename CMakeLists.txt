@@ -57,6 +57,8 @@ configure_file(src/io/paper_toml.hpp.in ${CMAKE_BINARY_DIR}/generated/io/paper_t
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml)
 add_library(equibal_io
   src/io/mechanism_file.cpp
+  src/io/messages.cpp
+  src/io/output_transaction.cpp
   src/io/results.cpp)
 target_include_directories(equibal_io PRIVATE ${CMAKE_BINARY_DIR}/generated INTERFACE src)
 target_link_libraries(equibal_io PUBLIC equibal_description
@@ -157,3 +159,8 @@ target_compile_options(equibal-tests PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
 target_precompile_headers(equibal-tests PRIVATE <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp>)
 set_source_files_properties(tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 catch_discover_tests(equibal-tests)
+
+# The libFuzzer target of the mechanism-file parser, where the compiler is clang (README "Robustness").
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(tests/fuzz)
+endif()

@@ -254,7 +254,7 @@ TEST_CASE("EGL and OSMesa draw the same pixels", "[gl]") {
 TEST_CASE("the binary links neither libGL, libOpenGL, libEGL nor libOSMesa", "[gl]") {
     // Both backends are opened with dlopen; the GL entry points come from their get-proc-address. ldd lists
     // every library the binary loads at start, its dependencies' dependencies included.
-    const std::string command = std::string("ldd '") + EQUIBAL_EXECUTABLE + "'";
+    const std::string command = "ldd '" + std::string(EQUIBAL_EXECUTABLE) + "'";
     std::FILE* pipe = popen(command.c_str(), "r");
     REQUIRE(pipe != nullptr);
     std::string needed;
