@@ -56,6 +56,9 @@ std::string normalised(std::string html) {
     html = std::regex_replace(html, std::regex(std::string(R"(<span class="num">[0-9.]+)") + "\u2009" + "ms</span>"),
                               "<span class=\"num\">TIME</span>");
     html = std::regex_replace(html, std::regex(std::string("equibal ") + EQUIBAL_VERSION), "equibal VERSION");
+    // The optimiser's last gradient is rounding, whose digits change with any change of the solver.
+    html = std::regex_replace(html, std::regex(R"(Projected gradient norm</td><td class="l">.*?</td>)"),
+                              "Projected gradient norm</td><td class=\"l\">ROUNDING</td>");
     return html;
 }
 

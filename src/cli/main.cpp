@@ -416,11 +416,16 @@ int run(int argc, char** argv) {
     int run_states = 0;
     CLI::App* run_app = app.add_subcommand(
         "run", "the main job: solve, sweep nu, plot, and write report.html and report.pdf beside all the other outputs");
-    run_app->add_option("file", run_options.file, "mechanism file (TOML); default: the paper's case");
-    run_app->add_option("-o,--out", run_options.out, "output folder; default: output/<name>/");
-    const CLI::Option* run_nu_option = run_app->add_option("--nu", run_nu, "weight of the shaking moment in Eq. 8, in [0, 1]");
-    const CLI::Option* run_states_option = run_app->add_option("--states", run_states, "crank angles over one turn, >= 3");
-    run_app->add_option("--nu-steps", run_options.nu_steps, "number of values of nu in the sweep, >= 2")->capture_default_str();
+    run_app->add_option("file", run_options.file, "mechanism file (TOML), - for standard input; default: the paper's case")
+        ->check(kNotEmpty);
+    run_app->add_option("-o,--out", run_options.out, "output folder; default: output/<name>/")->check(kNotEmpty);
+    const CLI::Option* run_nu_option =
+        run_app->add_option("--nu", run_nu, "weight of the shaking moment in Eq. 8, in [0, 1]")->check(kNotEmpty);
+    const CLI::Option* run_states_option =
+        run_app->add_option("--states", run_states, "crank angles over one turn, >= 3")->check(kNotEmpty);
+    run_app->add_option("--nu-steps", run_options.nu_steps, "number of values of nu in the sweep, >= 2")
+        ->capture_default_str()
+        ->check(kNotEmpty);
     run_app->add_flag("-q,--quiet", run_options.quiet, "no progress; print only the reports' paths");
     bool run_no_animation = false;
     run_app->add_flag("--no-animation", run_no_animation, "no animation (where OpenGL cannot start)");

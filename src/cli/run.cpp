@@ -15,6 +15,7 @@
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
+#include "io/messages.hpp"
 #include "io/paper_toml.hpp"  // generated: the paper's case, echoed in the report when no file is given
 #include "io/results.hpp"
 #include "render/animation.hpp"
@@ -35,12 +36,32 @@ using Clock = std::chrono::steady_clock;
 
 string creator() { return string("equibal ") + EQUIBAL_VERSION; }
 
+// The mechanism file's text, for the report's echo: read after io::read_problem accepted the file (so it
+// exists and is at most io::kMaxFileBytes).
 string read_text(const string& file) {
     std::ifstream in(file, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
-    if (!in.good() && !in.eof()) throw io::InputError(file + ": cannot be read");
+    if (!in.good() && !in.eof()) throw io::InputError(io::escaped_path(file) + ": cannot be read");
     return std::move(text).str();
+}
+
+// Standard input, read once (it cannot be read again), at most io::kMaxFileBytes.
+string read_standard_input() {
+    string text;
+    char buffer[1 << 14];
+    std::size_t got = 0;
+    while ((got = std::fread(buffer, 1, sizeof buffer, stdin)) > 0) {
+        text.append(buffer, got);
+        if (text.size() > io::kMaxFileBytes)
+            throw io::InputError(fmt::format("standard input: longer than {} bytes, not a mechanism file", io::kMaxFileBytes));
+    }
+    return text;
+}
+
+string source_label(const string& file) {
+    if (file.empty()) return "the paper's case (embedded)";
+    return file == "-" ? "standard input" : io::escaped_path(file);  // valid UTF-8 whatever the file's name
 }
 
 // The paper's case whatever the file's name or the triangles' orientation (which changes no result): then
@@ -148,16 +169,24 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     Problem problem;
     string input_text;
     stage(progress, hook, "read", "", [&] {
-        problem = options.file.empty() ? io::paper_problem() : io::read_problem(options.file);
+        if (options.file.empty()) {
+            problem = io::paper_problem();
+            input_text = string(io::kPaperToml);
+        } else if (options.file == "-") {
+            input_text = read_standard_input();
+            problem = io::parse_problem(input_text, "standard input", "stdin");
+        } else {
+            problem = io::read_problem(options.file);
+            input_text = read_text(options.file);
+        }
         io::apply_overrides(problem, options.nu, options.states);
-        input_text = options.file.empty() ? string(io::kPaperToml) : read_text(options.file);
         summary.folder = options.out.empty() ? io::default_output_folder(problem) : fs::path(options.out);
         io::check_output_folder(summary.folder);
         render::require_fonts();  // before any work: the figures and reports need Latin Modern
-        progress.end(options.file.empty() ? "the paper's case (embedded)" : options.file);
+        progress.end(source_label(options.file));
     });
     summary.name = problem.mechanism.name;
-    summary.source = options.file.empty() ? "the paper's case (embedded)" : options.file;
+    summary.source = source_label(options.file);
     summary.nu = problem.settings.nu;
     summary.states = problem.settings.states;
 
@@ -248,37 +277,31 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         progress.end(fmt::format("report.html ({}), report.pdf ({})", size_text(summary.html_bytes), size_text(summary.pdf_bytes)));
     });
 
-    std::vector<io::OutputFile> frame_files;  // frames/frame_NNNN.png, with --frames
+    std::size_t frame_count = 0;  // frames/frame_NNNN.png, with --frames
     if (options.animation) {
         const Animation& a = wait_for_animation();
         files.push_back({render::kMp4FileName, a.media.mp4});
         files.push_back({render::kGifFileName, a.gif});
-        for (std::size_t k = 0; k < a.frames_png.size(); ++k)
-            frame_files.push_back({fs::path(render::frame_file_name(static_cast<int>(k))).filename().string(), a.frames_png[k]});
+        frame_count = a.frames_png.size();
+        for (std::size_t k = 0; k < frame_count; ++k) files.push_back({render::frame_file_name(static_cast<int>(k)), a.frames_png[k]});
         progress.background_end(fmt::format("{} frames of {}x{} at {} fps ({}): animation.mp4, animation.gif{}", a.info.frames,
                                             a.info.width, a.info.height, a.info.fps, a.backend,
-                                            frame_files.empty() ? "" : ", frames/"),
+                                            frame_count == 0 ? "" : ", frames/"),
                                 a.seconds);
     }
 
-    // write: all files or none. io::write_files on main takes plain names in one folder, so frames/ (only
-    // with --frames) is its own call, first; once io::write_files is the staging-folder transaction (branch
-    // robust), the frames go into `files` as "frames/frame_NNNN.png" and this is one call.
+    // write: every file of the run in one transaction (io::write_files), all of them or none, so a failure
+    // anywhere leaves the earlier outputs as they were.
     stage(progress, hook, "write", "writing the files", [&] {
-        if (!frame_files.empty()) {
-            io::write_files(summary.folder / "frames", frame_files);
+        io::write_files(summary.folder, files);
+        if (frame_count > 0) {
             // Frames of an earlier, longer animation would pass for this one's.
             std::error_code ignored;
-            for (int k = static_cast<int>(frame_files.size());; ++k) {
+            for (int k = static_cast<int>(frame_count);; ++k) {
                 const fs::path stale = summary.folder / render::frame_file_name(k);
                 if (!fs::exists(stale, ignored)) break;
                 fs::remove(stale, ignored);
             }
-        }
-        io::write_files(summary.folder, files);
-        for (const io::OutputFile& f : frame_files) {
-            summary.files.push_back("frames/" + f.name);
-            summary.bytes += f.content.size();
         }
         for (const io::OutputFile& f : files) {
             summary.files.push_back(f.name);

@@ -94,6 +94,24 @@ std::optional<double> change(double before, double after, double scale) {
 Rich percent_or_dash(std::optional<double> p) { return p ? Rich().number(format_percent(*p)) : Rich("\u2013"); }
 Rich change_or_dash(std::optional<double> p) { return p ? Rich().number(signed_percent(*p)) : Rich("\u2013"); }
 
+// `value`, or "= 0" when it is rounding: below 1e-9 of `scale` (the size the quantity has in this problem).
+// Digits of rounding say nothing and change with every solver change.
+Rich value_or_zero(double value, double scale, int digits = 6) {
+    if (scale > 0.0 && std::abs(value) <= 1e-9 * scale) return Rich().math(M::row({M::mo("\u2248"), M::mn("0")}));
+    return significant(value, digits);
+}
+
+// The scales of the shaking force and torque: m l2 omega^2 and m l2^2 omega^2, with l2 the longest link.
+struct ShakingScales {
+    double force, torque;
+};
+ShakingScales shaking_scales(const Solution& s) {
+    double length = 0.0;
+    for (const Link& l : s.links) length = std::max(length, l.length);
+    const double force = s.total_mass * length * s.omega * s.omega;
+    return {force, force * length};
+}
+
 const JointInfo* motor_of(const Solution& s) {
     for (const JointInfo& j : s.joints)
         if (j.kind == "motor") return &j;
@@ -128,12 +146,15 @@ std::vector<Rich> highlights_of(const Solution& s) {
         {Rich("Peak shaking force along ").math(M::mi("y")), s.initial.peak.force_y, s.balanced.peak.force_y,
          s.reduction_percent.force_y, "N"},
     };
-    for (const Line& l : lines) {
+    const ShakingScales scales = shaking_scales(s);
+    for (std::size_t k = 0; k < 3; ++k) {
+        const Line& l = lines[k];
+        const double scale = k == 0 ? scales.torque : scales.force;
         Rich r;
         r.append(l.what).text(": ")
             .append(significant(l.initial))
             .text(" \u2192 ")
-            .append(significant(l.balanced))
+            .append(value_or_zero(l.balanced, scale))
             .text(" " + unit_text(l.unit) + ", reduced by ")
             .number(format_percent(l.reduction))
             .text(".");
@@ -449,8 +470,8 @@ Table shaking_table(const Solution& s, bool paper_case) {
     for (const char* h : {"RMS, initial", "RMS, balanced", "Reduction"}) t.header.push_back(Rich(h));
     t.align += "rrr";
     // The scales below which a value is rounding, as the description's reductions use.
-    const double l2 = s.links.size() > 1 ? s.links[1].length : 1.0;
-    const double force_scale = s.total_mass * l2 * s.omega * s.omega, torque_scale = force_scale * l2;
+    const ShakingScales scales = shaking_scales(s);
+    const double force_scale = scales.force, torque_scale = scales.torque;
     struct Q {
         Rich name;
         const char* unit;
@@ -466,16 +487,24 @@ Table shaking_table(const Solution& s, bool paper_case) {
          s.initial.rms.force_y, s.balanced.rms.force_y, force_scale, paper.force_y_reduction},
     };
     for (const Q& q : rows) {
-        std::vector<Rich> cells = {Rich(q.name).text(" ").append(bracket_unit(q.unit)), significant(q.peak_i),
-                                   significant(q.peak_b), Rich().number(format_percent(q.reduction))};
+        std::vector<Rich> cells = {Rich(q.name).text(" ").append(bracket_unit(q.unit)), value_or_zero(q.peak_i, q.scale),
+                                   value_or_zero(q.peak_b, q.scale), Rich().number(format_percent(q.reduction))};
         if (paper_case) cells.push_back(Rich().number(string(q.paper) + "\u2009%"));
-        cells.push_back(significant(q.rms_i));
-        cells.push_back(significant(q.rms_b));
+        cells.push_back(value_or_zero(q.rms_i, q.scale));
+        cells.push_back(value_or_zero(q.rms_b, q.scale));
         cells.push_back(percent_or_dash(reduction(q.rms_i, q.rms_b, q.scale)));
         t.rows.push_back(row_of(std::move(cells)));
     }
     t.notes.push_back(Rich("Reductions are 100 (1 \u2212 balanced / initial), truncated to two decimals so that "
-                           "99.999 % does not print as 100 %; a peak that is only rounding counts as no reduction."));
+                           "99.999 % does not print as 100 %; a peak that is only rounding counts as no reduction. ")
+                          .math(M::row({M::mo("\u2248"), M::mn("0")}))
+                          .text(": zero to rounding, below ")
+                          .math(M::sup(M::mn("10"), M::mn("-9")))
+                          .text(" of ")
+                          .math(M::row({M::mi("m"), M::sym("l", "2"), M::sup(omega(), M::mn("2"))}))
+                          .text(" for a force and of ")
+                          .math(M::row({M::mi("m"), M::subsup(M::mi("l"), M::mn("2"), M::mn("2")), M::sup(omega(), M::mn("2"))}))
+                          .text(" for a torque."));
     return t;
 }
 
@@ -699,15 +728,25 @@ Table pareto_table(const Solution& s, const std::vector<ParetoPoint>& front) {
     t.header = {Rich().math(nu()), Rich().math(M::mi("f")), Rich("RMS ").math(Pi(4)), Rich("RMS ").math(Pi(5)),
                 Rich().math(tau_sh()), Rich().math(F_sh("x")), Rich().math(F_sh("y"))};
     t.align = "rrrrrrr";
+    double most_f = 0.0, most4 = 0.0, most5 = 0.0;
     for (const ParetoPoint& p : front) {
-        t.rows.push_back(row_of({Rich().number(input_number(p.nu)), significant(p.objective, 6),
-                                 significant(p.rms_force_coefficient, 6), significant(p.rms_torque_coefficient, 6),
+        most_f = std::max(most_f, p.objective);
+        most4 = std::max(most4, p.rms_force_coefficient);
+        most5 = std::max(most5, p.rms_torque_coefficient);
+    }
+    for (const ParetoPoint& p : front) {
+        t.rows.push_back(row_of({Rich().number(input_number(p.nu)), value_or_zero(p.objective, most_f),
+                                 value_or_zero(p.rms_force_coefficient, most4), value_or_zero(p.rms_torque_coefficient, most5),
                                  Rich().number(format_percent(p.reduction_percent.torque)),
                                  Rich().number(format_percent(p.reduction_percent.force_x)),
                                  Rich().number(format_percent(p.reduction_percent.force_y))},
                                 std::abs(p.nu - s.nu) < 1e-12));
     }
-    t.notes.push_back(Rich("The last three columns are the peak reductions of the shaking torque and force."));
+    t.notes.push_back(Rich("The last three columns are the peak reductions of the shaking torque and force. ")
+                          .math(M::row({M::mo("\u2248"), M::mn("0")}))
+                          .text(": zero to rounding, below ")
+                          .math(M::sup(M::mn("10"), M::mn("-9")))
+                          .text(" of the column's largest value."));
     return t;
 }
 
@@ -723,8 +762,8 @@ struct JointPeaks {
 
 std::vector<JointPeaks> joint_peaks(const Solution& s) {
     std::vector<JointPeaks> out;
-    const double l2 = s.links.size() > 1 ? s.links[1].length : 1.0;
-    const double force_scale = s.total_mass * l2 * s.omega * s.omega;
+    const ShakingScales scales = shaking_scales(s);
+    const double force_scale = scales.force, l2 = scales.torque / scales.force;
     for (std::size_t j = 0; j < s.joints.size(); ++j) {
         const JointInfo& info = s.joints[j];
         const JointLoadSeries& a = s.initial.joint_loads[j];
