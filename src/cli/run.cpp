@@ -101,7 +101,6 @@ void stage(Progress& progress, const StageHook& hook, std::string_view name, std
 struct Animation {
     render::AnimationInfo info;
     render::AnimationMedia media;            // the MP4 and the poster, for report.html
-    std::vector<render::KeyFrame> key_frames;  // for report.pdf
     std::string gif;
     std::vector<std::string> frames_png;     // with --frames
     std::string backend;                     // which GL context drew it
@@ -116,46 +115,59 @@ render::AnimationInfo animation_info() {
 }
 
 // Renders and encodes the animation (on its own thread: the GL context is current there). The poster is
-// the pose of the mechanism's drawing (60 degrees), the key frames a quarter turn apart.
-Animation make_animation(const Solution& solution, bool png_frames, Progress& progress, const StageHook& hook) {
-    const auto start = Clock::now();
-    if (hook) hook("animation");
-    render::FrameSettings frame_settings;
-    std::unique_ptr<render::FrameRenderer> renderer;
+// the pose of the mechanism's drawing (60 degrees), the key frames a quarter turn apart; both are rendered
+// first, and the key frames handed over at once through `key_frames`, so that the PDF need not wait for
+// the encoders.
+Animation make_animation(const Solution& solution, bool png_frames, Progress& progress, const StageHook& hook,
+                         std::promise<std::vector<render::KeyFrame>>& key_frames) {
+    bool handed_over = false;
     try {
-        renderer = std::make_unique<render::FrameRenderer>(solution, frame_settings);
-    } catch (const render::gl::ContextError& e) {
-        throw std::runtime_error(fmt::format("animation: {} (equibal run --no-animation makes everything else)", e.what()));
+        const auto start = Clock::now();
+        if (hook) hook("animation");
+        render::FrameSettings frame_settings;
+        std::unique_ptr<render::FrameRenderer> renderer;
+        try {
+            renderer = std::make_unique<render::FrameRenderer>(solution, frame_settings);
+        } catch (const render::gl::ContextError& e) {
+            throw std::runtime_error(fmt::format("animation: {} (equibal run --no-animation makes everything else)", e.what()));
+        }
+        Animation a;
+        a.info = animation_info();
+        const int frames = frame_settings.frames, width = frame_settings.width, height = frame_settings.height;
+        const auto frame_at = [&](double degrees) { return static_cast<int>(std::lround(degrees / 360.0 * frames)) % frames; };
+        std::vector<std::uint32_t> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+        renderer->render(frame_at(60.0), pixels.data());
+        a.media.poster_png = render::encode_png({pixels.data(), width, height});
+        std::vector<render::KeyFrame> keys;
+        for (double degrees : {0.0, 90.0, 180.0, 270.0}) {
+            const int k = frame_at(degrees);
+            render::KeyFrame key;
+            key.argb.resize(pixels.size());
+            renderer->render(k, key.argb.data());
+            key.width = width;
+            key.height = height;
+            key.crank_angle_deg = renderer->scene().crank_angle_deg(k);
+            keys.push_back(std::move(key));
+        }
+        key_frames.set_value(std::move(keys));
+        handed_over = true;
+
+        render::EncoderSettings encoder_settings;
+        encoder_settings.png_frames = png_frames;
+        render::AnimationFiles made = render::render_animation(*renderer, encoder_settings, [&](const render::Progress& p) {
+            progress.background_fraction(p.total > 0 ? 0.95 * (0.5 * p.rendered + 0.5 * p.encoded) / p.total : 0.0);
+        });
+        a.backend = renderer->context().description();
+        a.media.mp4 = std::move(made.mp4);
+        a.gif = std::move(made.gif);
+        a.frames_png = std::move(made.frames);
+        progress.background_fraction(1.0);
+        a.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        return a;
+    } catch (...) {
+        if (!handed_over) key_frames.set_exception(std::current_exception());  // the PDF must not wait for ever
+        throw;
     }
-    render::EncoderSettings encoder_settings;
-    encoder_settings.png_frames = png_frames;
-    render::AnimationFiles made = render::render_animation(*renderer, encoder_settings, [&](const render::Progress& p) {
-        progress.background_fraction(p.total > 0 ? 0.9 * (0.5 * p.rendered + 0.5 * p.encoded) / p.total : 0.0);
-    });
-    Animation a;
-    a.info = animation_info();
-    const int frames = frame_settings.frames, width = frame_settings.width, height = frame_settings.height;
-    const auto frame_at = [&](double degrees) { return static_cast<int>(std::lround(degrees / 360.0 * frames)) % frames; };
-    std::vector<std::uint32_t> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-    renderer->render(frame_at(60.0), pixels.data());
-    a.media.poster_png = render::encode_png({pixels.data(), width, height});
-    for (double degrees : {0.0, 90.0, 180.0, 270.0}) {
-        const int k = frame_at(degrees);
-        render::KeyFrame key;
-        key.argb.resize(pixels.size());
-        renderer->render(k, key.argb.data());
-        key.width = width;
-        key.height = height;
-        key.crank_angle_deg = renderer->scene().crank_angle_deg(k);
-        a.key_frames.push_back(std::move(key));
-    }
-    a.backend = renderer->context().description();
-    a.media.mp4 = std::move(made.mp4);
-    a.gif = std::move(made.gif);
-    a.frames_png = std::move(made.frames);
-    progress.background_fraction(1.0);
-    a.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    return a;
 }
 
 }  // namespace
@@ -208,11 +220,13 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     // animation: on its own thread from here on, while the sweep, the figures and the PDF's first pages are
     // made here; the PDF's strip of key frames and report.html wait for it. Its exception, if any, comes out
     // of get(); a failure here first still waits for it (the future's destructor), so nothing outlives run().
+    std::promise<std::vector<render::KeyFrame>> key_frames_promise;  // before the thread: it outlives it
+    std::future<std::vector<render::KeyFrame>> key_frames = key_frames_promise.get_future();
     std::shared_future<Animation> animation;
     if (options.animation) {
         progress.background_begin("animation");
         animation = std::async(std::launch::async, make_animation, std::cref(solution), options.frames,
-                               std::ref(progress), std::cref(hook))
+                               std::ref(progress), std::cref(hook), std::ref(key_frames_promise))
                         .share();
     }
     summary.animation = options.animation;
@@ -250,8 +264,11 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     });
 
     // reports
+    double waited = 0.0;  // [s] the reports waited for the animation
     auto wait_for_animation = [&]() -> const Animation& {
+        const auto start = Clock::now();
         while (animation.wait_for(std::chrono::milliseconds(60)) != std::future_status::ready) progress.tick();
+        waited += std::chrono::duration<double>(Clock::now() - start).count();
         return animation.get();
     };
     stage(progress, hook, "reports", "writing the reports", [&] {
@@ -264,7 +281,12 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         inputs.version = EQUIBAL_VERSION;
         if (options.animation) inputs.animation = animation_info();
         const render::Report report = render::build_report(inputs);
-        string pdf = render::report_pdf(report, figures, creator(), [&] { return wait_for_animation().key_frames; });
+        string pdf = render::report_pdf(report, figures, creator(), [&] {
+            const auto start = Clock::now();
+            while (key_frames.wait_for(std::chrono::milliseconds(60)) != std::future_status::ready) progress.tick();
+            waited += std::chrono::duration<double>(Clock::now() - start).count();
+            return key_frames.get();
+        });
         render::HtmlAssets assets;
         assets.figures = std::move(svgs);
         assets.font_css = render::latin_modern_font_faces();
@@ -274,7 +296,8 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         summary.pdf_bytes = pdf.size();
         files.push_back({"report.html", std::move(html)});
         files.push_back({"report.pdf", std::move(pdf)});
-        progress.end(fmt::format("report.html ({}), report.pdf ({})", size_text(summary.html_bytes), size_text(summary.pdf_bytes)));
+        progress.end(fmt::format("report.html ({}), report.pdf ({}){}", size_text(summary.html_bytes), size_text(summary.pdf_bytes),
+                                 waited > 0.0005 ? fmt::format("; {} of it waiting for the animation", time_text(waited)) : ""));
     });
 
     std::size_t frame_count = 0;  // frames/frame_NNNN.png, with --frames

@@ -89,7 +89,7 @@ struct MathBox {
 };
 
 bool is_fence(const string& op) { return op == "(" || op == ")" || op == "[" || op == "]" || op == "|"; }
-bool is_relation(const string& op) { return op == "=" || op == "<=" || op == "\u2264"; }
+bool is_relation(const string& op) { return op == "=" || op == "<=" || op == "\u2264" || op == "\u2248"; }
 bool is_binary(const string& op) { return op == "+" || op == "-" || op == "x" || op == "*" || op == "\u2212"; }
 
 class MathLayout {
@@ -278,6 +278,11 @@ private:
                 after[i] = 0.167 * size;
             }
         }
+        // An italic letter before an opening fence leans into it: TeX's italic correction.
+        for (std::size_t i = 0; i + 1 < items.size(); ++i)
+            if (boxes[i].italic && items[i + 1].kind() == Math::Kind::Operator &&
+                (items[i + 1].value() == "(" || items[i + 1].value() == "["))
+                after[i] += 0.08 * size;
         MathBox b;
         std::vector<double> offsets(items.size());
         double x = 0.0;
@@ -709,11 +714,12 @@ public:
         }
     }
 
-    int heading(const Section& s, int number) {
+    // `keep` is the height of what must follow the heading on its page (a heading never ends a page).
+    int heading(const Section& s, int number, double keep = 80.0) {
         const string markup = fmt::format("<b>{}  {}</b>", number, escape_pango(s.title));
         TextStyle style = paragraph_style(kHeadingSize, kTextWidth);
         const double h = measure_text(cr_.get(), markup, style).height;
-        need(h + 80.0);  // never a heading alone at the foot of a page
+        need(h + 20.0 + std::min(keep, kBottomLimit - kTopMargin - h - 40.0));
         y_ += y_ > kTopMargin + 1.0 ? 10.0 : 0.0;
         const int id = outline(fmt::format("{} {}", number, s.title));
         draw_text(cr_.get(), markup, kMargin, y_, style);
@@ -904,19 +910,21 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
     doc.blocks(r.method.text);
     // 3 Design variables.
     {
-        const int id = doc.heading(r.design, ++number);
+        const int id = doc.heading(r.design, ++number,
+                                   doc.blocks_height(r.design.text, kTextWidth) + layout_table(cr, r.design_table, kTextWidth).height());
         doc.blocks(r.design.text);
         doc.table(r.design_table, id);
     }
     // 4 Shaking.
     {
-        const int id = doc.heading(r.shaking, ++number);
+        const int id = doc.heading(r.shaking, ++number, layout_table(cr, r.shaking_table, kTextWidth).height());
         doc.table(r.shaking_table, id);
         doc.blocks(r.shaking.text);
     }
     // 5 Figures, with the key frames instead of the video.
     {
-        const int id = doc.heading(r.figures, ++number);
+        const int id = doc.heading(r.figures, ++number,
+                                   doc.blocks_height(r.figures.text, kTextWidth) + doc.figure_height(r.fig3, kTextWidth));
         doc.blocks(r.figures.text);
         doc.figures({&r.fig3}, id);
         const std::vector<KeyFrame> frames =
@@ -949,12 +957,13 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
     }
     // 6 The trade-off: the front beside what it says.
     {
-        const int id = doc.heading(r.pareto, ++number);
         const Figure& front = doc.figure_named(r.pareto_figure.name);
         const double figure_width = std::min(front.width_pt, 0.5 * kTextWidth);
         const double text_x = kMargin + figure_width + 14.0, text_width = kTextWidth - figure_width - 14.0;
         const double figure_height = doc.figure_height(r.pareto_figure, figure_width);
-        doc.need(std::max(figure_height, doc.blocks_height(r.pareto.text, text_width)));
+        const double height = std::max(figure_height, doc.blocks_height(r.pareto.text, text_width));
+        const int id = doc.heading(r.pareto, ++number, height);
+        doc.need(height);
         const double top = doc.y();
         doc.outline(front.title, id);
         doc.draw_figure(r.pareto_figure, kMargin, top, figure_width);

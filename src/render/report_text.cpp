@@ -101,7 +101,8 @@ string operator_symbol(string_view op) {
 }
 
 bool is_spaced_operator(string_view op) {
-    return op == "=" || op == "+" || op == "-" || op == "<=" || op == "\u2264" || op == "x" || op == "\u2212";
+    return op == "=" || op == "+" || op == "-" || op == "<=" || op == "\u2264" || op == "x" || op == "\u2212" ||
+           op == "\u2248";
 }
 
 bool is_fence_operator(const Math& m) {
