@@ -135,6 +135,7 @@ TEST_CASE("report numbers: a real minus, no -0, exponents as powers of ten, sign
     CHECK(fixed(-0.25, 2) == "\u22120.25");
     CHECK(fixed(0.134781419301914, 15) == "0.134781419301914");
     CHECK(significant(2829.66).html() == "<span class=\"num\">2829.66</span>");
+    CHECK(significant(12540.3, 4).html() == "<span class=\"num\">12540</span>");  // never 1.254e+04
     const Rich tiny = significant(3.12639e-13);
     CHECK(tiny.html().find("<mn>3.1</mn>") != std::string::npos);
     CHECK(tiny.html().find("<msup><mn>10</mn><mn>\u221213</mn></msup>") != std::string::npos);

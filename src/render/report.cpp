@@ -519,14 +519,24 @@ std::vector<Block> shaking_text(const Solution& s, bool paper_case) {
         .append(significant(s.balanced.objective))
         .text(" at the optimum. RMS values are over one turn (the repeated last state left out).");
     b.push_back(paragraph(std::move(r)));
-    // What remains: the component with the largest balanced peak relative to its initial one.
+    // What remains: the component with the largest balanced peak relative to its initial one. Along the
+    // slide, that is the reciprocating mass, which moving mass within the links cannot cancel.
     const double kept_x = s.initial.peak.force_x > 0 ? s.balanced.peak.force_x / s.initial.peak.force_x : 0.0;
     const double kept_y = s.initial.peak.force_y > 0 ? s.balanced.peak.force_y / s.initial.peak.force_y : 0.0;
+    const bool along_x = kept_x >= kept_y;
+    bool along_slide = false;
+    for (const Guide& g : s.guides)
+        along_slide = along_slide || (along_x ? std::abs(g.direction.x()) >= std::abs(g.direction.y())
+                                              : std::abs(g.direction.y()) > std::abs(g.direction.x()));
     Rich rest;
     rest.text("The largest part left is the force along ")
-        .math(M::mi(kept_x >= kept_y ? "x" : "y"))
-        .text(" (" + fixed(100.0 * std::max(kept_x, kept_y), 1) + " % of its initial peak): redistributing mass within "
-              "the links can move their centres of mass but not remove the mass that reciprocates with the slider.");
+        .math(M::mi(along_x ? "x" : "y"))
+        .text(" (" + fixed(100.0 * std::max(kept_x, kept_y), 1) + " % of its initial peak)");
+    if (along_slide)
+        rest.text(", the direction of the slide: redistributing mass within the links can move their centres of mass "
+                  "but not the mass that reciprocates with the slider.");
+    else
+        rest.text(".");
     b.push_back(paragraph(std::move(rest)));
     if (paper_case) {
         Rich p;
@@ -926,7 +936,11 @@ Rich significant(double value, int digits) {
     Rich r;
     if (value == 0.0 || !std::isfinite(value)) return r.number(value == 0.0 ? "0" : fmt::format("{}", value));
     const double magnitude = std::abs(value);
-    if (magnitude >= 1e-3 && magnitude < 1e6) return r.number(minus_sign(fmt::format("{:.{}g}", value, digits)));
+    if (magnitude >= 1e-3 && magnitude < 1e6) {
+        // %g turns to an exponent once the integer part has more digits than the precision: keep them all.
+        const int integer_digits = static_cast<int>(std::floor(std::log10(magnitude))) + 1;
+        return r.number(minus_sign(fmt::format("{:.{}g}", value, std::max(digits, integer_digits))));
+    }
     // m x 10^e, with the exponent as a superscript.
     int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
     double mantissa = value / std::pow(10.0, exponent);
