@@ -51,6 +51,15 @@ TEST_CASE("run: the paper's case writes every output, both reports and the anima
     CHECK(run.result.out.find("99.99\u2009% (torque), 65.93\u2009% (force x), 98.70\u2009% (force y)") != std::string::npos);
     CHECK(run.result.err.find("equibal: drawing the figures\n") != std::string::npos);
     CHECK(run.result.err.find('\r') == std::string::npos);
+
+    // The report's PDF carries the animation's four key frames (at 200 dpi) and embeds every font.
+    if (!test::on_path("pdfimages")) FAIL("pdfimages is not installed: bash .ci/install installs poppler-utils");
+    const test::ProgramRun images = run.folder.shell("pdfimages -list out/report.pdf");
+    CHECK(count(images.out, "\n") == 2 + 4);
+    CHECK(count(images.out, "   200   200 ") == 4);
+    const test::ProgramRun fonts = run.folder.shell("pdffonts out/report.pdf");
+    CHECK(fonts.exit_code == 0);
+    CHECK(std::regex_search(fonts.out, std::regex(R"(\n[^\n]*\sno\s+(yes|no)\s+(yes|no)\s+\d+\s+\d+\n)")) == false);
 }
 
 TEST_CASE("run: --quiet prints the reports' paths and nothing else", "[run][cli]") {

@@ -995,9 +995,8 @@ Report build_report(const ReportInputs& in) {
     r.design.text.push_back(paragraph(
         Rich()
             .text("The six variables of Eq. 1 set the two links' inertia; their bounds and initial guess are the "
-                  "inputs, in the form of the paper's Table 2. The optimiser (")
-            .text(s.optimizer.algorithm)
-            .text(") moves only the variables that have an effect.")));
+                  "inputs, in the form of the paper's Table 2. The optimiser (its record is Table 6) moves only the "
+                  "variables that have an effect.")));
     r.design_table = design_table(s, in.paper_case);
 
     r.shaking = {"shaking", "Shaking torque and force", shaking_text(s, in.paper_case)};

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <map>
 #include <memory>
 #include <stdexcept>
 
@@ -211,13 +210,12 @@ private:
                 const bool open = f == "(";
                 const double end = open ? outer : inner, bulge = open ? inner - 0.08 * size : outer + 0.08 * size;
                 const double thick = open ? 0.07 * size : -0.07 * size;
-                const double mid = 0.5 * (y0 + y1), h = y1 - y0;
+                const double h = y1 - y0;
                 cairo_move_to(cr, end, y0);
                 cairo_curve_to(cr, bulge, y0 + 0.25 * h, bulge, y1 - 0.25 * h, end, y1);
                 cairo_curve_to(cr, bulge + thick, y1 - 0.25 * h, bulge + thick, y0 + 0.25 * h, end, y0);
                 cairo_close_path(cr);
                 cairo_fill(cr);
-                (void)mid;
             }
             cairo_restore(cr);
         };

@@ -452,10 +452,4 @@ Rich& Rich::append(const Rich& other) {
     return *this;
 }
 
-Rich& Rich::file_link(std::string_view target) {
-    html_ += "<a href=\"" + escape_html(target) + "\"><code>" + escape_html(target) + "</code></a>";
-    pango_ += "<span font_family=\"Latin Modern Mono\">" + escape_pango(target) + "</span>";
-    return *this;
-}
-
 }  // namespace equibal::render

@@ -67,8 +67,6 @@ public:
     Rich& math(const Math& formula);           // inline: <math> in HTML, linear in Pango
     Rich& number(std::string_view formatted);  // a formatted number: kept on one line
     Rich& append(const Rich& other);
-    // A link to a file of the run (HTML only; the PDF shows the name). `target` is one of ours, never a user's.
-    Rich& file_link(std::string_view target);
 
     const std::string& html() const { return html_; }
     const std::string& pango() const { return pango_; }
