@@ -42,7 +42,8 @@ class ScratchFolder {
 public:
     explicit ScratchFolder(const std::string& tag) {
         std::random_device device;
-        root_ = fs::temp_directory_path() / ("equibal-test-" + tag + "-" + std::to_string(device()) + std::to_string(device()));
+        root_ = fs::temp_directory_path() /
+                ("equibal-test-" + tag + "-" + std::to_string(device()) + std::to_string(device()));
         fs::create_directories(root_);
     }
     ~ScratchFolder() {
@@ -56,10 +57,11 @@ public:
     // Runs a shell command line in this folder; stdout and stderr are captured.
     ProgramRun shell(const std::string& command_line) const {
         const fs::path out = root_ / ".stdout", err = root_ / ".stderr";
-        const std::string command = "cd '" + root_.string() + "' && " + command_line + " > '" + out.string() + "' 2> '" +
-                                    err.string() + "' < /dev/null";
+        const std::string command = "cd '" + root_.string() + "' && " + command_line + " > '" + out.string() +
+                                    "' 2> '" + err.string() + "' < /dev/null";
         const int status = std::system(command.c_str());
-        ProgramRun r{status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status, read_bytes(out), read_bytes(err)};
+        ProgramRun r{status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status, read_bytes(out),
+                     read_bytes(err)};
         std::error_code ignored;
         fs::remove(out, ignored);
         fs::remove(err, ignored);

@@ -85,7 +85,8 @@ std::vector<KeyFrame> synthetic_key_frames() {
         f.width = 320;
         f.height = 180;
         f.crank_angle_deg = 90.0 * k;
-        f.argb.assign(static_cast<std::size_t>(f.width * f.height), 0xFF000000u | (static_cast<std::uint32_t>(60 * k) << 16) | 0x8080u);
+        f.argb.assign(static_cast<std::size_t>(f.width * f.height),
+                      0xFF000000u | (static_cast<std::uint32_t>(60 * k) << 16) | 0x8080u);
         frames.push_back(std::move(f));
     }
     return frames;
@@ -97,7 +98,7 @@ TEST_CASE("report text: escaped for HTML and for Pango markup, the shorthands ke
     CHECK(escape_html("<a href='x'>&\"") == "&lt;a href=&#39;x&#39;&gt;&amp;&quot;");
     for (const std::string& s : {kHostileName, std::string("a_{b}^{c} {d}"), std::string("plain")}) {
         const std::string escaped = escape_pango(s);
-        CHECK(plain_of_markup(escaped) == s);  // Pango reads back exactly the text
+        CHECK(plain_of_markup(escaped) == s);                       // Pango reads back exactly the text
         CHECK(plain_of_markup(expand_markup(escaped, 10.0)) == s);  // "_{" stays text, no subscript
         CHECK(expand_markup(escaped, 10.0).find("<span") == std::string::npos);
     }
@@ -111,13 +112,14 @@ TEST_CASE("report text: escaped for HTML and for Pango markup, the shorthands ke
 TEST_CASE("report text: formulas as MathML and as a line of Pango markup", "[report]") {
     using M = Math;
     CHECK(M::frac(M::mi("x"), M::mn("2")).mathml() == "<mfrac><mi>x</mi><mn>2</mn></mfrac>");
-    CHECK(M::mi("nu").mathml() == "<mi>\u03BD</mi>");                           // MathML italicises it
-    CHECK(M::mi("Pi").mathml() == "<mi mathvariant=\"normal\">\u03A0</mi>");     // a capital stays upright
-    CHECK(M::bold("z").mathml() == "<mi>\U0001D433</mi>");                       // mathematical bold z
+    CHECK(M::mi("nu").mathml() == "<mi>\u03BD</mi>");                         // MathML italicises it
+    CHECK(M::mi("Pi").mathml() == "<mi mathvariant=\"normal\">\u03A0</mi>");  // a capital stays upright
+    CHECK(M::bold("z").mathml() == "<mi>\U0001D433</mi>");                    // mathematical bold z
     CHECK(M::mn("-0.25").mathml() == "<mn>\u22120.25</mn>");
     // Fences around plain content do not stretch (the font's size variant is wider); around a fraction they do.
     CHECK(M::row({M::mi("f"), M::mo("("), M::bold("z"), M::mo(")")}).mathml() ==
-          "<mrow><mi>f</mi><mrow><mo stretchy=\"false\">(</mo><mi>\U0001D433</mi><mo stretchy=\"false\">)</mo></mrow></mrow>");
+          "<mrow><mi>f</mi><mrow><mo stretchy=\"false\">(</mo><mi>\U0001D433</mi><mo "
+          "stretchy=\"false\">)</mo></mrow></mrow>");
     CHECK(M::row({M::mo("("), M::frac(M::mi("a"), M::mi("b")), M::mo(")")}).mathml() ==
           "<mrow><mrow><mo>(</mo><mfrac><mi>a</mi><mi>b</mi></mfrac><mo>)</mo></mrow></mrow>");
     // A minus after a relation is a prefix operator: grouped with its operand.
@@ -156,13 +158,15 @@ TEST_CASE("report content: what the paper's case's report says follows from its 
     }
     REQUIRE(c.solution.design[0].no_effect);
     bool reason = false;
-    for (const Rich& note : r.design_table.notes) reason = reason || plain_of_markup(note.pango()).find("constant speed") != std::string::npos;
+    for (const Rich& note : r.design_table.notes)
+        reason = reason || plain_of_markup(note.pango()).find("constant speed") != std::string::npos;
     CHECK(reason);
     // Table 3 carries the paper's reductions beside ours.
     CHECK(r.shaking_table.header.size() == 8);
     CHECK(r.shaking_table.rows[0].cells[4].pango().find("99.99") != std::string::npos);
     CHECK(r.shaking_table.rows[2].cells[4].pango().find("98.7") != std::string::npos);
-    CHECK(r.shaking_table.rows[1].cells[3].pango().find(format_percent(c.solution.reduction_percent.force_x)) != std::string::npos);
+    CHECK(r.shaking_table.rows[1].cells[3].pango().find(format_percent(c.solution.reduction_percent.force_x)) !=
+          std::string::npos);
     // The front: nu from 0.1 to 0.9 give the same optimum, so the text says the choice does not matter there.
     std::string pareto;
     for (const Block& b : r.pareto.text) pareto += plain_of_markup(b.paragraph.pango());
@@ -179,7 +183,8 @@ TEST_CASE("report content: what the paper's case's report says follows from its 
     CHECK(loads.find("no joint's peak load rises") != std::string::npos);
     CHECK(loads.find("RMS load") != std::string::npos);
     const int B = c.solution.joint_index("B");
-    CHECK(c.solution.balanced.joint_loads[static_cast<std::size_t>(B)].force_magnitude.size() == c.solution.crank_angle_deg.size());
+    CHECK(c.solution.balanced.joint_loads[static_cast<std::size_t>(B)].force_magnitude.size() ==
+          c.solution.crank_angle_deg.size());
     // Eight sections, each with a title; the figures the writers need.
     CHECK(r.sections().size() == 8);
     const std::vector<std::string> names = report_figure_names(r);
@@ -188,7 +193,8 @@ TEST_CASE("report content: what the paper's case's report says follows from its 
                                 "joint_loads", "motor_torque"});
 }
 
-TEST_CASE("report.html: the paper's case against its approval file (times and version normalised)", "[report][approval]") {
+TEST_CASE("report.html: the paper's case against its approval file (times and version normalised)",
+          "[report][approval]") {
     const Report r = build_report(paper_inputs(true));
     const AnimationMedia media{"MP4 bytes", "PNG bytes"};
     const std::string html = normalised(report_html(r, placeholder_assets(r, &media)));
@@ -213,7 +219,8 @@ TEST_CASE("report.html: every section, table, figure, caption and cell is filled
         CHECK(count(html, "<a href=\"#" + s->id + "\">") == 1);
     }
     for (const std::string& name : report_figure_names(r)) CHECK(count(html, "id=\"fig-" + name + "\"") == 1);
-    for (const char* id : {"table-1", "table-2", "table-3", "table-4", "table-5", "table-6"}) CHECK(count(html, std::string("id=\"") + id + "\"") == 1);
+    for (const char* id : {"table-1", "table-2", "table-3", "table-4", "table-5", "table-6"})
+        CHECK(count(html, std::string("id=\"") + id + "\"") == 1);
     CHECK(html.find("<td class=\"l\"></td>") == std::string::npos);
     CHECK(html.find("<td class=\"r\"></td>") == std::string::npos);
     CHECK(html.find("<figcaption></figcaption>") == std::string::npos);
@@ -341,11 +348,14 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
 
     const test::ProgramRun text = folder.shell("pdftotext -layout r.pdf -");
     REQUIRE(text.exit_code == 0);
-    for (std::size_t i = 0; i < c.solution.design.size(); ++i) CHECK(text.out.find(fixed(c.solution.balanced.z[i], 15)) != std::string::npos);
-    for (double reduction : {c.solution.reduction_percent.torque, c.solution.reduction_percent.force_x, c.solution.reduction_percent.force_y}) {
+    for (std::size_t i = 0; i < c.solution.design.size(); ++i)
+        CHECK(text.out.find(fixed(c.solution.balanced.z[i], 15)) != std::string::npos);
+    for (double reduction : {c.solution.reduction_percent.torque, c.solution.reduction_percent.force_x,
+                             c.solution.reduction_percent.force_y}) {
         // "99.99 %" with a thin space, which pdftotext may give as a space or leave out
         const std::string number = fixed(std::floor(reduction * 100.0) / 100.0, 2);
-        CHECK(std::regex_search(text.out, std::regex(std::regex_replace(number, std::regex(R"(\.)"), R"(\.)") + R"((\s|\xE2\x80\x89)?%)")));
+        CHECK(std::regex_search(
+            text.out, std::regex(std::regex_replace(number, std::regex(R"(\.)"), R"(\.)") + R"((\s|\xE2\x80\x89)?%)")));
     }
     CHECK(text.out.find("0.590216198564465") != std::string::npos);  // the paper's column
 
@@ -353,7 +363,8 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
     REQUIRE(outline.exit_code == 0);
     CHECK(outline.out.find("<outline>") != std::string::npos);
     int number = 0;
-    for (const Section* s : r.sections()) CHECK(outline.out.find(">" + std::to_string(++number) + " " + s->title + "</item>") != std::string::npos);
+    for (const Section* s : r.sections())
+        CHECK(outline.out.find(">" + std::to_string(++number) + " " + s->title + "</item>") != std::string::npos);
     CHECK(outline.out.find("5 Figures</item>") != std::string::npos);
     CHECK(outline.out.find("Key frames of the animation</item>") != std::string::npos);
 

@@ -23,8 +23,9 @@ namespace {
 
 void require_chromium() {
     if (!test::on_path("chromium"))
-        FAIL("chromium is not installed: bash .ci/install installs it (Debian package chromium); the browser tests "
-             "need it and install nothing themselves");
+        FAIL(
+            "chromium is not installed: bash .ci/install installs it (Debian package chromium); the browser tests "
+            "need it and install nothing themselves");
 }
 
 struct BrowserRun {
@@ -61,8 +62,11 @@ BrowserRun chromium(const ScratchFolder& folder, const fs::path& page, const std
     const std::string command =
         "chromium --headless --no-sandbox --disable-gpu --disable-background-networking --no-first-run "
         "--disable-extensions --disable-component-update --disable-sync --hide-scrollbars "
-        "--host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir='" + profile.string() + "' --enable-logging=stderr --v=0 "
-        "--log-net-log='" + netlog.string() + "' --virtual-time-budget=8000 " + action + " 'file://" + page.string() + "'";
+        "--host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir='" +
+        profile.string() +
+        "' --enable-logging=stderr --v=0 "
+        "--log-net-log='" +
+        netlog.string() + "' --virtual-time-budget=8000 " + action + " 'file://" + page.string() + "'";
     const test::ProgramRun r = folder.shell("timeout 120 " + command);
     BrowserRun b{r.exit_code, r.out, r.err, page_requests(read_bytes(netlog)), {}};
     std::istringstream lines(r.err);
@@ -85,7 +89,9 @@ long pixels_near(cairo_surface_t* image, Rgb colour, int tolerance) {
         const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
         for (int x = 0; x < w; ++x) {
             const int r = (row[x] >> 16) & 0xFF, g = (row[x] >> 8) & 0xFF, b = row[x] & 0xFF;
-            if (std::abs(r - colour.r) <= tolerance && std::abs(g - colour.g) <= tolerance && std::abs(b - colour.b) <= tolerance) ++n;
+            if (std::abs(r - colour.r) <= tolerance && std::abs(g - colour.g) <= tolerance &&
+                std::abs(b - colour.b) <= tolerance)
+                ++n;
         }
     }
     return n;
@@ -128,12 +134,14 @@ TEST_CASE("report.html links to nothing but data:, #anchors and the run's own fi
     CHECK(html.find("<iframe") == std::string::npos);
 }
 
-TEST_CASE("report.html in headless Chromium: tables and figures shown, no request, no console message", "[browser][report]") {
+TEST_CASE("report.html in headless Chromium: tables and figures shown, no request, no console message",
+          "[browser][report]") {
     require_chromium();
     REQUIRE(paper_run().result.exit_code == 0);
     ScratchFolder folder("browser");
     const fs::path shot = folder.path() / "shot.png";
-    const BrowserRun b = chromium(folder, paper_run().out() / "report.html", "--window-size=1280,7000 --screenshot='" + shot.string() + "'");
+    const BrowserRun b = chromium(folder, paper_run().out() / "report.html",
+                                  "--window-size=1280,7000 --screenshot='" + shot.string() + "'");
     INFO(b.err);
     REQUIRE(fs::exists(shot));
     CHECK(b.page_requests.empty());
@@ -147,14 +155,15 @@ TEST_CASE("report.html in headless Chromium: tables and figures shown, no reques
     CHECK(cairo_image_surface_get_width(image.get()) == 1280);
     // The figures' two designs (Okabe-Ito blue and vermillion, style.hpp), the highlighted table rows
     // (--mark), the text, and a page that is mostly paper.
-    const long blue = pixels_near(image.get(), {0, 114, 178}, 30), vermillion = pixels_near(image.get(), {213, 94, 0}, 30);
+    const long blue = pixels_near(image.get(), {0, 114, 178}, 30),
+               vermillion = pixels_near(image.get(), {213, 94, 0}, 30);
     const long marked = pixels_near(image.get(), {255, 243, 196}, 4), ink = pixels_near(image.get(), {17, 17, 17}, 40);
     const long white = pixels_near(image.get(), {255, 255, 255}, 2);
     const long all = 1280L * cairo_image_surface_get_height(image.get());
     // (1 pt curves, anti-aliased: only their cores match; the blue edge of the highlights box is ~500 pixels)
     CHECK(blue > 3'000);
     CHECK(vermillion > 1'500);
-    CHECK(marked > 5'000);   // Table 2's row of r1 and Table 4's row of this nu
+    CHECK(marked > 5'000);  // Table 2's row of r1 and Table 4's row of this nu
     CHECK(ink > 100'000);
     CHECK(white > all / 2);
 }
@@ -192,8 +201,9 @@ TEST_CASE("the browser checks see a request and a console message when a page ma
     require_chromium();
     ScratchFolder folder("browser-control");
     const fs::path page = folder.path() / "control.html";
-    test::write_bytes(page, "<!DOCTYPE html><html><body><img src=\"http://example.invalid/x.png\">"
-                            "<script>console.error('boom');</script></body></html>");
+    test::write_bytes(page,
+                      "<!DOCTYPE html><html><body><img src=\"http://example.invalid/x.png\">"
+                      "<script>console.error('boom');</script></body></html>");
     const BrowserRun b = chromium(folder, page, "--dump-dom");
     REQUIRE(b.page_requests.size() == 1);
     CHECK(b.page_requests[0] == "http://example.invalid/x.png");

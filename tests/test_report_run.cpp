@@ -29,8 +29,9 @@ TEST_CASE("run: the paper's case writes every output, both reports and the anima
     for (const char* f : {"report.html", "report.pdf", "results.json", "curves.csv", "pareto.csv", "fig3.tex",
                           "animation.mp4", "animation.gif"})
         CHECK(names.count(f) == 1);
-    for (const char* figure : {"fig3", "fig3a_torque", "fig3b_force_x", "fig3c_force_y", "motor_torque", "shaking_force_polar",
-                               "centre_of_mass", "joint_loads", "coefficients", "mechanism", "pareto"})
+    for (const char* figure :
+         {"fig3", "fig3a_torque", "fig3b_force_x", "fig3c_force_y", "motor_torque", "shaking_force_polar",
+          "centre_of_mass", "joint_loads", "coefficients", "mechanism", "pareto"})
         for (const char* ext : {".pdf", ".svg", ".png"}) CHECK(names.count(std::string(figure) + ext) == 1);
     for (const std::string& n : names) CHECK(n.find(".tmp") == std::string::npos);
 
@@ -48,7 +49,8 @@ TEST_CASE("run: the paper's case writes every output, both reports and the anima
     for (const char* stage : {"read", "solve", "sweep", "figures", "animation", "reports", "write", "total"})
         CHECK(std::regex_search(run.result.out, std::regex(std::string("\\n  ") + stage + R"( +[0-9.]+ (ms|s)\b)")));
     CHECK(run.result.out.find("open out/report.html") != std::string::npos);
-    CHECK(run.result.out.find("99.99\u2009% (torque), 65.93\u2009% (force x), 98.70\u2009% (force y)") != std::string::npos);
+    CHECK(run.result.out.find("99.99\u2009% (torque), 65.93\u2009% (force x), 98.70\u2009% (force y)") !=
+          std::string::npos);
     CHECK(run.result.err.find("equibal: drawing the figures\n") != std::string::npos);
     CHECK(run.result.err.find('\r') == std::string::npos);
 
@@ -74,8 +76,8 @@ TEST_CASE("run: --quiet prints the reports' paths and nothing else", "[run][cli]
 
 TEST_CASE("run: bad input is one line, exit code 2, and nothing written", "[run][cli]") {
     ScratchFolder folder("run-bad");
-    for (const char* arguments : {"run --nu 2 --out o", "run missing.toml --out o", "run --nu-steps 1 --out o",
-                                  "run --states 2 --out o"}) {
+    for (const char* arguments :
+         {"run --nu 2 --out o", "run missing.toml --out o", "run --nu-steps 1 --out o", "run --states 2 --out o"}) {
         INFO(arguments);
         const test::ProgramRun r = folder.equibal(arguments);
         CHECK(r.exit_code == 2);
@@ -98,7 +100,8 @@ TEST_CASE("run: a name with <script>, quotes and & goes through the command line
     const std::string html = read_bytes(folder.path() / "o" / "report.html");
     CHECK(html.find("<script") == std::string::npos);
     CHECK(count(html, "&lt;script&gt;alert(&quot;x &amp; &apos;y&apos;&quot;)&lt;script&gt;") >= 2);  // title, heading
-    CHECK(html.find("name = &quot;&lt;script&gt;alert(\\&quot;x &amp; &apos;y&apos;\\&quot;)&lt;script&gt;&quot;") != std::string::npos);  // the echo
+    CHECK(html.find("name = &quot;&lt;script&gt;alert(\\&quot;x &amp; &apos;y&apos;\\&quot;)&lt;script&gt;&quot;") !=
+          std::string::npos);  // the echo
     if (!test::on_path("pdftotext")) FAIL("pdftotext is not installed: bash .ci/install installs poppler-utils");
     const test::ProgramRun text = folder.shell("pdftotext -raw o/report.pdf -");
     CHECK(text.out.find("Dynamic balancing of " + name) != std::string::npos);

@@ -415,8 +415,9 @@ int run(int argc, char** argv) {
     double run_nu = 0.0;
     int run_states = 0;
     CLI::App* run_app = app.add_subcommand(
-        "run", "the main job: solve, sweep nu, plot, and write report.html and report.pdf beside all the other outputs");
-    run_app->add_option("file", run_options.file, "mechanism file (TOML), - for standard input; default: the paper's case")
+        "run", "the main job: solve, sweep nu, plot, animate, and write report.html and report.pdf beside it all");
+    run_app
+        ->add_option("file", run_options.file, "mechanism file (TOML), - for standard input; default: the paper's case")
         ->check(kNotEmpty);
     run_app->add_option("-o,--out", run_options.out, "output folder; default: output/<name>/")->check(kNotEmpty);
     const CLI::Option* run_nu_option =
@@ -429,7 +430,8 @@ int run(int argc, char** argv) {
     run_app->add_flag("-q,--quiet", run_options.quiet, "no progress; print only the reports' paths");
     bool run_no_animation = false;
     run_app->add_flag("--no-animation", run_no_animation, "no animation (where OpenGL cannot start)");
-    run_app->add_flag("--frames", run_options.frames, "also write every frame of the animation to frames/ (as equibal animate does)");
+    run_app->add_flag("--frames", run_options.frames,
+                      "also write every frame of the animation to frames/ (as equibal animate does)");
 
     SolveOptions solve;
     double nu = 0.0;

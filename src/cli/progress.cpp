@@ -96,9 +96,11 @@ void Progress::draw(bool force) {
     // The stages before the current one are done, the current one by its fraction; the background stage
     // (left out of that order) by its own.
     const double background = background_.empty() ? 0.0 : background_done_ * weight_of(background_);
-    const double before = weight_before(current_) -
-                          (!background_.empty() && weight_before(background_) < weight_before(current_) ? weight_of(background_) : 0.0);
-    const double done = total_weight_ > 0.0 ? (before + fraction_ * weight_of(current_) + background) / total_weight_ : 0.0;
+    const double before =
+        weight_before(current_) -
+        (!background_.empty() && weight_before(background_) < weight_before(current_) ? weight_of(background_) : 0.0);
+    const double done =
+        total_weight_ > 0.0 ? (before + fraction_ * weight_of(current_) + background) / total_weight_ : 0.0;
     const int filled = std::clamp(static_cast<int>(done * kBarWidth + 0.5), 0, kBarWidth);
     const bool animating = !background_.empty() && background_done_ < 1.0;
     fmt::print(stream_, "\r\033[K[{}{}] {:3.0f} %  {}{}", std::string(static_cast<std::size_t>(filled), '#'),

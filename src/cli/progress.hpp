@@ -32,8 +32,8 @@ public:
     // "drawing the figures"; an empty `doing` prints no line (reading the input: a bad input's message is then
     // the only line on stderr).
     void begin(std::string_view stage, std::string_view doing);
-    void fraction(double done);                                 // of the current stage, in [0, 1]
-    void end(std::string_view detail = "");                     // the stage is done
+    void fraction(double done);              // of the current stage, in [0, 1]
+    void end(std::string_view detail = "");  // the stage is done
     // A stage that runs on another thread alongside the others (the animation): its share of the bar moves
     // with background_fraction(), which any thread may call; the main thread records its time at the end.
     void background_begin(std::string_view stage);

@@ -54,7 +54,8 @@ string read_standard_input() {
     while ((got = std::fread(buffer, 1, sizeof buffer, stdin)) > 0) {
         text.append(buffer, got);
         if (text.size() > io::kMaxFileBytes)
-            throw io::InputError(fmt::format("standard input: longer than {} bytes, not a mechanism file", io::kMaxFileBytes));
+            throw io::InputError(
+                fmt::format("standard input: longer than {} bytes, not a mechanism file", io::kMaxFileBytes));
     }
     return text;
 }
@@ -100,10 +101,10 @@ void stage(Progress& progress, const StageHook& hook, std::string_view name, std
 // What the animation stage makes.
 struct Animation {
     render::AnimationInfo info;
-    render::AnimationMedia media;            // the MP4 and the poster, for report.html
+    render::AnimationMedia media;  // the MP4 and the poster, for report.html
     std::string gif;
-    std::vector<std::string> frames_png;     // with --frames
-    std::string backend;                     // which GL context drew it
+    std::vector<std::string> frames_png;  // with --frames
+    std::string backend;                  // which GL context drew it
     double seconds = 0.0;
 };
 
@@ -129,12 +130,15 @@ Animation make_animation(const Solution& solution, bool png_frames, Progress& pr
         try {
             renderer = std::make_unique<render::FrameRenderer>(solution, frame_settings);
         } catch (const render::gl::ContextError& e) {
-            throw std::runtime_error(fmt::format("animation: {} (equibal run --no-animation makes everything else)", e.what()));
+            throw std::runtime_error(
+                fmt::format("animation: {} (equibal run --no-animation makes everything else)", e.what()));
         }
         Animation a;
         a.info = animation_info();
         const int frames = frame_settings.frames, width = frame_settings.width, height = frame_settings.height;
-        const auto frame_at = [&](double degrees) { return static_cast<int>(std::lround(degrees / 360.0 * frames)) % frames; };
+        const auto frame_at = [&](double degrees) {
+            return static_cast<int>(std::lround(degrees / 360.0 * frames)) % frames;
+        };
         std::vector<std::uint32_t> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
         renderer->render(frame_at(60.0), pixels.data());
         a.media.poster_png = render::encode_png({pixels.data(), width, height});
@@ -154,9 +158,10 @@ Animation make_animation(const Solution& solution, bool png_frames, Progress& pr
 
         render::EncoderSettings encoder_settings;
         encoder_settings.png_frames = png_frames;
-        render::AnimationFiles made = render::render_animation(*renderer, encoder_settings, [&](const render::Progress& p) {
-            progress.background_fraction(p.total > 0 ? 0.95 * (0.5 * p.rendered + 0.5 * p.encoded) / p.total : 0.0);
-        });
+        render::AnimationFiles made =
+            render::render_animation(*renderer, encoder_settings, [&](const render::Progress& p) {
+                progress.background_fraction(p.total > 0 ? 0.95 * (0.5 * p.rendered + 0.5 * p.encoded) / p.total : 0.0);
+            });
         a.backend = renderer->context().description();
         a.media.mp4 = std::move(made.mp4);
         a.gif = std::move(made.gif);
@@ -208,9 +213,9 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     stage(progress, hook, "solve", "balancing the mechanism", [&] {
         prepared.emplace(prepare(problem));
         solution = describe(*prepared, balance(*prepared, problem.settings.nu));
-        progress.end(fmt::format("{} evaluations, {}", solution.optimizer.evaluations,
-                                 solution.optimizer.global.rfind("certified", 0) == 0 ? "certified global"
-                                                                                      : "not certified global"));
+        progress.end(fmt::format(
+            "{} evaluations, {}", solution.optimizer.evaluations,
+            solution.optimizer.global.rfind("certified", 0) == 0 ? "certified global" : "not certified global"));
     });
     summary.torque_reduction = solution.reduction_percent.torque;
     summary.force_x_reduction = solution.reduction_percent.force_x;
@@ -241,7 +246,8 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     std::vector<io::OutputFile> files;
     files.push_back({"results.json", io::results_json(solution)});
     files.push_back({"curves.csv", io::curves_csv(solution)});
-    files.push_back({"pareto.csv", io::pareto_csv(front, std::vector<string>(kDesignNames.begin(), kDesignNames.end()))});
+    files.push_back(
+        {"pareto.csv", io::pareto_csv(front, std::vector<string>(kDesignNames.begin(), kDesignNames.end()))});
 
     // figures: everything `plot` and `sweep` draw, in every format
     std::vector<render::Figure> figures;
@@ -254,13 +260,15 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
             const fs::path name(f.name);
             if (name.extension() == ".svg") {
                 const string stem = name.stem().string();
-                const auto figure = std::find_if(figures.begin(), figures.end(), [&](const render::Figure& g) { return g.name == stem; });
+                const auto figure = std::find_if(figures.begin(), figures.end(),
+                                                 [&](const render::Figure& g) { return g.name == stem; });
                 svgs[stem] = {render::inline_svg(f.content), figure != figures.end() ? figure->width_pt : 0.0};
             }
             files.push_back({std::move(f.name), std::move(f.content)});
         }
         files.push_back({"fig3.tex", render::fig3_tex(solution)});
-        progress.end(fmt::format("{} figures, each as PDF, SVG and {} dpi PNG; fig3.tex", figures.size(), render::kDefaultDpi));
+        progress.end(
+            fmt::format("{} figures, each as PDF, SVG and {} dpi PNG; fig3.tex", figures.size(), render::kDefaultDpi));
     });
 
     // reports
@@ -296,8 +304,9 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         summary.pdf_bytes = pdf.size();
         files.push_back({"report.html", std::move(html)});
         files.push_back({"report.pdf", std::move(pdf)});
-        progress.end(fmt::format("report.html ({}), report.pdf ({}){}", size_text(summary.html_bytes), size_text(summary.pdf_bytes),
-                                 waited > 0.0005 ? fmt::format("; {} of it waiting for the animation", time_text(waited)) : ""));
+        progress.end(fmt::format(
+            "report.html ({}), report.pdf ({}){}", size_text(summary.html_bytes), size_text(summary.pdf_bytes),
+            waited > 0.0005 ? fmt::format("; {} of it waiting for the animation", time_text(waited)) : ""));
     });
 
     std::size_t frame_count = 0;  // frames/frame_NNNN.png, with --frames
@@ -306,11 +315,12 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         files.push_back({render::kMp4FileName, a.media.mp4});
         files.push_back({render::kGifFileName, a.gif});
         frame_count = a.frames_png.size();
-        for (std::size_t k = 0; k < frame_count; ++k) files.push_back({render::frame_file_name(static_cast<int>(k)), a.frames_png[k]});
-        progress.background_end(fmt::format("{} frames of {}x{} at {} fps ({}): animation.mp4, animation.gif{}", a.info.frames,
-                                            a.info.width, a.info.height, a.info.fps, a.backend,
-                                            frame_count == 0 ? "" : ", frames/"),
-                                a.seconds);
+        for (std::size_t k = 0; k < frame_count; ++k)
+            files.push_back({render::frame_file_name(static_cast<int>(k)), a.frames_png[k]});
+        progress.background_end(
+            fmt::format("{} frames of {}x{} at {} fps ({}): animation.mp4, animation.gif{}", a.info.frames,
+                        a.info.width, a.info.height, a.info.fps, a.backend, frame_count == 0 ? "" : ", frames/"),
+            a.seconds);
     }
 
     // write: every file of the run in one transaction (io::write_files), all of them or none, so a failure
@@ -339,7 +349,7 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
 
 int run_command(const RunOptions& options) {
     // The bar's scale: the stages' usual shares of the run (the animation runs alongside the others).
-    std::vector<std::pair<string, double>> weights = {{"read", 1},     {"solve", 1},    {"sweep", 1}, {"figures", 25},
+    std::vector<std::pair<string, double>> weights = {{"read", 1},       {"solve", 1},    {"sweep", 1}, {"figures", 25},
                                                       {"animation", 50}, {"reports", 20}, {"write", 2}};
     RunSummary s;
     {
@@ -357,7 +367,8 @@ int run_command(const RunOptions& options) {
         fmt::print("{}\n{}\n", html.string(), pdf.string());
         return 0;
     }
-    fmt::print("equibal {}: run of {} from {} (nu = {}, {} states)\n\n", EQUIBAL_VERSION, s.name, s.source, s.nu, s.states);
+    fmt::print("equibal {}: run of {} from {} (nu = {}, {} states)\n\n", EQUIBAL_VERSION, io::escaped(s.name), s.source,
+               s.nu, s.states);
     for (const StageTime& t : s.stages)
         fmt::print("  {:<10}{:>9}   {}{}\n", t.name, time_text(t.seconds), t.detail,
                    t.name == "animation" ? " (alongside sweep, figures and reports)" : "");
@@ -365,7 +376,8 @@ int run_command(const RunOptions& options) {
     fmt::print("peak shaking reduced by {} (torque), {} (force x), {} (force y); {}\n\n",
                render::format_percent(s.torque_reduction), render::format_percent(s.force_x_reduction),
                render::format_percent(s.force_y_reduction),
-               s.global.rfind("certified", 0) == 0 ? "the optimum is certified global" : "the optimum is not certified global");
+               s.global.rfind("certified", 0) == 0 ? "the optimum is certified global"
+                                                   : "the optimum is not certified global");
 
     // Where everything went, grouped.
     std::vector<string> figures;
@@ -377,7 +389,7 @@ int run_command(const RunOptions& options) {
     }
     string list;
     for (const string& f : figures) list += (list.empty() ? "" : ", ") + f;
-    fmt::print("wrote {} files ({}) to {}/\n", s.files.size(), size_text(s.bytes), s.folder.string());
+    fmt::print("wrote {} files ({}) to {}/\n", s.files.size(), size_text(s.bytes), io::escaped_path(s.folder.string()));
     fmt::print("  report.html          the report, self-contained: open it in a browser (it loads nothing)\n");
     fmt::print("  report.pdf           the same on A4 pages\n");
     fmt::print("  results.json         every result; curves.csv and pareto.csv: the curves and the sweep\n");
@@ -385,7 +397,7 @@ int run_command(const RunOptions& options) {
     if (s.animation)
         fmt::print("  animation.mp4, .gif  both designs over one turn{}\n",
                    frames > 0 ? fmt::format("; frames/: its {} frames as PNG", frames) : string());
-    fmt::print("\nopen {}\n", html.string());
+    fmt::print("\nopen {}\n", io::escaped_path(html.string()));
     return 0;
 }
 

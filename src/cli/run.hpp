@@ -40,13 +40,13 @@ struct RunSummary {
     std::vector<std::string> files;  // every file written, in the order written
     std::size_t bytes = 0;
     std::size_t html_bytes = 0, pdf_bytes = 0;
-    bool animation = false;          // whether the run made one
+    bool animation = false;  // whether the run made one
     std::vector<StageTime> stages;
     double seconds = 0.0;
     double nu = 0.0;
     int states = 0;
     double torque_reduction = 0.0, force_x_reduction = 0.0, force_y_reduction = 0.0;  // [%]
-    std::string global;  // the optimiser's certificate
+    std::string global;                                                               // the optimiser's certificate
 };
 
 // Runs every stage; throws what a stage throws (io::InputError for bad input, io::OutputError when the

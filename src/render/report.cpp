@@ -22,7 +22,8 @@ M omega() { return M::mi("omega"); }
 M phi() { return M::mi("phi"); }
 M tau_sh() { return M::sub(M::mi("tau"), M::mi("sh")); }
 M F_sh(std::string_view axis = "") {
-    return axis.empty() ? M::sub(M::mi("F"), M::mi("sh")) : M::sub(M::mi("F"), M::row({M::mi("sh"), M::mo(","), M::mi(axis)}));
+    return axis.empty() ? M::sub(M::mi("F"), M::mi("sh"))
+                        : M::sub(M::mi("F"), M::row({M::mi("sh"), M::mo(","), M::mi(axis)}));
 }
 M z_bold() { return M::bold("z"); }
 // x^2; a symbol with a subscript takes the 2 over its subscript (Pi_4^2, as TeX stacks them).
@@ -151,7 +152,8 @@ std::vector<Rich> highlights_of(const Solution& s) {
         const Line& l = lines[k];
         const double scale = k == 0 ? scales.torque : scales.force;
         Rich r;
-        r.append(l.what).text(": ")
+        r.append(l.what)
+            .text(": ")
             .append(significant(l.initial))
             .text(" \u2192 ")
             .append(value_or_zero(l.balanced, scale))
@@ -165,9 +167,9 @@ std::vector<Rich> highlights_of(const Solution& s) {
         .append(significant(s.initial.objective))
         .text(" \u2192 ")
         .append(significant(s.balanced.objective))
-        .text(s.optimizer.global.rfind("certified", 0) == 0 ? "; the optimum is certified global."
-                                                             : "; the optimum is not certified global (" +
-                                                                   s.optimizer.global + ").");
+        .text(s.optimizer.global.rfind("certified", 0) == 0
+                  ? "; the optimum is certified global."
+                  : "; the optimum is not certified global (" + s.optimizer.global + ").");
     out.push_back(std::move(objective));
     std::vector<string> no_effect;
     for (const DesignVariable& v : s.design)
@@ -225,8 +227,8 @@ std::vector<Block> method_text(const Solution& s) {
             .math(M::mi("r"))
             .text(" centred on the link's centre of mass. Whatever its orientation, the triangle has the link's "
                   "mass, centre of mass and pseudo-inertia matrix,")));
-    b.push_back(equation(M::row({M::over(M::bold("E"), "\u02DC"), M::mo("="), M::mi("m"), M::mo("\u2009"), M::mi("diag"), M::mo("("),
-                                 M::frac(squared(M::mi("r")), M::mn("2")), M::mo(","),
+    b.push_back(equation(M::row({M::over(M::bold("E"), "\u02DC"), M::mo("="), M::mi("m"), M::mo("\u2009"),
+                                 M::mi("diag"), M::mo("("), M::frac(squared(M::mi("r")), M::mn("2")), M::mo(","),
                                  M::frac(squared(M::mi("r")), M::mn("2")), M::mo(","), M::mn("1"), M::mo(")")})));
     b.push_back(paragraph(Rich()
                               .text("so ")
@@ -240,17 +242,19 @@ std::vector<Block> method_text(const Solution& s) {
         if (i > 0) z_row.push_back(M::mo("\u2009"));
         z_row.push_back(z[i]);
     }
-    b.push_back(equation(M::row({z_bold(), M::mo("="), M::sup(M::row({M::mo("["), M::row(z_row), M::mo("]")}), M::mi("T"))}), "1"));
+    b.push_back(equation(
+        M::row({z_bold(), M::mo("="), M::sup(M::row({M::mo("["), M::row(z_row), M::mo("]")}), M::mi("T"))}), "1"));
 
     // Sec. 3: natural coordinates.
     b.push_back(paragraph(
         Rich()
             .bold("Natural coordinates (Eq. 3\u20134).")
             .text(" The positions ")
-            .math(M::row({M::bold("q"), M::mo("="), M::sup(M::row({M::mo("["), M::sym("x", "B"), M::mo("\u2009"), M::sym("y", "B"),
-                                                                  M::mo("\u2009"), M::sym("x", "C"), M::mo("\u2009"), M::sym("y", "C"),
-                                                                  M::mo("\u2009"), phi(), M::mo("]")}),
-                                                         M::mi("T"))}))
+            .math(M::row({M::bold("q"), M::mo("="),
+                          M::sup(M::row({M::mo("["), M::sym("x", "B"), M::mo("\u2009"), M::sym("y", "B"),
+                                         M::mo("\u2009"), M::sym("x", "C"), M::mo("\u2009"), M::sym("y", "C"),
+                                         M::mo("\u2009"), phi(), M::mo("]")}),
+                                 M::mi("T"))}))
             .text(" satisfy the constraints ")
             .math(M::row({M::mi("Phi"), M::mo("("), M::bold("q"), M::mo(")"), M::mo("="), M::bold("0")}))
             .text(" (the coupler's length, C on the slide line, B on the crank at the angle ")
@@ -288,15 +292,16 @@ std::vector<Block> method_text(const Solution& s) {
                   "motor torque) at every crank angle. The actions on the ground of the couplings that touch it "
                   "sum to the shaking screw, the load the mechanism puts on its base:")));
     b.push_back(equation(
-        M::row({M::sub(M::mi("$"), M::mi("sh")), M::mo("="), M::column({tau_sh(), M::sub(M::bold("F"), M::mi("sh"))}),
-                M::mo("="), M::mo("-"),
-                M::underover(M::mo("sum"), M::row({M::mi("i"), M::mo("="), M::mn("1")}), M::sub(M::mi("n"), M::mi("f"))),
-                M::column({M::row({M::subsup(M::bold("s"), M::mn("0"), M::mi("i")), M::mo("x"),
-                                   M::subsup(M::bold("F"), M::mi("i"), M::mo("*"))}),
-                           M::subsup(M::bold("F"), M::mi("i"), M::mo("*"))}),
-                M::mo("-"),
-                M::underover(M::mo("sum"), M::row({M::mi("i"), M::mo("="), M::mn("1")}), M::sub(M::mi("n"), M::mi("t"))),
-                M::column({M::subsup(M::mi("tau"), M::mi("i"), M::mo("*")), M::bold("0")})}),
+        M::row(
+            {M::sub(M::mi("$"), M::mi("sh")), M::mo("="), M::column({tau_sh(), M::sub(M::bold("F"), M::mi("sh"))}),
+             M::mo("="), M::mo("-"),
+             M::underover(M::mo("sum"), M::row({M::mi("i"), M::mo("="), M::mn("1")}), M::sub(M::mi("n"), M::mi("f"))),
+             M::column({M::row({M::subsup(M::bold("s"), M::mn("0"), M::mi("i")), M::mo("x"),
+                                M::subsup(M::bold("F"), M::mi("i"), M::mo("*"))}),
+                        M::subsup(M::bold("F"), M::mi("i"), M::mo("*"))}),
+             M::mo("-"),
+             M::underover(M::mo("sum"), M::row({M::mi("i"), M::mo("="), M::mn("1")}), M::sub(M::mi("n"), M::mi("t"))),
+             M::column({M::subsup(M::mi("tau"), M::mi("i"), M::mo("*")), M::bold("0")})}),
         "5"));
 
     // Sec. 3.1: the dimensionless coefficients.
@@ -316,10 +321,10 @@ std::vector<Block> method_text(const Solution& s) {
                                          M::row({M::mi("m"), M::mi("x"), squared(omega())})),
                                  M::text("(force coefficient)")}),
                          "6"));
-    b.push_back(equation(M::row({Pi(5), M::mo("="),
-                                 M::frac(tau_sh(), M::row({M::mi("m"), squared(M::mi("x")), squared(omega())})),
-                                 M::text("(torque coefficient)")}),
-                         "7"));
+    b.push_back(equation(
+        M::row({Pi(5), M::mo("="), M::frac(tau_sh(), M::row({M::mi("m"), squared(M::mi("x")), squared(omega())})),
+                M::text("(torque coefficient)")}),
+        "7"));
 
     // Eq. 8 and the nu of this run.
     const string nu_text = input_number(s.nu), one_minus = input_number(1.0 - s.nu);
@@ -329,12 +334,31 @@ std::vector<Block> method_text(const Solution& s) {
                               .math(M::row({M::mi("n"), M::mo("="), M::mn(std::to_string(s.states))}))
                               .text(" states of one turn, the optimiser (NLopt, exact gradients) solves")));
     const M sum_j = M::underover(M::mo("sum"), M::row({M::mi("j"), M::mo("="), M::mn("1")}), M::mi("n"));
-    b.push_back(equation(
-        M::row({M::under(M::text("minimize"), z_bold()), M::mi("f"), M::mo("("), z_bold(), M::mo(")"), M::mo("="), sum_j,
-                M::mo("["), M::mo("("), M::mn("1"), M::mo("-"), nu(), M::mo(")"), squared(Pi(4)), M::mo("+"), nu(),
-                squared(Pi(5)), M::mo("]"), M::text("subject to"), M::under(z_bold(), M::mo("_")), M::mo("<="), z_bold(),
-                M::mo("<="), M::over(z_bold(), "\u00AF")}),
-        "8"));
+    b.push_back(equation(M::row({M::under(M::text("minimize"), z_bold()),
+                                 M::mi("f"),
+                                 M::mo("("),
+                                 z_bold(),
+                                 M::mo(")"),
+                                 M::mo("="),
+                                 sum_j,
+                                 M::mo("["),
+                                 M::mo("("),
+                                 M::mn("1"),
+                                 M::mo("-"),
+                                 nu(),
+                                 M::mo(")"),
+                                 squared(Pi(4)),
+                                 M::mo("+"),
+                                 nu(),
+                                 squared(Pi(5)),
+                                 M::mo("]"),
+                                 M::text("subject to"),
+                                 M::under(z_bold(), M::mo("_")),
+                                 M::mo("<="),
+                                 z_bold(),
+                                 M::mo("<="),
+                                 M::over(z_bold(), "\u00AF")}),
+                         "8"));
     b.push_back(paragraph(Rich()
                               .text("where ")
                               .math(M::row({nu(), M::mo("="), M::mn("0")}))
@@ -343,14 +367,15 @@ std::vector<Block> method_text(const Solution& s) {
                               .text(" the shaking moment alone. This run uses ")
                               .math(M::row({nu(), M::mo("="), M::mn(nu_text)}))
                               .text(":")));
-    b.push_back(equation(M::row({M::mi("f"), M::mo("("), z_bold(), M::mo(")"), M::mo("="), sum_j, M::mo("["), M::mn(one_minus),
-                                 squared(Pi(4)), M::mo("+"), M::mn(nu_text), squared(Pi(5)), M::mo("]")})));
+    b.push_back(
+        equation(M::row({M::mi("f"), M::mo("("), z_bold(), M::mo(")"), M::mo("="), sum_j, M::mo("["), M::mn(one_minus),
+                         squared(Pi(4)), M::mo("+"), M::mn(nu_text), squared(Pi(5)), M::mo("]")})));
     b.push_back(paragraph(
         Rich()
             .text("The shaking screw is linear in each link's inertial parameters ")
-            .math(M::row({M::mi("m"), M::sym("x", "C"), M::mo(","), M::mi("m"), M::sym("y", "C"), M::mo(","), M::mi("m"), M::mo("("),
-                          squared(M::mi("r")), M::mo("+"), squared(M::sym("x", "C")), M::mo("+"), squared(M::sym("y", "C")),
-                          M::mo(")")}))
+            .math(M::row({M::mi("m"), M::sym("x", "C"), M::mo(","), M::mi("m"), M::sym("y", "C"), M::mo(","),
+                          M::mi("m"), M::mo("("), squared(M::mi("r")), M::mo("+"), squared(M::sym("x", "C")),
+                          M::mo("+"), squared(M::sym("y", "C")), M::mo(")")}))
             .text(", so the sum collapses once to a small quadratic form; a variable whose row of that form is zero "
                   "has no effect and is reported as such instead of being given an arbitrary value.")));
     return b;
@@ -372,24 +397,29 @@ Rich no_effect_reason(const Solution& s, const DesignVariable& v) {
     Rich r;
     r.math(variable_symbol(v.name)).text(" has no effect: ");
     if (radius && driven) {
-        r.text("the " + v.link + " turns at constant speed, so its angular acceleration is zero and its moment of "
+        r.text("the " + v.link +
+               " turns at constant speed, so its angular acceleration is zero and its moment of "
                "inertia about its centre of mass, ")
             .math(M::row({M::mi("m"), squared(M::mi("r"))}))
             .text(", enters no load (in Eq. 2 the radius only adds ")
             .math(M::row({M::mi("m"), squared(M::mi("r")), M::mi("alpha")}))
             .text(" to the torque). It stays at its initial value; any value in its bounds is as good.");
     } else if (radius && s.nu == 0.0) {
-        r.text("with ").math(M::row({nu(), M::mo("="), M::mn("0")}))
-            .text(" only the shaking force counts, and a moment of inertia changes no force. It stays at its initial "
-                  "value.");
+        r.text("with ")
+            .math(M::row({nu(), M::mo("="), M::mn("0")}))
+            .text(
+                " only the shaking force counts, and a moment of inertia changes no force. It stays at its initial "
+                "value.");
     } else if (centre && driven && s.nu == 1.0 && pivot_at_origin) {
-        r.text("with ").math(M::row({nu(), M::mo("="), M::mn("1")}))
+        r.text("with ")
+            .math(M::row({nu(), M::mo("="), M::mn("1")}))
             .text(" only the shaking moment about the origin counts; the " + v.link +
                   "'s centre of mass turns about its pivot at the origin at constant speed, so its inertial force "
                   "passes through the origin and has no moment about it. It stays at its initial value.");
     } else {
-        r.text("Eq. 8 does not change with it (its row of the collapsed quadratic form is zero). It stays at its "
-               "initial value.");
+        r.text(
+            "Eq. 8 does not change with it (its row of the collapsed quadratic form is zero). It stays at its "
+            "initial value.");
     }
     return r;
 }
@@ -421,7 +451,8 @@ Table design_table(const Solution& s, bool paper_case) {
         if (v.no_effect) optimum.text("\u2009*");
         std::vector<Rich> cells = {Rich().math(variable_symbol(v.name)), Rich().number(fixed(v.lower, 15)),
                                    Rich().number(fixed(v.upper, 15)), Rich().number(fixed(z0[i], 15)), optimum};
-        if (paper_case) cells.push_back(Rich().number(i < paper.optimum.size() ? minus_sign(string(paper.optimum[i])) : ""));
+        if (paper_case)
+            cells.push_back(Rich().number(i < paper.optimum.size() ? minus_sign(string(paper.optimum[i])) : ""));
         cells.push_back(bracket_unit(v.unit));
         t.rows.push_back(row_of(std::move(cells), v.no_effect));
     }
@@ -444,12 +475,14 @@ Table design_table(const Solution& s, bool paper_case) {
     for (const DesignVariable& v : s.design)
         if (v.no_effect) t.notes.push_back(Rich("* ").append(no_effect_reason(s, v)));
     if (s.optimizer.flat_directions > 0)
-        t.notes.push_back(Rich("Not unique: the objective is flat along " + std::to_string(s.optimizer.flat_directions) +
+        t.notes.push_back(Rich("Not unique: the objective is flat along " +
+                               std::to_string(s.optimizer.flat_directions) +
                                " direction(s) of the variables inside their bounds, so this optimum is one of a "
                                "family of equally good designs."));
     if (paper_case)
-        t.notes.push_back(Rich("The paper's optimum is where its interior-point method stopped; where a variable has no "
-                               "effect, any value is optimal, and the others agree to the solvers' tolerances."));
+        t.notes.push_back(
+            Rich("The paper's optimum is where its interior-point method stopped; where a variable has no "
+                 "effect, any value is optimal, and the others agree to the solvers' tolerances."));
     return t;
 }
 
@@ -458,8 +491,10 @@ Table shaking_table(const Solution& s, bool paper_case) {
     Table t;
     t.id = "table-3";
     t.title = "Table 3: shaking torque and force";
-    t.caption.text("Table 3. The shaking screw (Eq. 5): peak (largest absolute value over the turn) and RMS, initial "
-                   "and balanced, and the reduction")
+    t.caption
+        .text(
+            "Table 3. The shaking screw (Eq. 5): peak (largest absolute value over the turn) and RMS, initial "
+            "and balanced, and the reduction")
         .text(paper_case ? ", beside the reductions the paper reports (Sec. 4)." : ".");
     t.header = {Rich("Quantity"), Rich("Peak, initial"), Rich("Peak, balanced"), Rich("Reduction")};
     t.align = "lrrr";
@@ -479,32 +514,36 @@ Table shaking_table(const Solution& s, bool paper_case) {
         std::string_view paper;
     };
     const Q rows[] = {
-        {Rich("Torque ").math(tau_sh()), "N m", s.initial.peak.torque, s.balanced.peak.torque, s.reduction_percent.torque,
-         s.initial.rms.torque, s.balanced.rms.torque, torque_scale, paper.torque_reduction},
-        {Rich("Force ").math(F_sh("x")), "N", s.initial.peak.force_x, s.balanced.peak.force_x, s.reduction_percent.force_x,
-         s.initial.rms.force_x, s.balanced.rms.force_x, force_scale, paper.force_x_reduction},
-        {Rich("Force ").math(F_sh("y")), "N", s.initial.peak.force_y, s.balanced.peak.force_y, s.reduction_percent.force_y,
-         s.initial.rms.force_y, s.balanced.rms.force_y, force_scale, paper.force_y_reduction},
+        {Rich("Torque ").math(tau_sh()), "N m", s.initial.peak.torque, s.balanced.peak.torque,
+         s.reduction_percent.torque, s.initial.rms.torque, s.balanced.rms.torque, torque_scale, paper.torque_reduction},
+        {Rich("Force ").math(F_sh("x")), "N", s.initial.peak.force_x, s.balanced.peak.force_x,
+         s.reduction_percent.force_x, s.initial.rms.force_x, s.balanced.rms.force_x, force_scale,
+         paper.force_x_reduction},
+        {Rich("Force ").math(F_sh("y")), "N", s.initial.peak.force_y, s.balanced.peak.force_y,
+         s.reduction_percent.force_y, s.initial.rms.force_y, s.balanced.rms.force_y, force_scale,
+         paper.force_y_reduction},
     };
     for (const Q& q : rows) {
-        std::vector<Rich> cells = {Rich(q.name).text(" ").append(bracket_unit(q.unit)), value_or_zero(q.peak_i, q.scale),
-                                   value_or_zero(q.peak_b, q.scale), Rich().number(format_percent(q.reduction))};
+        std::vector<Rich> cells = {Rich(q.name).text(" ").append(bracket_unit(q.unit)),
+                                   value_or_zero(q.peak_i, q.scale), value_or_zero(q.peak_b, q.scale),
+                                   Rich().number(format_percent(q.reduction))};
         if (paper_case) cells.push_back(Rich().number(string(q.paper) + "\u2009%"));
         cells.push_back(value_or_zero(q.rms_i, q.scale));
         cells.push_back(value_or_zero(q.rms_b, q.scale));
         cells.push_back(percent_or_dash(reduction(q.rms_i, q.rms_b, q.scale)));
         t.rows.push_back(row_of(std::move(cells)));
     }
-    t.notes.push_back(Rich("Reductions are 100 (1 \u2212 balanced / initial), truncated to two decimals so that "
-                           "99.999 % does not print as 100 %; a peak that is only rounding counts as no reduction. ")
-                          .math(M::row({M::mo("\u2248"), M::mn("0")}))
-                          .text(": zero to rounding, below ")
-                          .math(M::sup(M::mn("10"), M::mn("-9")))
-                          .text(" of ")
-                          .math(M::row({M::mi("m"), M::sym("l", "2"), M::sup(omega(), M::mn("2"))}))
-                          .text(" for a force and of ")
-                          .math(M::row({M::mi("m"), M::subsup(M::mi("l"), M::mn("2"), M::mn("2")), M::sup(omega(), M::mn("2"))}))
-                          .text(" for a torque."));
+    t.notes.push_back(
+        Rich("Reductions are 100 (1 \u2212 balanced / initial), truncated to two decimals so that "
+             "99.999 % does not print as 100 %; a peak that is only rounding counts as no reduction. ")
+            .math(M::row({M::mo("\u2248"), M::mn("0")}))
+            .text(": zero to rounding, below ")
+            .math(M::sup(M::mn("10"), M::mn("-9")))
+            .text(" of ")
+            .math(M::row({M::mi("m"), M::sym("l", "2"), M::sup(omega(), M::mn("2"))}))
+            .text(" for a force and of ")
+            .math(M::row({M::mi("m"), M::subsup(M::mi("l"), M::mn("2"), M::mn("2")), M::sup(omega(), M::mn("2"))}))
+            .text(" for a torque."));
     return t;
 }
 
@@ -533,8 +572,9 @@ std::vector<Block> shaking_text(const Solution& s, bool paper_case) {
         .math(M::mi(along_x ? "x" : "y"))
         .text(" (" + fixed(100.0 * std::max(kept_x, kept_y), 1) + " % of its initial peak)");
     if (along_slide)
-        rest.text(", the direction of the slide: redistributing mass within the links can move their centres of mass "
-                  "but not the mass that reciprocates with the slider.");
+        rest.text(
+            ", the direction of the slide: redistributing mass within the links can move their centres of mass "
+            "but not the mass that reciprocates with the slider.");
     else
         rest.text(".");
     b.push_back(paragraph(std::move(rest)));
@@ -561,8 +601,9 @@ FigureItem fig3_item(const Solution& s) {
         .math(M::mi("x"))
         .text(" (b) and ")
         .math(M::mi("y"))
-        .text(" (c) components of the shaking force over one turn, initial design dashed, balanced solid, as in "
-              "the paper's Fig. 3. Look for how far each solid curve lies inside its dashed one: the peaks fall by ")
+        .text(
+            " (c) components of the shaking force over one turn, initial design dashed, balanced solid, as in "
+            "the paper's Fig. 3. Look for how far each solid curve lies inside its dashed one: the peaks fall by ")
         .number(format_percent(s.reduction_percent.torque))
         .text(", ")
         .number(format_percent(s.reduction_percent.force_x))
@@ -575,14 +616,15 @@ FigureItem fig3_item(const Solution& s) {
 std::vector<FigureItem> other_figure_items(const Solution& s) {
     std::vector<FigureItem> out;
     const bool x_dominates = s.balanced.peak.force_x >= s.balanced.peak.force_y;
-    out.push_back({"shaking_force_polar",
-                   Rich()
-                       .text("The shaking force vector over one turn, drawn from the origin (equal scales; a marker at ")
-                       .math(M::row({phi(), M::mo("="), M::mn("0")}))
-                       .text(", an arrow for the sense). Look for the balanced loop's size and shape: it is flattened "
-                             "along ")
-                       .math(M::mi(x_dominates ? "x" : "y"))
-                       .text(", the direction in which force remains.")});
+    out.push_back(
+        {"shaking_force_polar",
+         Rich()
+             .text("The shaking force vector over one turn, drawn from the origin (equal scales; a marker at ")
+             .math(M::row({phi(), M::mo("="), M::mn("0")}))
+             .text(", an arrow for the sense). Look for the balanced loop's size and shape: it is flattened "
+                   "along ")
+             .math(M::mi(x_dominates ? "x" : "y"))
+             .text(", the direction in which force remains.")});
     out.push_back({"centre_of_mass",
                    Rich()
                        .text("The path of the whole mechanism's centre of mass over one turn, over the linkage at ")
@@ -735,8 +777,8 @@ Table pareto_table(const Solution& s, const std::vector<ParetoPoint>& front) {
         .text(" (pareto.csv): objective, RMS coefficients and the peak reductions; this run's ")
         .math(nu())
         .text(" marked.");
-    t.header = {Rich().math(nu()), Rich().math(M::mi("f")), Rich("RMS ").math(Pi(4)), Rich("RMS ").math(Pi(5)),
-                Rich().math(tau_sh()), Rich().math(F_sh("x")), Rich().math(F_sh("y"))};
+    t.header = {Rich().math(nu()),     Rich().math(M::mi("f")), Rich("RMS ").math(Pi(4)), Rich("RMS ").math(Pi(5)),
+                Rich().math(tau_sh()), Rich().math(F_sh("x")),  Rich().math(F_sh("y"))};
     t.align = "rrrrrrr";
     double most_f = 0.0, most4 = 0.0, most5 = 0.0;
     for (const ParetoPoint& p : front) {
@@ -745,12 +787,13 @@ Table pareto_table(const Solution& s, const std::vector<ParetoPoint>& front) {
         most5 = std::max(most5, p.rms_torque_coefficient);
     }
     for (const ParetoPoint& p : front) {
-        t.rows.push_back(row_of({Rich().number(input_number(p.nu)), value_or_zero(p.objective, most_f),
-                                 value_or_zero(p.rms_force_coefficient, most4), value_or_zero(p.rms_torque_coefficient, most5),
-                                 Rich().number(format_percent(p.reduction_percent.torque)),
-                                 Rich().number(format_percent(p.reduction_percent.force_x)),
-                                 Rich().number(format_percent(p.reduction_percent.force_y))},
-                                std::abs(p.nu - s.nu) < 1e-12));
+        t.rows.push_back(
+            row_of({Rich().number(input_number(p.nu)), value_or_zero(p.objective, most_f),
+                    value_or_zero(p.rms_force_coefficient, most4), value_or_zero(p.rms_torque_coefficient, most5),
+                    Rich().number(format_percent(p.reduction_percent.torque)),
+                    Rich().number(format_percent(p.reduction_percent.force_x)),
+                    Rich().number(format_percent(p.reduction_percent.force_y))},
+                   std::abs(p.nu - s.nu) < 1e-12));
     }
     t.notes.push_back(Rich("The last three columns are the peak reductions of the shaking torque and force. ")
                           .math(M::row({M::mo("\u2248"), M::mn("0")}))
@@ -796,10 +839,11 @@ Table loads_table(const Solution& s) {
     Table t;
     t.id = "table-5";
     t.title = "Table 5: joint loads and motor torque";
-    t.caption.text("Table 5. Joint loads and motor torque: peak and RMS over the turn, initial and balanced, and the "
-                   "change of the peak (the force's magnitude at a joint, the torque of the motor).");
-    t.header = {Rich("Joint"), Rich("Acts"), Rich("Peak, initial"), Rich("Peak, balanced"), Rich("Change"),
-                Rich("RMS, initial"), Rich("RMS, balanced"), Rich("Unit")};
+    t.caption.text(
+        "Table 5. Joint loads and motor torque: peak and RMS over the turn, initial and balanced, and the "
+        "change of the peak (the force's magnitude at a joint, the torque of the motor).");
+    t.header = {Rich("Joint"),  Rich("Acts"),         Rich("Peak, initial"), Rich("Peak, balanced"),
+                Rich("Change"), Rich("RMS, initial"), Rich("RMS, balanced"), Rich("Unit")};
     t.align = "llrrrrrl";
     for (const JointPeaks& p : joint_peaks(s)) {
         const JointInfo& j = *p.joint;
@@ -810,8 +854,9 @@ Table loads_table(const Solution& s) {
                                  change_or_dash(p.change), significant(p.rms_initial), significant(p.rms_balanced),
                                  Rich().number(motor ? unit_text("N m") : "N")}));
     }
-    t.notes.push_back(Rich("Each load is the action of the first body on the second; the slide's couple is left out "
-                           "(its force is normal to the slide)."));
+    t.notes.push_back(
+        Rich("Each load is the action of the first body on the second; the slide's couple is left out "
+             "(its force is normal to the slide)."));
     return t;
 }
 
@@ -861,7 +906,8 @@ std::vector<Block> loads_text(const Solution& s) {
     for (const JointPeaks& p : peaks) {
         if (p.joint->kind == "motor" || !(p.rms_initial > 0.0)) continue;
         const double rise = p.rms_balanced / p.rms_initial - 1.0;
-        if (rise > 0.005 && (rms_rise == nullptr || rise > rms_rise->rms_balanced / rms_rise->rms_initial - 1.0)) rms_rise = &p;
+        if (rise > 0.005 && (rms_rise == nullptr || rise > rms_rise->rms_balanced / rms_rise->rms_initial - 1.0))
+            rms_rise = &p;
     }
     if (rms_rise != nullptr) {
         r.text(" The RMS load, which the bearing's wear follows, does rise at ")
@@ -891,8 +937,9 @@ std::vector<Block> loads_text(const Solution& s) {
             .math(M::row({omega(), M::mo("="), M::mn(fixed(s.omega, 2))}))
             .text(" rad/s is ")
             .append(significant(motor->balanced * s.omega, 4))
-            .text(" W. With no friction and no load on the slider, its mean power over a turn is zero either way: the "
-                  "torque only exchanges kinetic energy with the links.");
+            .text(
+                " W. With no friction and no load on the slider, its mean power over a turn is zero either way: the "
+                "torque only exchanges kinetic energy with the links.");
         b.push_back(paragraph(std::move(m)));
     }
     return b;
@@ -912,15 +959,16 @@ Table optimizer_table(const Solution& s) {
     t.rows.push_back(row_of({Rich("Algorithm"), Rich(o.algorithm)}));
     t.rows.push_back(row_of({Rich("Status"), Rich(o.status)}));
     t.rows.push_back(row_of({Rich("Local runs"), Rich().number(std::to_string(o.starts))}));
-    t.rows.push_back(row_of({Rich("Evaluations (objective and gradient)"), Rich().number(std::to_string(o.evaluations))}));
+    t.rows.push_back(
+        row_of({Rich("Evaluations (objective and gradient)"), Rich().number(std::to_string(o.evaluations))}));
     t.rows.push_back(row_of({Rich("Time"), Rich().number(fmt::format("{:.3f}", o.seconds * 1e3) + "\u2009ms")}));
     t.rows.push_back(row_of({Rich("Objective at the optimum"), significant(o.objective, 9)}));
     t.rows.push_back(row_of({Rich("Projected gradient norm"), significant(o.projected_gradient_norm, 3)}));
     t.rows.push_back(row_of({Rich("Global optimum"), Rich(o.global)}));
-    t.rows.push_back(row_of({Rich("Flat directions"),
-                             Rich(o.flat_directions == 0 ? string("none: the optimum is unique")
-                                                         : std::to_string(o.flat_directions) +
-                                                               ": one of a family of equally good designs")}));
+    t.rows.push_back(row_of(
+        {Rich("Flat directions"), Rich(o.flat_directions == 0 ? string("none: the optimum is unique")
+                                                              : std::to_string(o.flat_directions) +
+                                                                    ": one of a family of equally good designs")}));
     return t;
 }
 
@@ -993,10 +1041,9 @@ Report build_report(const ReportInputs& in) {
 
     r.design = {"design", "Design variables (Table 2)", {}};
     r.design.text.push_back(paragraph(
-        Rich()
-            .text("The six variables of Eq. 1 set the two links' inertia; their bounds and initial guess are the "
-                  "inputs, in the form of the paper's Table 2. The optimiser (its record is Table 6) moves only the "
-                  "variables that have an effect.")));
+        Rich().text("The six variables of Eq. 1 set the two links' inertia; their bounds and initial guess are the "
+                    "inputs, in the form of the paper's Table 2. The optimiser (its record is Table 6) moves only the "
+                    "variables that have an effect.")));
     r.design_table = design_table(s, in.paper_case);
 
     r.shaking = {"shaking", "Shaking torque and force", shaking_text(s, in.paper_case)};
@@ -1007,13 +1054,13 @@ Report build_report(const ReportInputs& in) {
     r.animation = in.animation;
     if (in.animation) {
         const AnimationInfo& a = *in.animation;
-        r.animation_caption
-            .text("The initial design (left) and the balanced one (right) over one turn, " + std::to_string(a.frames) +
-                  " frames at " + input_number(a.fps) +
-                  " frames per second, looped: the point masses, the mechanism's centre of mass and its path, the "
-                  "shaking force (arrow) and moment (arc) on the base, and the curves of Fig. 3 with a cursor at the "
-                  "crank angle. Look for the balanced centre of mass nearly still, and its arrow and arc staying "
-                  "small.");
+        r.animation_caption.text(
+            "The initial design (left) and the balanced one (right) over one turn, " + std::to_string(a.frames) +
+            " frames at " + input_number(a.fps) +
+            " frames per second, looped: the point masses, the mechanism's centre of mass and its path, the "
+            "shaking force (arrow) and moment (arc) on the base, and the curves of Fig. 3 with a cursor at the "
+            "crank angle. Look for the balanced centre of mass nearly still, and its arrow and arc staying "
+            "small.");
     }
     r.figures.text.push_back(paragraph(
         Rich()
@@ -1046,9 +1093,8 @@ Report build_report(const ReportInputs& in) {
                              .text(". Look for the change of its peak, which sizes the motor.")}};
 
     r.record = {"record", "Record of the run", {}};
-    r.record.text.push_back(paragraph(Rich()
-                                          .text("Made by equibal " + in.version + " from " + in.input_label +
-                                                ". The numbers of this report are in the files beside it:")));
+    r.record.text.push_back(paragraph(Rich().text("Made by equibal " + in.version + " from " + in.input_label +
+                                                  ". The numbers of this report are in the files beside it:")));
     r.optimizer_table = optimizer_table(s);
     r.files = {{"results.json", Rich("every result: designs, peaks, RMS, the optimiser's record, and per state the "
                                      "curves, every joint load, the coefficients and the geometry")},

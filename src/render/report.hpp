@@ -41,18 +41,18 @@ struct AnimationMedia {
 // when the run is the paper's case.
 struct PaperReported {
     std::string_view torque_reduction = "99.99", force_x_reduction = "65.93", force_y_reduction = "98.7";  // [%]
-    std::vector<std::string_view> optimum = {"0.590216198564465",  "-0.25", "-0.000000000458085",
-                                             "0.189067535151063",  "0.134781419546191",
-                                             "-0.000000000512467"};  // z* of Table 2, in the order of z
+    std::vector<std::string_view> optimum = {
+        "0.590216198564465", "-0.25", "-0.000000000458085", "0.189067535151063", "0.134781419546191",
+        "-0.000000000512467"};  // z* of Table 2, in the order of z
 };
 
 struct ReportInputs {
     const Solution* solution = nullptr;
     const std::vector<ParetoPoint>* front = nullptr;  // equibal sweep's optima for nu = 0 ... 1
-    std::string input_label;  // "the paper's case (embedded)" or the file's path
-    std::string input_text;   // the mechanism file, echoed in the report
-    bool paper_case = false;  // the inputs are the paper's: show its reported values beside ours
-    std::string version;      // the tool's
+    std::string input_label;                          // "the paper's case (embedded)" or the file's path
+    std::string input_text;                           // the mechanism file, echoed in the report
+    bool paper_case = false;                 // the inputs are the paper's: show its reported values beside ours
+    std::string version;                     // the tool's
     std::optional<AnimationInfo> animation;  // absent: the reports say that no animation was made
 };
 
@@ -66,11 +66,11 @@ inline Block paragraph(Rich text) { return {std::move(text), std::nullopt, ""}; 
 inline Block equation(Math formula, std::string number = "") { return {{}, std::move(formula), std::move(number)}; }
 
 struct Table {
-    std::string id;       // the HTML anchor
-    std::string title;    // plain, for the PDF's outline: "Table 1: the mechanism"
-    Rich caption;         // "Table 1. ..."
+    std::string id;     // the HTML anchor
+    std::string title;  // plain, for the PDF's outline: "Table 1: the mechanism"
+    Rich caption;       // "Table 1. ..."
     std::vector<Rich> header;
-    std::string align;    // one letter per column: l, r or c
+    std::string align;  // one letter per column: l, r or c
     struct Row {
         std::vector<Rich> cells;
         bool emphasis = false;  // the row a reader should look at (the chosen nu, a variable without effect)
@@ -92,7 +92,7 @@ struct Section {
 };
 
 struct Report {
-    std::string name;    // the mechanism's name: user text, escaped by each writer
+    std::string name;  // the mechanism's name: user text, escaped by each writer
     std::string version;
     Rich subtitle;
     std::vector<Rich> highlights;  // the results in a few lines, under the title

@@ -51,15 +51,16 @@ string face_file(const Face& face) {
     int slant = -1, weight = -1;
     if (!match || FcPatternGetString(match.get(), FC_FILE, 0, &file) != FcResultMatch ||
         FcPatternGetString(match.get(), FC_FAMILY, 0, &family) != FcResultMatch)
-        throw FontError("font \"" + string(face.family) + "\" is not installed: install the Debian package fonts-lmodern");
+        throw FontError("font \"" + string(face.family) +
+                        "\" is not installed: install the Debian package fonts-lmodern");
     FcPatternGetInteger(match.get(), FC_SLANT, 0, &slant);
     FcPatternGetInteger(match.get(), FC_WEIGHT, 0, &weight);
     const string got(reinterpret_cast<const char*>(family));
     if (got != face.family || slant != face.fc_slant || weight != face.fc_weight)
-        throw FontError(fmt::format("font \"{}\" ({} {}) is not installed (fontconfig gives \"{}\" from {} instead): "
-                                    "install the Debian package fonts-lmodern",
-                                    face.family, face.css_style, face.css_weight, got,
-                                    reinterpret_cast<const char*>(file)));
+        throw FontError(
+            fmt::format("font \"{}\" ({} {}) is not installed (fontconfig gives \"{}\" from {} instead): "
+                        "install the Debian package fonts-lmodern",
+                        face.family, face.css_style, face.css_weight, got, reinterpret_cast<const char*>(file)));
     return reinterpret_cast<const char*>(file);
 }
 
@@ -169,8 +170,8 @@ std::string base64(std::string_view bytes) {
     out.reserve((bytes.size() + 2) / 3 * 4);
     std::size_t i = 0;
     for (; i + 2 < bytes.size(); i += 3) {
-        const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
-                           static_cast<unsigned char>(bytes[i + 2]);
+        const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                           (static_cast<unsigned char>(bytes[i + 1]) << 8) | static_cast<unsigned char>(bytes[i + 2]);
         out += kAlphabet[(v >> 18) & 63];
         out += kAlphabet[(v >> 12) & 63];
         out += kAlphabet[(v >> 6) & 63];
@@ -182,7 +183,8 @@ std::string base64(std::string_view bytes) {
         out += kAlphabet[(v >> 12) & 63];
         out += "==";
     } else if (i + 2 == bytes.size()) {
-        const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
+        const unsigned v =
+            (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
         out += kAlphabet[(v >> 18) & 63];
         out += kAlphabet[(v >> 12) & 63];
         out += kAlphabet[(v >> 6) & 63];
@@ -215,9 +217,10 @@ std::string latin_modern_font_faces() {
     string css;
     for (const Face& face : kFaces) {
         const string file = face_file(face);
-        css += fmt::format("@font-face {{ font-family: \"{}\"; font-style: {}; font-weight: {}; font-display: block; "
-                           "src: url(data:font/otf;base64,{}) format(\"opentype\"); }}\n",
-                           face.family, face.css_style, face.css_weight, base64(read_binary(file)));
+        css += fmt::format(
+            "@font-face {{ font-family: \"{}\"; font-style: {}; font-weight: {}; font-display: block; "
+            "src: url(data:font/otf;base64,{}) format(\"opentype\"); }}\n",
+            face.family, face.css_style, face.css_weight, base64(read_binary(file)));
     }
     return css;
 }

@@ -74,7 +74,9 @@ TextStyle paragraph_style(double size, double width, HAlign h = HAlign::Left, Co
     return s;
 }
 
-string mono(std::string_view plain) { return "<span font_family=\"Latin Modern Mono\">" + escape_pango(plain) + "</span>"; }
+string mono(std::string_view plain) {
+    return "<span font_family=\"Latin Modern Mono\">" + escape_pango(plain) + "</span>";
+}
 
 // ---------------------------------------------------------------------------------------------------------
 // Display equations, laid out from the formula tree in the manner of TeX's display style (simplified):
@@ -106,23 +108,34 @@ public:
                 b.italic = latin || (markup.size() == 4 && static_cast<unsigned char>(markup[0]) == 0xF0);
                 return b;
             }
-            case K::Number: return leaf(escape_pango(minus(m.value())), size);
-            case K::Bold: return leaf("<b>" + escape_pango(m.value()) + "</b>", size);
+            case K::Number:
+                return leaf(escape_pango(minus(m.value())), size);
+            case K::Bold:
+                return leaf("<b>" + escape_pango(m.value()) + "</b>", size);
             case K::Text: {
                 MathBox b = leaf(escape_pango(m.value()), size);
                 return pad(std::move(b), 0.4 * size, 0.4 * size);
             }
-            case K::Operator: return op(m.value(), size);
-            case K::Row: return row(m.children(), size, level);
-            case K::Sub: return scripts(layout(m.children()[0], size, level), &m.children()[1], nullptr, size, level);
-            case K::Sup: return scripts(layout(m.children()[0], size, level), nullptr, &m.children()[1], size, level);
+            case K::Operator:
+                return op(m.value(), size);
+            case K::Row:
+                return row(m.children(), size, level);
+            case K::Sub:
+                return scripts(layout(m.children()[0], size, level), &m.children()[1], nullptr, size, level);
+            case K::Sup:
+                return scripts(layout(m.children()[0], size, level), nullptr, &m.children()[1], size, level);
             case K::SubSup:
                 return scripts(layout(m.children()[0], size, level), &m.children()[1], &m.children()[2], size, level);
-            case K::Frac: return frac(m, size, level);
-            case K::Under: return under(m, size, level);
-            case K::Over: return over(m, size, level);
-            case K::UnderOver: return underover(m, size, level);
-            case K::Column: return column(m, size, level);
+            case K::Frac:
+                return frac(m, size, level);
+            case K::Under:
+                return under(m, size, level);
+            case K::Over:
+                return over(m, size, level);
+            case K::UnderOver:
+                return underover(m, size, level);
+            case K::Column:
+                return column(m, size, level);
         }
         return {};
     }
@@ -171,11 +184,16 @@ private:
             return b;
         }
         string symbol = value;
-        if (value == "-") symbol = "\u2212";
-        else if (value == "<=") symbol = "\u2264";
-        else if (value == "x") symbol = "\u00D7";
-        else if (value == "*") symbol = "\u2217";
-        else if (value == "sum") symbol = "\u2211";
+        if (value == "-")
+            symbol = "\u2212";
+        else if (value == "<=")
+            symbol = "\u2264";
+        else if (value == "x")
+            symbol = "\u00D7";
+        else if (value == "*")
+            symbol = "\u2217";
+        else if (value == "sum")
+            symbol = "\u2211";
         return leaf(escape_pango(symbol), size);
     }
 
@@ -226,7 +244,9 @@ private:
         // First everything but the fences; then each pair of fences takes the height of what it encloses
         // (a "|" opens when none is open and closes otherwise), drawn stretched when that is taller than a
         // line of text, as the glyph otherwise.
-        auto fence = [&](std::size_t i) { return items[i].kind() == Math::Kind::Operator && is_fence(items[i].value()); };
+        auto fence = [&](std::size_t i) {
+            return items[i].kind() == Math::Kind::Operator && is_fence(items[i].value());
+        };
         std::vector<MathBox> boxes(items.size());
         for (std::size_t i = 0; i < items.size(); ++i)
             if (!fence(i)) boxes[i] = layout(items[i], size, level);
@@ -334,14 +354,15 @@ private:
         const double part = level == 0 ? size : std::max(size * 0.8, 5.0);
         const MathBox num = layout(m.children()[0], part, level + 1), den = layout(m.children()[1], part, level + 1);
         const double axis = 0.25 * size, rule = 0.045 * size, gap = 0.16 * size, side = 0.12 * size;
-        const double num_baseline = axis + 0.5 * rule + gap + num.descent;  // above the baseline
+        const double num_baseline = axis + 0.5 * rule + gap + num.descent;    // above the baseline
         const double den_baseline = -(axis - 0.5 * rule - gap - den.ascent);  // below
         MathBox b;
         b.width = std::max(num.width, den.width) + 2.0 * side;
         b.ascent = num_baseline + num.ascent;
         b.descent = den_baseline + den.descent;
         b.ink_top = b.ascent;
-        b.draw = [num, den, axis, rule, side, num_baseline, den_baseline, w = b.width](cairo_t* cr, double x, double baseline) {
+        b.draw = [num, den, axis, rule, side, num_baseline, den_baseline, w = b.width](cairo_t* cr, double x,
+                                                                                       double baseline) {
             num.draw(cr, x + 0.5 * (w - num.width), baseline - num_baseline);
             den.draw(cr, x + 0.5 * (w - den.width), baseline + den_baseline);
             cairo_save(cr);
@@ -401,8 +422,8 @@ private:
                 const double half = 0.2 * size;
                 cairo_set_line_width(cr, 0.05 * size);
                 cairo_move_to(cr, centre - half, bottom - 0.2 * height);
-                cairo_curve_to(cr, centre - 0.4 * half, bottom - 1.3 * height, centre + 0.4 * half, bottom + 0.3 * height,
-                               centre + half, bottom - 0.8 * height);
+                cairo_curve_to(cr, centre - 0.4 * half, bottom - 1.3 * height, centre + 0.4 * half,
+                               bottom + 0.3 * height, centre + half, bottom - 0.8 * height);
                 cairo_stroke(cr);
             } else {  // one dot (a first derivative) or two (a second)
                 const double r = 0.052 * size;
@@ -558,12 +579,14 @@ TableLayout layout_table(cairo_t* cr, const Table& t, double available) {
         }
         return h + 2.0 * kRowPadding;
     };
-    l.caption_height = measure_text(cr, t.caption.pango(), paragraph_style(kCaptionSize, std::max(l.width, available))).height + 4.0;
+    l.caption_height =
+        measure_text(cr, t.caption.pango(), paragraph_style(kCaptionSize, std::max(l.width, available))).height + 4.0;
     l.header_height = row_height(t.header, true) + 1.0;
     for (const Table::Row& r : t.rows) l.row_heights.push_back(row_height(r.cells, false));
     l.notes_height = t.notes.empty() ? 0.0 : 3.0;
     for (const Rich& note : t.notes) {
-        const double h = measure_text(cr, note.pango(), paragraph_style(kNoteSize, std::max(l.width, available))).height + 1.5;
+        const double h =
+            measure_text(cr, note.pango(), paragraph_style(kNoteSize, std::max(l.width, available))).height + 1.5;
         l.note_heights.push_back(h);
         l.notes_height += h;
     }
@@ -597,7 +620,8 @@ void draw_table(cairo_t* cr, const TableLayout& l, double x, double y, double te
     hline(cr, x, x + l.width, y, 0.8);
     y += l.notes_height > 0 ? 3.0 : 0.0;
     for (std::size_t i = 0; i < t.notes.size(); ++i) {
-        draw_text(cr, t.notes[i].pango(), x, y, paragraph_style(kNoteSize, caption_width, HAlign::Left, {0.2, 0.2, 0.2}));
+        draw_text(cr, t.notes[i].pango(), x, y,
+                  paragraph_style(kNoteSize, caption_width, HAlign::Left, {0.2, 0.2, 0.2}));
         y += l.note_heights[i];
     }
 }
@@ -615,7 +639,8 @@ public:
     Document(string& bytes, const Report& report, std::string_view creator) : report_(report) {
         surface_.reset(cairo_pdf_surface_create_for_stream(append_to_string, &bytes, kA4Width, kA4Height));
         if (cairo_surface_status(surface_.get()) != CAIRO_STATUS_SUCCESS)
-            throw std::runtime_error(string("report.pdf: ") + cairo_status_to_string(cairo_surface_status(surface_.get())));
+            throw std::runtime_error(string("report.pdf: ") +
+                                     cairo_status_to_string(cairo_surface_status(surface_.get())));
         cairo_pdf_surface_restrict_to_version(surface_.get(), CAIRO_PDF_VERSION_1_5);
         const string title = "Dynamic balancing of " + report.name;
         const string creator_text(creator);
@@ -639,7 +664,8 @@ public:
         cr_.reset();
         cairo_surface_finish(surface_.get());
         if (cairo_surface_status(surface_.get()) != CAIRO_STATUS_SUCCESS)
-            throw std::runtime_error(string("report.pdf: ") + cairo_status_to_string(cairo_surface_status(surface_.get())));
+            throw std::runtime_error(string("report.pdf: ") +
+                                     cairo_status_to_string(cairo_surface_status(surface_.get())));
     }
 
     cairo_t* cr() const { return cr_.get(); }
@@ -707,8 +733,10 @@ public:
 
     void blocks(const std::vector<Block>& text) {
         for (const Block& b : text) {
-            if (b.equation) equation(*b.equation, b.equation_number);
-            else paragraph(b.paragraph.pango());
+            if (b.equation)
+                equation(*b.equation, b.equation_number);
+            else
+                paragraph(b.paragraph.pango());
         }
     }
 
@@ -776,7 +804,8 @@ public:
                 used += kGap + w;
                 row.push_back(items[i + row.size()]);
             }
-            const double gap = row.size() > 1 ? (kTextWidth - (used - kGap * (row.size() - 1))) / (row.size() - 1) : 0.0;
+            const double gap =
+                row.size() > 1 ? (kTextWidth - (used - kGap * (row.size() - 1))) / (row.size() - 1) : 0.0;
             double height = 0.0;
             for (const FigureItem* f : row)
                 height = std::max(height, figure_height(*f, std::min(kTextWidth, figure_named(f->name).width_pt)));
@@ -807,9 +836,10 @@ private:
         s.v = VAlign::Baseline;
         s.colour = kMutedColour;
         s.format = TextFormat::Markup;
-        draw_text(cr_.get(), "Dynamic balancing of " + escape_pango(report_.name) + "  \u00B7  equibal " +
-                                 escape_pango(report_.version),
-                  kMargin, kFooterBaseline, s);
+        draw_text(
+            cr_.get(),
+            "Dynamic balancing of " + escape_pango(report_.name) + "  \u00B7  equibal " + escape_pango(report_.version),
+            kMargin, kFooterBaseline, s);
         s.h = HAlign::Right;
         draw_text(cr_.get(), std::to_string(page_), kMargin + kTextWidth, kFooterBaseline, s);
     }
@@ -908,8 +938,9 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
     doc.blocks(r.method.text);
     // 3 Design variables.
     {
-        const int id = doc.heading(r.design, ++number,
-                                   doc.blocks_height(r.design.text, kTextWidth) + layout_table(cr, r.design_table, kTextWidth).height());
+        const int id = doc.heading(
+            r.design, ++number,
+            doc.blocks_height(r.design.text, kTextWidth) + layout_table(cr, r.design_table, kTextWidth).height());
         doc.blocks(r.design.text);
         doc.table(r.design_table, id);
     }
@@ -921,8 +952,8 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
     }
     // 5 Figures, with the key frames instead of the video.
     {
-        const int id = doc.heading(r.figures, ++number,
-                                   doc.blocks_height(r.figures.text, kTextWidth) + doc.figure_height(r.fig3, kTextWidth));
+        const int id = doc.heading(
+            r.figures, ++number, doc.blocks_height(r.figures.text, kTextWidth) + doc.figure_height(r.fig3, kTextWidth));
         doc.blocks(r.figures.text);
         doc.figures({&r.fig3}, id);
         const std::vector<KeyFrame> frames =
@@ -931,11 +962,14 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
             const int columns = frames.size() >= 4 ? 2 : static_cast<int>(frames.size());
             const double gap = 10.0, label = 12.0;
             const double w = (kTextWidth - gap * (columns - 1)) / columns;
-            const double aspect = r.animation->width > 0 ? static_cast<double>(r.animation->height) / r.animation->width : 0.5625;
+            const double aspect =
+                r.animation->width > 0 ? static_cast<double>(r.animation->height) / r.animation->width : 0.5625;
             const double h = w * aspect;
             const int rows = static_cast<int>((frames.size() + columns - 1) / columns);
-            Rich caption = Rich("Key frames of the animation (animation.mp4, beside this report). ").append(r.animation_caption);
-            const double caption_height = measure_text(cr, caption.pango(), paragraph_style(kCaptionSize, kTextWidth)).height;
+            Rich caption =
+                Rich("Key frames of the animation (animation.mp4, beside this report). ").append(r.animation_caption);
+            const double caption_height =
+                measure_text(cr, caption.pango(), paragraph_style(kCaptionSize, kTextWidth)).height;
             doc.need(rows * (h + label + gap) + caption_height);
             doc.outline("Key frames of the animation", id);
             for (std::size_t k = 0; k < frames.size(); ++k) {
@@ -943,7 +977,8 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
                 const double x = kMargin + col * (w + gap), y = doc.y() + row * (h + label + gap);
                 draw_key_frame(cr, frames[k], x, y, w, h);
                 TextStyle s = paragraph_style(kCaptionSize, w, HAlign::Centre);
-                draw_text(cr, math_letter("phi") + " = " + fixed(frames[k].crank_angle_deg, 0) + "\u00B0", x, y + h + 2.0, s);
+                draw_text(cr, math_letter("phi") + " = " + fixed(frames[k].crank_angle_deg, 0) + "\u00B0", x,
+                          y + h + 2.0, s);
             }
             doc.advance(rows * (h + label + gap));
             draw_text(cr, caption.pango(), kMargin, doc.y(), paragraph_style(kCaptionSize, kTextWidth));
@@ -965,7 +1000,8 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
         const double top = doc.y();
         doc.outline(front.title, id);
         doc.draw_figure(r.pareto_figure, kMargin, top, figure_width);
-        for (const Block& b : r.pareto.text) doc.paragraph(b.paragraph.pango(), kBodySize, 5.0, kTextColour, text_x, text_width);
+        for (const Block& b : r.pareto.text)
+            doc.paragraph(b.paragraph.pango(), kBodySize, 5.0, kTextColour, text_x, text_width);
         doc.advance(std::max(0.0, top + figure_height - doc.y()) + 10.0);
         doc.table(r.pareto_table, id);
     }

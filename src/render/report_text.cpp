@@ -15,12 +15,16 @@ using std::string_view;
 
 // The lowercase Greek alphabet in Unicode order (U+03B1 ... U+03C9, final sigma included), which is also
 // the order of the math italic letters U+1D6FC ... U+1D714.
-constexpr std::array<string_view, 25> kGreekNames = {"alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta",
-                                                     "theta", "iota", "kappa", "lambda", "mu", "nu", "xi", "omicron",
-                                                     "pi", "rho", "varsigma", "sigma", "tau", "upsilon", "phi",
-                                                     "chi", "psi", "omega"};
-constexpr std::array<std::pair<string_view, string_view>, 6> kGreekCapitals = {
-    {{"Pi", "\u03A0"}, {"Phi", "\u03A6"}, {"Sigma", "\u03A3"}, {"Delta", "\u0394"}, {"Omega", "\u03A9"}, {"Psi", "\u03A8"}}};
+constexpr std::array<string_view, 25> kGreekNames = {
+    "alpha", "beta",   "gamma",   "delta", "epsilon", "zeta",    "eta",  "theta", "iota",
+    "kappa", "lambda", "mu",      "nu",    "xi",      "omicron", "pi",   "rho",   "varsigma",
+    "sigma", "tau",    "upsilon", "phi",   "chi",     "psi",     "omega"};
+constexpr std::array<std::pair<string_view, string_view>, 6> kGreekCapitals = {{{"Pi", "\u03A0"},
+                                                                                {"Phi", "\u03A6"},
+                                                                                {"Sigma", "\u03A3"},
+                                                                                {"Delta", "\u0394"},
+                                                                                {"Omega", "\u03A9"},
+                                                                                {"Psi", "\u03A8"}}};
 
 string utf8(char32_t c) {
     string out;
@@ -74,8 +78,10 @@ bool is_latin_letter(string_view s) {
 string with_minus(string_view s) {
     string out;
     for (char c : s) {
-        if (c == '-') out += "\u2212";
-        else out += c;
+        if (c == '-')
+            out += "\u2212";
+        else
+            out += c;
     }
     return out;
 }
@@ -84,9 +90,12 @@ string with_minus(string_view s) {
 string math_bold(string_view s) {
     string out;
     for (char c : s) {
-        if (c >= 'A' && c <= 'Z') out += utf8(0x1D400 + static_cast<char32_t>(c - 'A'));
-        else if (c >= 'a' && c <= 'z') out += utf8(0x1D41A + static_cast<char32_t>(c - 'a'));
-        else out += c;
+        if (c >= 'A' && c <= 'Z')
+            out += utf8(0x1D400 + static_cast<char32_t>(c - 'A'));
+        else if (c >= 'a' && c <= 'z')
+            out += utf8(0x1D41A + static_cast<char32_t>(c - 'a'));
+        else
+            out += c;
     }
     return out;
 }
@@ -118,15 +127,18 @@ bool is_tall(const Math& m) {
     switch (m.kind()) {
         case K::Frac:
         case K::UnderOver:
-        case K::Column: return true;
+        case K::Column:
+            return true;
         case K::Row:
             return std::any_of(m.children().begin(), m.children().end(), [](const Math& c) { return is_tall(c); });
         case K::Sub:
         case K::Sup:
         case K::SubSup:
         case K::Over:
-        case K::Under: return is_tall(m.children()[0]);
-        default: return false;
+        case K::Under:
+            return is_tall(m.children()[0]);
+        default:
+            return false;
     }
 }
 
@@ -170,7 +182,8 @@ string row_mathml(const std::vector<Math>& items) {
         } else if (stack.size() > 1) {
             const Group g = stack.back();
             stack.pop_back();
-            stack.back().inner += "<mrow>" + fence_mathml(*g.open, g.tall) + g.inner + fence_mathml(m, g.tall) + "</mrow>";
+            stack.back().inner +=
+                "<mrow>" + fence_mathml(*g.open, g.tall) + g.inner + fence_mathml(m, g.tall) + "</mrow>";
             stack.back().tall = stack.back().tall || g.tall;
         } else {
             stack.back().inner += fence_mathml(m, false);
@@ -206,7 +219,8 @@ string linear(const Math& m, int depth) {
         case K::Identifier:
             if (is_latin_letter(m.value())) return "<i>" + m.value() + "</i>";
             return math_letter(m.value());
-        case K::Number: return escape_pango(with_minus(m.value()));
+        case K::Number:
+            return escape_pango(with_minus(m.value()));
         case K::Operator: {
             // No line break at a relation or an operator: spaces that do not break.
             const string symbol = escape_pango(operator_symbol(m.value()));
@@ -214,17 +228,23 @@ string linear(const Math& m, int depth) {
             if (m.value() == "_") return "";  // a lower bound's bar: the combining low line, after the base
             return is_spaced_operator(m.value()) ? "\u00A0" + symbol + "\u00A0" : symbol;
         }
-        case K::Text: return " " + escape_pango(m.value()) + " ";
-        case K::Bold: return "<b>" + escape_pango(m.value()) + "</b>";
+        case K::Text:
+            return " " + escape_pango(m.value()) + " ";
+        case K::Bold:
+            return "<b>" + escape_pango(m.value()) + "</b>";
         case K::Row: {
             string out;
             for (const Math& x : c) out += linear(x, depth);
             return out;
         }
-        case K::Sub: return linear(c[0], depth) + script("_", c[1]);
-        case K::Sup: return linear(c[0], depth) + script("^", c[1]);
-        case K::SubSup: return linear(c[0], depth) + script("_", c[1]) + script("^", c[2]);
-        case K::Frac: return grouped(c[0]) + "/" + grouped(c[1]);
+        case K::Sub:
+            return linear(c[0], depth) + script("_", c[1]);
+        case K::Sup:
+            return linear(c[0], depth) + script("^", c[1]);
+        case K::SubSup:
+            return linear(c[0], depth) + script("_", c[1]) + script("^", c[2]);
+        case K::Frac:
+            return grouped(c[0]) + "/" + grouped(c[1]);
         case K::Under:
             if (c[1].kind() == Math::Kind::Operator && c[1].value() == "_") return linear(c[0], depth) + "\u0332";
             return linear(c[0], depth) + script("_", c[1]) + " ";
@@ -234,7 +254,8 @@ string linear(const Math& m, int depth) {
             const string combining = a == "\u02D9" ? "\u0307" : a == "\u00A8" ? "\u0308" : "\u0305";
             return linear(c[0], depth) + combining;
         }
-        case K::UnderOver: return linear(c[0], depth) + script("_", c[1]) + script("^", c[2]) + " ";
+        case K::UnderOver:
+            return linear(c[0], depth) + script("_", c[1]) + script("^", c[2]) + " ";
         case K::Column: {
             string out = escape_pango(m.value());
             for (std::size_t i = 0; i < c.size(); ++i) out += (i == 0 ? "" : "; ") + linear(c[i], depth);
@@ -251,12 +272,23 @@ std::string escape_html(std::string_view text) {
     out.reserve(text.size() + text.size() / 8);
     for (char c : text) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&#39;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&#39;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -267,8 +299,10 @@ std::string escape_pango(std::string_view text) {
         g_markup_escape_text(text.data(), static_cast<gssize>(text.size())), &g_free);
     string out;
     for (const char* p = escaped.get(); *p != '\0'; ++p) {
-        if (*p == '{') out += "&#123;";  // the text layer's "_{" and "^{" must stay text
-        else out += *p;
+        if (*p == '{')
+            out += "&#123;";  // the text layer's "_{" and "^{" must stay text
+        else
+            out += *p;
     }
     return out;
 }
@@ -385,17 +419,25 @@ std::string Math::mathml() const {
             }
             return "<mi>" + escape_html(text_) + "</mi>";
         }
-        case Kind::Number: return "<mn>" + escape_html(with_minus(text_)) + "</mn>";
+        case Kind::Number:
+            return "<mn>" + escape_html(with_minus(text_)) + "</mn>";
         case Kind::Operator:
             if (text_ == "\u2009") return "<mspace width=\"0.1667em\"/>";
             return "<mo>" + escape_html(operator_symbol(text_)) + "</mo>";
-        case Kind::Text: return "<mtext>\u00A0" + escape_html(text_) + "\u00A0</mtext>";
-        case Kind::Bold: return "<mi>" + math_bold(text_) + "</mi>";
-        case Kind::Row: return row_mathml(children_);
-        case Kind::Sub: return element("msub", children_);
-        case Kind::Sup: return element("msup", children_);
-        case Kind::SubSup: return element("msubsup", children_);
-        case Kind::Frac: return element("mfrac", children_);
+        case Kind::Text:
+            return "<mtext>\u00A0" + escape_html(text_) + "\u00A0</mtext>";
+        case Kind::Bold:
+            return "<mi>" + math_bold(text_) + "</mi>";
+        case Kind::Row:
+            return row_mathml(children_);
+        case Kind::Sub:
+            return element("msub", children_);
+        case Kind::Sup:
+            return element("msup", children_);
+        case Kind::SubSup:
+            return element("msubsup", children_);
+        case Kind::Frac:
+            return element("mfrac", children_);
         case Kind::Under:
             // A lower bound's bar: U+203E, which Chromium and Firefox draw as a bar the base's width.
             if (children_[1].kind() == Kind::Operator && children_[1].value() == "_")
@@ -404,7 +446,8 @@ std::string Math::mathml() const {
         case Kind::Over:
             return "<mover accent=\"true\">" + children_[0].mathml() + "<mo>" +
                    escape_html(text_ == "\u00AF" ? string("\u203E") : text_) + "</mo></mover>";
-        case Kind::UnderOver: return element("munderover", children_);
+        case Kind::UnderOver:
+            return element("munderover", children_);
         case Kind::Column: {
             string out = "<mrow><mo>" + escape_html(text_) + "</mo><mtable>";
             for (const Math& c : children_) out += "<mtr><mtd>" + c.mathml() + "</mtd></mtr>";

@@ -16,7 +16,22 @@ namespace equibal::render {
 // the tree itself for the PDF's display equations (report_pdf.cpp lays out fractions, sums and vectors).
 class Math {
 public:
-    enum class Kind { Identifier, Number, Operator, Text, Bold, Row, Sub, Sup, SubSup, Frac, Under, Over, UnderOver, Column };
+    enum class Kind {
+        Identifier,
+        Number,
+        Operator,
+        Text,
+        Bold,
+        Row,
+        Sub,
+        Sup,
+        SubSup,
+        Frac,
+        Under,
+        Over,
+        UnderOver,
+        Column
+    };
 
     static Math mi(std::string_view text);    // an identifier: one letter is italic (x, nu), more upright (sh)
     static Math mn(std::string_view text);    // a number, upright
@@ -28,9 +43,9 @@ public:
     static Math sup(Math base, Math script);
     static Math subsup(Math base, Math sub, Math sup);
     static Math frac(Math numerator, Math denominator);
-    static Math under(Math base, Math below);                   // "minimize" with z below it; a lower bound z with "_"
-    static Math over(Math base, std::string_view accent);       // dots of time derivatives, the upper bound's bar
-    static Math underover(Math op, Math below, Math above);     // a sum with its limits
+    static Math under(Math base, Math below);                // "minimize" with z below it; a lower bound z with "_"
+    static Math over(Math base, std::string_view accent);    // dots of time derivatives, the upper bound's bar
+    static Math underover(Math op, Math below, Math above);  // a sum with its limits
     static Math column(std::vector<Math> entries, std::string_view open = "[", std::string_view close = "]");
 
     // A symbol with a subscript, the common case: sym("Pi", "4") is Pi_4, sym("x", "C", "2") is x_{C_2}.
@@ -61,7 +76,7 @@ public:
     Rich() = default;
     explicit Rich(std::string_view plain) { text(plain); }
 
-    Rich& text(std::string_view plain);        // escaped
+    Rich& text(std::string_view plain);  // escaped
     Rich& italic(std::string_view plain);
     Rich& bold(std::string_view plain);
     Rich& math(const Math& formula);           // inline: <math> in HTML, linear in Pango
