@@ -61,7 +61,7 @@ BrowserRun chromium(const ScratchFolder& folder, const fs::path& page, const std
     const fs::path netlog = folder.path() / "net.json", profile = folder.path() / "profile";
     const std::string command =
         "chromium --headless --no-sandbox --disable-gpu --disable-background-networking --no-first-run "
-        "--disable-extensions --disable-component-update --disable-sync --hide-scrollbars "
+        "--disable-extensions --disable-component-update --disable-sync --hide-scrollbars --disable-dev-shm-usage "
         "--host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir='" +
         profile.string() +
         "' --enable-logging=stderr --v=0 "
