@@ -26,12 +26,12 @@ endfunction()
 # The description of a solved problem (and the problem's inputs): the one thing of core that writers and
 # renderers see. Its include root holds copies of these headers only, so that src/io and src/render cannot
 # include the solver's kinematics, dynamics or Davies headers even by mistake (DESIGN.md).
-set(EQUIBAL_DESCRIPTION_HEADERS mechanism.hpp planar.hpp values.hpp solution.hpp)
+set(EQUIBAL_DESCRIPTION_HEADERS mechanism.hpp planar.hpp values.hpp summary.hpp solution.hpp)
 set(EQUIBAL_DESCRIPTION_ROOT ${CMAKE_BINARY_DIR}/description)
 foreach(header ${EQUIBAL_DESCRIPTION_HEADERS})
   configure_file(src/core/${header} ${EQUIBAL_DESCRIPTION_ROOT}/core/${header} COPYONLY)
 endforeach()
-add_library(equibal_description src/core/mechanism.cpp src/core/solution.cpp)
+add_library(equibal_description src/core/mechanism.cpp src/core/solution.cpp src/core/summary.cpp)
 target_include_directories(equibal_description PUBLIC ${EQUIBAL_DESCRIPTION_ROOT})
 target_link_libraries(equibal_description PUBLIC Eigen3::Eigen)
 equibal_target_defaults(equibal_description)
@@ -68,6 +68,7 @@ equibal_target_defaults(equibal_io)
 
 # Figures on Cairo + Pango: it reads the description only, like io. Its users write "render/figures.hpp".
 add_library(equibal_render
+  src/render/numbers.cpp
   src/render/text.cpp
   src/render/plot.cpp
   src/render/figure.cpp

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <pango/pango.h>
+
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
@@ -121,6 +123,17 @@ inline const PaperRun& paper_run() {
     }();
     (void)made;
     return run;
+}
+
+// The text of a line of Pango markup, its tags and entities resolved.
+inline std::string plain_of_markup(const std::string& markup) {
+    char* text = nullptr;
+    GError* error = nullptr;
+    const bool ok = pango_parse_markup(markup.c_str(), -1, 0, nullptr, &text, nullptr, &error);
+    std::string out = ok && text != nullptr ? text : "<unparsable: " + std::string(error ? error->message : "?") + ">";
+    g_free(text);
+    if (error != nullptr) g_error_free(error);
+    return out;
 }
 
 inline std::size_t count(const std::string& text, const std::string& what) {

@@ -21,6 +21,7 @@
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "render/figures.hpp"
+#include "render/numbers.hpp"
 #include "render/handles.hpp"
 #include "render/text.hpp"
 
@@ -251,7 +252,7 @@ TEST_CASE("figures: Fig. 3's curves land where the solution's values are", "[fig
     std::size_t peak = 0;
     for (std::size_t j = 0; j < s.initial.shaking.size(); ++j)
         if (s.initial.shaking[j](0) > s.initial.shaking[peak](0)) peak = j;
-    CHECK(s.initial.shaking[peak](0) == Approx(s.initial.peak.torque));
+    CHECK(s.initial.shaking[peak](0) == Approx(s.summary.torque.initial.peak));
     auto pixel_near = [&](double x_pt, double y_pt, const Colour& c) {
         const unsigned char* data = cairo_image_surface_get_data(surface.get());
         const int stride = cairo_image_surface_get_stride(surface.get());
@@ -268,19 +269,29 @@ TEST_CASE("figures: Fig. 3's curves land where the solution's values are", "[fig
     // Independently of the frame's mapping: x from the crank angle over the box, y from the peak's value
     // over the range the frame shows.
     const double x = 40 + s.crank_angle_deg[peak] / 360.0 * 190;
-    const double y = 150 - (s.initial.peak.torque - frame.y0) / (frame.y1 - frame.y0) * 145;
+    const double y = 150 - (s.summary.torque.initial.peak - frame.y0) / (frame.y1 - frame.y0) * 145;
     CHECK(pixel_near(x, y, kInitialColour));
     CHECK_FALSE(pixel_near(x, y - 8, kInitialColour));
     const double zero = 150 - (0.0 - frame.y0) / (frame.y1 - frame.y0) * 145;
     CHECK(pixel_near(40 + 45.0 / 360 * 190, zero, kBalancedColour));
-    CHECK(frame.y1 >= s.initial.peak.torque);
-    CHECK(frame.y0 <= -s.initial.peak.torque);
+    CHECK(frame.y1 >= s.summary.torque.initial.peak);
+    CHECK(frame.y0 <= -s.summary.torque.initial.peak);
 }
 
-TEST_CASE("figures: percentages are truncated, never rounded up to 100", "[figures]") {
-    CHECK(format_percent(99.99999999999977) == "99.99" + std::string(kThinSpace) + "%");
-    CHECK(format_percent(65.93412) == "65.93" + std::string(kThinSpace) + "%");
-    CHECK(format_percent(100.0) == "100.00" + std::string(kThinSpace) + "%");
+TEST_CASE("numbers: percentages are truncated, never rounded up to 100", "[figures][numbers]") {
+    const std::string thin(kThinSpace), minus(kMinus);
+    CHECK(unsigned_percent(99.99999999999977) == "99.99" + thin + "%");
+    CHECK(unsigned_percent(-65.93412) == "65.93" + thin + "%");
+    CHECK(unsigned_percent(100.0) == "100.00" + thin + "%");
+    CHECK(unsigned_percent(65.93) == "65.93" + thin + "%");  // 65.929999... in binary
+    CHECK(signed_percent(-99.999) == minus + "99.99" + thin + "%");
+    CHECK(signed_percent(61.1549) == "+61.15" + thin + "%");
+    CHECK(signed_percent(-0.004) == "0.00" + thin + "%");
+    CHECK(change_words({Trend::Fall, -65.934}).phrase() == "reduced by 65.93" + thin + "%");
+    CHECK(change_words({Trend::Rise, 61.155}).phrase() == "increased by 61.15" + thin + "%");
+    CHECK(change_words({Trend::Rise, std::nan("")}).phrase() == "increased from zero");
+    CHECK(change_words({Trend::Unchanged, 0.0}).phrase() == "unchanged");
+    CHECK(ascii(signed_percent(-15.999)) == "-15.99 %");
 }
 
 TEST_CASE("figures: fig3.tex reads the columns curves.csv has", "[figures][tex]") {
@@ -301,7 +312,7 @@ TEST_CASE("figures: fig3.tex reads the columns curves.csv has", "[figures][tex]"
 
 TEST_CASE("figures: the Pareto figure of a sweep", "[figures][pareto]") {
     std::vector<ParetoPoint> front;
-    for (int i = 0; i <= 4; ++i) front.push_back({0.25 * i, 1.0, 0.1 + 0.1 * i, 0.4 - 0.1 * i, {}, {}});
+    for (int i = 0; i <= 4; ++i) front.push_back({0.25 * i, 1.0, 0.1 + 0.1 * i, 0.4 - 0.1 * i, {}, {}, {}, {}, {}});
     const Figure f = pareto_figure(front, 0.5);
     CHECK(f.name == "pareto");
     CHECK(f.width_pt == Approx(84.0 * 72 / 25.4));

@@ -515,8 +515,8 @@ TEST_CASE("curves_csv: the pgfplots header and one round-tripping row per state"
 }
 
 TEST_CASE("pareto_csv: its header and one row per point", "[io][results]") {
-    equibal::ParetoPoint a{0.0, 1.5, 0.1, 0.2, {10.0, 20.0, 30.0}, std::vector<double>(6, 0.125)};
-    equibal::ParetoPoint b{1.0, 1.0 / 3.0, 0.3, 0.4, {40.0, 50.0, 60.0}, {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}};
+    equibal::ParetoPoint a{0.0, 1.5, 0.1, 0.2, {}, {}, {}, {10.0, 20.0, 30.0}, std::vector<double>(6, 0.125)};
+    equibal::ParetoPoint b{1.0, 1.0 / 3.0, 0.3, 0.4, {}, {}, {}, {40.0, 50.0, 60.0}, {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}};
     const std::vector<std::string> lines = lines_of(equibal::io::pareto_csv({a, b}, kDesignNames));
     REQUIRE(lines.size() == 3);
     CHECK(lines[0] ==

@@ -19,6 +19,7 @@ namespace fs = std::filesystem;
 using namespace equibal::render;
 using equibal::test::count;
 using equibal::test::paper_case;
+using equibal::test::plain_of_markup;
 using equibal::test::read_bytes;
 using equibal::test::ScratchFolder;
 
@@ -60,16 +61,6 @@ std::string normalised(std::string html) {
     html = std::regex_replace(html, std::regex(R"(Projected gradient norm</td><td class="l">.*?</td>)"),
                               "Projected gradient norm</td><td class=\"l\">ROUNDING</td>");
     return html;
-}
-
-std::string plain_of_markup(const std::string& markup) {
-    char* text = nullptr;
-    GError* error = nullptr;
-    const bool ok = pango_parse_markup(markup.c_str(), -1, 0, nullptr, &text, nullptr, &error);
-    std::string out = ok && text != nullptr ? text : "<unparsable: " + std::string(error ? error->message : "?") + ">";
-    g_free(text);
-    if (error != nullptr) g_error_free(error);
-    return out;
 }
 
 void require_poppler() {
@@ -142,7 +133,7 @@ TEST_CASE("report numbers: a real minus, no -0, exponents as powers of ten, sign
     CHECK(tiny.html().find("<mn>3.1</mn>") != std::string::npos);
     CHECK(tiny.html().find("<msup><mn>10</mn><mn>\u221213</mn></msup>") != std::string::npos);
     CHECK(significant(9.9999e-8, 6).html().find("<mn>\u22127</mn>") != std::string::npos);  // 10 x 10^-8 carried
-    CHECK(signed_percent(12.345) == "+12.35\u2009%");
+    CHECK(signed_percent(12.345) == "+12.34\u2009%");  // truncated, as every percentage
     CHECK(signed_percent(-7.761) == "\u22127.76\u2009%");
     CHECK(signed_percent(0.001) == "0.00\u2009%");
 }
@@ -165,7 +156,7 @@ TEST_CASE("report content: what the paper's case's report says follows from its 
     CHECK(r.shaking_table.header.size() == 8);
     CHECK(r.shaking_table.rows[0].cells[4].pango().find("99.99") != std::string::npos);
     CHECK(r.shaking_table.rows[2].cells[4].pango().find("98.7") != std::string::npos);
-    CHECK(r.shaking_table.rows[1].cells[3].pango().find(format_percent(c.solution.reduction_percent.force_x)) !=
+    CHECK(r.shaking_table.rows[1].cells[3].pango().find(signed_percent(c.solution.summary.force_x.peak_change.percent)) !=
           std::string::npos);
     // The front: nu from 0.1 to 0.9 give the same optimum, so the text says the choice does not matter there.
     std::string pareto;
@@ -180,7 +171,7 @@ TEST_CASE("report content: what the paper's case's report says follows from its 
     // Joint loads: in the paper's case every peak falls and the RMS load at B rises; the text says both.
     std::string loads;
     for (const Block& b : r.loads.text) loads += plain_of_markup(b.paragraph.pango());
-    CHECK(loads.find("no joint's peak load rises") != std::string::npos);
+    CHECK(loads.find("No joint's peak load rises") != std::string::npos);
     CHECK(loads.find("RMS load") != std::string::npos);
     const int B = c.solution.joint_index("B");
     CHECK(c.solution.balanced.joint_loads[static_cast<std::size_t>(B)].force_magnitude.size() ==
@@ -350,8 +341,9 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
     REQUIRE(text.exit_code == 0);
     for (std::size_t i = 0; i < c.solution.design.size(); ++i)
         CHECK(text.out.find(fixed(c.solution.balanced.z[i], 15)) != std::string::npos);
-    for (double reduction : {c.solution.reduction_percent.torque, c.solution.reduction_percent.force_x,
-                             c.solution.reduction_percent.force_y}) {
+    for (double reduction : {c.solution.summary.torque.peak_change.reduction(),
+                             c.solution.summary.force_x.peak_change.reduction(),
+                             c.solution.summary.force_y.peak_change.reduction()}) {
         // "99.99 %" with a thin space, which pdftotext may give as a space or leave out
         const std::string number = fixed(std::floor(reduction * 100.0) / 100.0, 2);
         CHECK(std::regex_search(

@@ -49,8 +49,8 @@ TEST_CASE("run: the paper's case writes every output, both reports and the anima
     for (const char* stage : {"read", "solve", "sweep", "figures", "animation", "reports", "write", "total"})
         CHECK(std::regex_search(run.result.out, std::regex(std::string("\\n  ") + stage + R"( +[0-9.]+ (ms|s)\b)")));
     CHECK(run.result.out.find("open out/report.html") != std::string::npos);
-    CHECK(run.result.out.find("99.99\u2009% (torque), 65.93\u2009% (force x), 98.70\u2009% (force y)") !=
-          std::string::npos);
+    CHECK(run.result.out.find("peak shaking torque reduced by 99.99 %, force x reduced by 65.93 %, force y reduced by "
+                              "98.70 %") != std::string::npos);
     CHECK(run.result.err.find("equibal: drawing the figures\n") != std::string::npos);
     CHECK(run.result.err.find('\r') == std::string::npos);
 

@@ -245,7 +245,7 @@ TEST_CASE("every number written is finite, or nothing is written", "[robust][io]
     CHECK_THROWS_WITH(equibal::io::results_json(solution), Contains("optimizer.objective"));
 
     std::vector<equibal::ParetoPoint> front(1);
-    front[0] = {0.5, std::numeric_limits<double>::infinity(), 0.1, 0.1, {}, {0, 0, 0, 0, 0, 0}};
+    front[0] = {0.5, std::numeric_limits<double>::infinity(), 0.1, 0.1, {}, {}, {}, {}, {0, 0, 0, 0, 0, 0}};
     CHECK_THROWS_WITH(equibal::io::pareto_csv(front, {"r1", "xC1", "yC1", "r2", "xC2", "yC2"}),
                       Contains("objective in row 1"));
     front[0].objective = 1.0;

@@ -194,12 +194,16 @@ TEST_CASE("results.json: the designs' summaries follow from their own series", "
         CHECK(d["peak"]["torque"].get<double>() == peak("torque"));
         CHECK(d["peak"]["force_x"].get<double>() == peak("force_x"));
         CHECK(d["peak"]["force_y"].get<double>() == peak("force_y"));
-        auto rms = [&](const char* key) {
+        // Over all the states of Eq. 8 (the coefficients), or over one turn with each pose once (the curves:
+        // the last state is the first pose again).
+        auto rms = [&](const char* key, int states = kStates) {
+            const std::vector<double> v = c[key].get<std::vector<double>>();
             double sum = 0.0;
-            for (double v : c[key].get<std::vector<double>>()) sum += v * v;
-            return std::sqrt(sum / kStates);
+            for (int j = 0; j < states; ++j) sum += v[static_cast<std::size_t>(j)] * v[static_cast<std::size_t>(j)];
+            return std::sqrt(sum / states);
         };
-        CHECK(d["rms"]["force_x"].get<double>() == Approx(rms("force_x")).epsilon(1e-12));
+        for (const char* key : {"torque", "force_x", "force_y"})
+            CHECK(d["rms"][key].get<double>() == Approx(rms(key, kStates - 1)).epsilon(1e-12));
         CHECK(d["rms_force_coefficient"].get<double>() == Approx(rms("force_coefficient")).epsilon(1e-12));
         CHECK(d["rms_torque_coefficient"].get<double>() == Approx(rms("torque_coefficient")).epsilon(1e-12));
         // Eq. 8 from the written coefficients.

@@ -3,6 +3,7 @@
 //   exit 0 success (and --help, --version), 2 bad input or unwritable output (nothing written),
 //   1 anything else (a bug or a mechanism the solver cannot handle).
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -22,6 +23,7 @@
 #include "io/results.hpp"
 #include "render/animation.hpp"
 #include "render/figures.hpp"
+#include "render/numbers.hpp"
 #include "render/text.hpp"
 
 #include <unistd.h>
@@ -109,14 +111,24 @@ void print_design_table(const Problem& problem, const BalancingResult& r) {
     }
 }
 
-void print_peaks(const BalancingResult& r) {
-    fmt::print("\n{:<22}{:>14}{:>14}{:>12}\n", "peak shaking", "initial", "balanced", "reduction");
-    auto row = [](const char* label, double initial, double balanced, double reduction) {
-        fmt::print("{:<22}{:>14.6g}{:>14.6g}{:>10.2f} %\n", label, initial, balanced, reduction);
+// A change as every output prints it (render/numbers.hpp), in ASCII: "-65.93 %", "+61.15 %", "unchanged".
+std::string change_text(const Change& c) {
+    if (c.trend == Trend::Unchanged) return "unchanged";
+    if (std::isnan(c.percent)) return "from zero";
+    return render::ascii(render::signed_percent(c.percent));
+}
+
+// The peaks of the summary; a value that is rounding as "~0".
+void print_peaks(const Solution& s) {
+    fmt::print("\n{:<22}{:>14}{:>14}{:>12}\n", "peak shaking", "initial", "balanced", "change");
+    auto value = [](const SeriesSummary& q, double v) {
+        return q.rounding(v) ? std::string("~0") : render::ascii(render::significant_text(v));
     };
-    row("  torque [N m]", r.initial.peak.torque, r.balanced.peak.torque, r.reduction_percent.torque);
-    row("  force x [N]", r.initial.peak.force_x, r.balanced.peak.force_x, r.reduction_percent.force_x);
-    row("  force y [N]", r.initial.peak.force_y, r.balanced.peak.force_y, r.reduction_percent.force_y);
+    for (const auto& [label, q] : {std::pair{"  torque [N m]", &s.summary.torque},
+                                   std::pair{"  force x [N]", &s.summary.force_x},
+                                   std::pair{"  force y [N]", &s.summary.force_y}})
+        fmt::print("{:<22}{:>14}{:>14}{:>12}\n", label, value(*q, q->initial.peak), value(*q, q->balanced.peak),
+                   change_text(q->peak_change));
 }
 
 void print_optimizer(const OptimizerReport& o) {
@@ -129,11 +141,11 @@ void print_optimizer(const OptimizerReport& o) {
                    o.flat_directions);
 }
 
-void print_solve_report(const Problem& problem, const BalancingResult& r) {
+void print_solve_report(const Problem& problem, const BalancingResult& r, const Solution& s) {
     fmt::print("\n");
     print_design_table(problem, r);
     fmt::print("\nobjective (Eq. 8): {:.6g} -> {:.6g}\n", r.objective_initial, r.objective_balanced);
-    print_peaks(r);
+    print_peaks(s);
     print_optimizer(r.optimizer);
 }
 
@@ -149,9 +161,9 @@ int run_solve(const SolveOptions& options) {
 
     const PreparedProblem prepared = prepare(problem);
     const BalancingResult result = balance(prepared, problem.settings.nu);
-    print_solve_report(problem, result);
-
     const Solution solution = describe(prepared, result);
+    print_solve_report(problem, result, solution);
+
     const std::vector<io::OutputFile> files = {{"results.json", io::results_json(solution)},
                                                {"curves.csv", io::curves_csv(solution)}};
     io::write_files(folder, files);
@@ -347,12 +359,12 @@ int run_animate(const AnimateOptions& options) {
 // sweep
 
 void print_front(const std::vector<ParetoPoint>& front) {
-    fmt::print("\n{:>6}{:>14}{:>14}{:>14}{:>11}{:>11}{:>11}\n", "nu", "objective", "rms Pi4", "rms Pi5", "torque %",
-               "force x %", "force y %");
+    fmt::print("\n{:>6}{:>14}{:>14}{:>14}   {}\n{:>48}{:>12}{:>12}{:>12}\n", "nu", "objective", "rms Pi4", "rms Pi5",
+               "change of the peak shaking", "", "torque", "force x", "force y");
     for (const ParetoPoint& p : front)
-        fmt::print("{:>6.3f}{:>14.6g}{:>14.6g}{:>14.6g}{:>11.2f}{:>11.2f}{:>11.2f}\n", p.nu, p.objective,
-                   p.rms_force_coefficient, p.rms_torque_coefficient, p.reduction_percent.torque,
-                   p.reduction_percent.force_x, p.reduction_percent.force_y);
+        fmt::print("{:>6.3f}{:>14.6g}{:>14.6g}{:>14.6g}{:>12}{:>12}{:>12}\n", p.nu, p.objective, p.rms_force_coefficient,
+                   p.rms_torque_coefficient, change_text(p.torque_change), change_text(p.force_x_change),
+                   change_text(p.force_y_change));
 }
 
 int run_sweep(const SweepOptions& options) {

@@ -21,6 +21,7 @@
 #include "render/animation.hpp"
 #include "render/animation_encoders.hpp"
 #include "render/figures.hpp"
+#include "render/numbers.hpp"
 #include "render/report.hpp"
 #include "render/report_html.hpp"
 #include "render/report_pdf.hpp"
@@ -217,9 +218,9 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
             "{} evaluations, {}", solution.optimizer.evaluations,
             solution.optimizer.global.rfind("certified", 0) == 0 ? "certified global" : "not certified global"));
     });
-    summary.torque_reduction = solution.reduction_percent.torque;
-    summary.force_x_reduction = solution.reduction_percent.force_x;
-    summary.force_y_reduction = solution.reduction_percent.force_y;
+    summary.torque_change = solution.summary.torque.peak_change;
+    summary.force_x_change = solution.summary.force_x.peak_change;
+    summary.force_y_change = solution.summary.force_y.peak_change;
     summary.global = solution.optimizer.global;
 
     // animation: on its own thread from here on, while the sweep, the figures and the PDF's first pages are
@@ -373,9 +374,11 @@ int run_command(const RunOptions& options) {
         fmt::print("  {:<10}{:>9}   {}{}\n", t.name, time_text(t.seconds), t.detail,
                    t.name == "animation" ? " (alongside sweep, figures and reports)" : "");
     fmt::print("  {:<10}{:>9}\n\n", "total", time_text(s.seconds));
-    fmt::print("peak shaking reduced by {} (torque), {} (force x), {} (force y); {}\n\n",
-               render::format_percent(s.torque_reduction), render::format_percent(s.force_x_reduction),
-               render::format_percent(s.force_y_reduction),
+    // "peak shaking torque reduced by 99.99 %, force x reduced by 65.93 %, force y increased by 61.15 %"
+    fmt::print("peak shaking torque {}, force x {}, force y {}; {}\n\n",
+               render::ascii(render::change_words(s.torque_change).phrase()),
+               render::ascii(render::change_words(s.force_x_change).phrase()),
+               render::ascii(render::change_words(s.force_y_change).phrase()),
                s.global.rfind("certified", 0) == 0 ? "the optimum is certified global"
                                                    : "the optimum is not certified global");
 
@@ -397,6 +400,10 @@ int run_command(const RunOptions& options) {
     if (s.animation)
         fmt::print("  animation.mp4, .gif  both designs over one turn{}\n",
                    frames > 0 ? fmt::format("; frames/: its {} frames as PNG", frames) : string());
+    std::error_code ignored;
+    if (!s.animation && (fs::exists(s.folder / render::kMp4FileName, ignored) ||
+                         fs::exists(s.folder / render::kGifFileName, ignored)))
+        fmt::print("  (animation.mp4, .gif and frames/ there are from an earlier run, not of these results)\n");
     fmt::print("\nopen {}\n", io::escaped_path(html.string()));
     return 0;
 }

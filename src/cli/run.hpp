@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/values.hpp"
 #include "progress.hpp"
 
 namespace equibal::cli {
@@ -45,8 +46,9 @@ struct RunSummary {
     double seconds = 0.0;
     double nu = 0.0;
     int states = 0;
-    double torque_reduction = 0.0, force_x_reduction = 0.0, force_y_reduction = 0.0;  // [%]
-    std::string global;                                                               // the optimiser's certificate
+    // The changes of the shaking torque and force peaks, as the reports word them (summary.hpp).
+    Change torque_change, force_x_change, force_y_change;
+    std::string global;  // the optimiser's certificate
 };
 
 // Runs every stage; throws what a stage throws (io::InputError for bad input, io::OutputError when the

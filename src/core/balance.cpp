@@ -1,4 +1,5 @@
 #include "balance.hpp"
+#include "summary.hpp"
 
 #include <algorithm>
 #include <array>
@@ -11,29 +12,21 @@ namespace equibal {
 
 namespace {
 
-double peak(const std::vector<double>& curve) {
-    double p = 0.0;
-    for (double v : curve) p = std::max(p, std::abs(v));
-    return p;
-}
+double peak(const std::vector<double>& curve) { return stats_of(curve).peak; }
 
-// 100 (1 - balanced / initial). A peak below 1e-9 of its scale is rounding (the torque of 3 states at 0, 180
-// and 360 degrees, say): there is nothing to reduce, and the ratio of two such peaks means nothing, so 0.
-double reduction(double initial, double balanced, double scale) {
-    return initial > 1e-9 * scale ? 100.0 * (1.0 - balanced / initial) : 0.0;
-}
 
 // Eq. 8 literally, from the curves' force and torque coefficients: a sum of squares, so never negative,
 // unlike the collapsed quadratic form near a perfect balance, where its terms cancel to rounding.
 double objective_of(const Curves& c, double nu) { return objective_from_coefficients(c.coefficients, nu); }
 
-Peaks reductions(const Peaks& initial, const Peaks& balanced, const Mechanism& m) {
-    // The scales of Eq. 6-7 with the coupler's length for x.
-    const double force = m.total_mass() * m.coupler_length * m.omega() * m.omega();
-    const double torque = force * m.coupler_length;
-    return {reduction(initial.torque, balanced.torque, torque), reduction(initial.force_x, balanced.force_x, force),
-            reduction(initial.force_y, balanced.force_y, force)};
+// The changes of the three peaks with the description's scales (describe.cpp): the longest link for L.
+std::array<Change, 3> peak_changes(const Peaks& initial, const Peaks& balanced, const Mechanism& m) {
+    const RoundingScales s = rounding_scales(m.total_mass(), std::max(m.crank_length, m.coupler_length), m.omega());
+    return {change_of(initial.torque, balanced.torque, s.torque), change_of(initial.force_x, balanced.force_x, s.force),
+            change_of(initial.force_y, balanced.force_y, s.force)};
 }
+
+Peaks reductions(const std::array<Change, 3>& c) { return {c[0].reduction(), c[1].reduction(), c[2].reduction()}; }
 
 }  // namespace
 
@@ -113,7 +106,9 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
     r.balanced = std::move(balanced);
     r.objective_initial = objective_of(r.initial, nu);
     r.objective_balanced = objective_of(r.balanced, nu);
-    r.reduction_percent = reductions(r.initial.peak, r.balanced.peak, m);
+    // 100 (1 - balanced / initial) by the summary's one rule (summary.hpp): 0 where both peaks are rounding,
+    // NaN where only the initial one is.
+    r.reduction_percent = reductions(peak_changes(r.initial.peak, r.balanced.peak, m));
     r.no_effect = optimum.no_effect;
     r.optimizer = optimum.report;
     return r;
@@ -130,8 +125,9 @@ std::vector<ParetoPoint> pareto_front(const PreparedProblem& p, int nu_steps) {
         const ObjectiveForm form = collapse_objective(p.model, nu, Scales::of(p.problem.mechanism));
         const Optimum optimum = optimize(form, p.problem.mechanism, p.problem.design);
         const Curves balanced = curves_at(p, optimum.z);
+        const std::array<Change, 3> changes = peak_changes(initial.peak, balanced.peak, p.problem.mechanism);
         front.push_back({nu, objective_of(balanced, nu), balanced.rms_force_coefficient, balanced.rms_torque_coefficient,
-                         reductions(initial.peak, balanced.peak, p.problem.mechanism),
+                         changes[0], changes[1], changes[2], reductions(changes),
                          std::vector<double>(optimum.z.data(), optimum.z.data() + optimum.z.size())});
     }
     return front;

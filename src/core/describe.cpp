@@ -86,12 +86,6 @@ std::vector<DesignVariable> design_of(const Problem& p, const std::vector<int>& 
     return design;
 }
 
-double rms(const std::vector<double>& values) {
-    double sum = 0.0;
-    for (double v : values) sum += v * v;
-    return values.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(values.size()));
-}
-
 // One design's description: its curves, and the geometry and joint loads of every state.
 DesignSolution design_solution(const PreparedProblem& p, const std::string& label, const DesignVector& z,
                                double objective, const Curves& c) {
@@ -105,8 +99,6 @@ DesignSolution design_solution(const PreparedProblem& p, const std::string& labe
     d.objective = objective;
     d.motor_torque = c.motor_torque;
     d.coefficients = c.coefficients;
-    d.peak = c.peak;
-    d.rms = {rms(c.torque), rms(c.force_x), rms(c.force_y)};
     d.rms_force_coefficient = c.rms_force_coefficient;
     d.rms_torque_coefficient = c.rms_torque_coefficient;
 
@@ -171,6 +163,50 @@ DesignSolution design_solution(const PreparedProblem& p, const std::string& labe
     return d;
 }
 
+// The series of one design that the summary covers, in the summary's order.
+struct SummarySeries {
+    std::vector<double> force;  // |F_sh| per state
+    std::vector<std::vector<double>> joints;  // per joint: |force| (or the motor's torque) per state
+};
+
+SummarySeries summary_series(const DesignSolution& d, const std::vector<JointInfo>& joints) {
+    SummarySeries out;
+    out.force.reserve(d.shaking.size());
+    for (const Screw& w : d.shaking) out.force.push_back(w.tail<2>().norm());
+    for (std::size_t k = 0; k < joints.size(); ++k)
+        out.joints.push_back(joints[k].kind == "motor" ? d.joint_loads[k].components[0] : d.joint_loads[k].force_magnitude);
+    return out;
+}
+
+std::vector<double> component(const std::vector<Screw>& shaking, int k) {
+    std::vector<double> out;
+    out.reserve(shaking.size());
+    for (const Screw& w : shaking) out.push_back(w(k));
+    return out;
+}
+
+Summary summary_of(const Solution& s) {
+    double longest = 0.0;
+    for (const Link& l : s.links) longest = std::max(longest, l.length);
+    Summary out;
+    out.scales = rounding_scales(s.total_mass, longest, s.omega);
+    const double F = out.scales.force, T = out.scales.torque;
+    const DesignSolution &a = s.initial, &b = s.balanced;
+    out.torque = summarize("torque", "N m", T, component(a.shaking, 0), component(b.shaking, 0));
+    out.force_x = summarize("force_x", "N", F, component(a.shaking, 1), component(b.shaking, 1));
+    out.force_y = summarize("force_y", "N", F, component(a.shaking, 2), component(b.shaking, 2));
+    const SummarySeries sa = summary_series(a, s.joints), sb = summary_series(b, s.joints);
+    out.force = summarize("force", "N", F, sa.force, sb.force);
+    out.motor_torque = summarize("motor_torque", "N m", T, a.motor_torque, b.motor_torque);
+    for (std::size_t k = 0; k < s.joints.size(); ++k) {
+        const bool motor = s.joints[k].kind == "motor";
+        out.joints.push_back(summarize(s.joints[k].name, motor ? "N m" : "N", motor ? T : F, sa.joints[k], sb.joints[k]));
+    }
+    out.peak_power_initial = peak_delivered_power(a.motor_torque, s.omega);
+    out.peak_power_balanced = peak_delivered_power(b.motor_torque, s.omega);
+    return out;
+}
+
 }  // namespace
 
 Solution describe(const PreparedProblem& p, const BalancingResult& r) {
@@ -205,7 +241,7 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
 
     s.initial = design_solution(p, "initial", r.z_initial, r.objective_initial, r.initial);
     s.balanced = design_solution(p, "balanced", r.z_balanced, r.objective_balanced, r.balanced);
-    s.reduction_percent = r.reduction_percent;
+    s.summary = summary_of(s);
     s.optimizer = r.optimizer;
     return s;
 }

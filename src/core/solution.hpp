@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "planar.hpp"
+#include "summary.hpp"
 #include "values.hpp"
 
 namespace equibal {
@@ -102,9 +103,8 @@ struct DesignSolution {
     std::vector<JointLoadSeries> joint_loads;    // in the order of Solution::joints
     std::vector<PointMassTrack> point_masses;    // three per designed link, then any point links (slider)
     std::vector<Vector2d> centre_of_mass;        // of the whole moving mechanism, per state [m]
-    Peaks peak;                                  // largest |value| over the states
-    Peaks rms;                                   // root mean square over the states (the last state, equal to
-                                                 // the first, left out)
+    // The peaks and RMS of the curves are in Solution::summary. These two are the objective's own: over
+    // all n states, as Eq. 8 sums them, so that f = n ((1 - nu) rms4^2 + nu rms5^2).
     double rms_force_coefficient = 0.0;          // sqrt(mean Pi4^2), all states as in Eq. 8
     double rms_torque_coefficient = 0.0;         // sqrt(mean Pi5^2)
 };
@@ -127,7 +127,9 @@ struct Solution {
     std::vector<DesignVariable> design;
 
     DesignSolution initial, balanced;
-    Peaks reduction_percent;  // 100 (1 - peak_balanced / peak_initial); 0 where the initial peak is rounding
+    // Peak, RMS and change of every series (the shaking screw, |F_sh|, the motor torque, every joint),
+    // computed once by describe(): what every output prints.
+    Summary summary;
     OptimizerReport optimizer;
 
     // Lookups by name; they throw std::out_of_range for a name the description does not have.

@@ -10,6 +10,58 @@ struct Peaks {
     double torque = 0.0, force_x = 0.0, force_y = 0.0;  // of the shaking screw [N m, N, N]
 };
 
+// The one rule for rounding, stated once: a value whose magnitude is at most kRoundingFraction of its scale
+// (the size such a quantity has in this problem, RoundingScales) is zero to rounding. Its digits come from
+// floating-point cancellation, not from the mechanism, and change with every solver change.
+inline constexpr double kRoundingFraction = 1e-9;
+
+struct RoundingScales {
+    double force = 0.0;   // m L omega^2 [N]
+    double torque = 0.0;  // m L^2 omega^2 [N m]
+};
+
+// The direction of a change from the initial design to the balanced one.
+enum class Trend {
+    Fall,       // the balanced value is smaller
+    Rise,       // larger (also from zero to rounding to a real value: then percent is NaN)
+    Unchanged,  // both zero to rounding, or |percent| < 0.01, which prints as 0.00 %
+};
+
+struct Change {
+    Trend trend = Trend::Unchanged;
+    // 100 (balanced / initial - 1): negative for a fall. 0 when both values are rounding; NaN when only the
+    // initial one is (a rise from nothing has no ratio). The reduction the paper prints is -percent.
+    double percent = 0.0;
+    double reduction() const { return -percent; }
+};
+
+// Largest |value| over the states, and the RMS over one turn (each pose once).
+struct SeriesStats {
+    double peak = 0.0;
+    double rms = 0.0;
+};
+
+// A series of both designs, summarised: what every table, figure note and sentence prints.
+struct SeriesSummary {
+    std::string name;  // "torque", "force_x", "force_y", "force", "motor_torque", or a joint's name
+    std::string unit;  // "N" or "N m"
+    double scale = 0.0;  // the size of such a quantity in this problem [unit] (kRoundingFraction)
+    SeriesStats initial, balanced;
+    Change peak_change, rms_change;
+    bool rounding(double value) const;  // |value| <= kRoundingFraction * scale
+};
+
+struct Summary {
+    RoundingScales scales;
+    SeriesSummary torque, force_x, force_y;  // the shaking screw on the base (Eq. 5)
+    SeriesSummary force;                     // its force's magnitude |F_sh|
+    SeriesSummary motor_torque;              // the driver's couple on the driven link
+    // One per joint of the description, in its order: the magnitude of the force a joint transmits, or the
+    // motor's torque.
+    std::vector<SeriesSummary> joints;
+    double peak_power_initial = 0.0, peak_power_balanced = 0.0;  // max(tau_m omega, 0) [W]
+};
+
 // The dimensionless groups of Sec. 3.1 at one state.
 struct DimensionlessState {
     double Pi1;  // v / (x omega): the slider's velocity along u_AC
@@ -35,8 +87,9 @@ struct OptimizerReport {
 struct ParetoPoint {
     double nu;
     double objective;
-    double rms_force_coefficient, rms_torque_coefficient;
-    Peaks reduction_percent;
+    double rms_force_coefficient, rms_torque_coefficient;  // over the states of Eq. 8
+    Change torque_change, force_x_change, force_y_change;  // of the peaks, initial -> this optimum
+    Peaks reduction_percent;                               // -percent of each change
     std::vector<double> z;  // the optimum design vector
 };
 

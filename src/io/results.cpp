@@ -24,7 +24,6 @@ std::string column_name(std::string_view header, std::size_t index) {
 }
 
 json point_json(const Vector2d& p) { return json::array({p.x(), p.y()}); }
-json peaks_json(const Peaks& p) { return {{"torque", p.torque}, {"force_x", p.force_x}, {"force_y", p.force_y}}; }
 
 json points_json(const std::vector<Vector2d>& points) {
     json out = json::array();
@@ -32,13 +31,52 @@ json points_json(const std::vector<Vector2d>& points) {
     return out;
 }
 
-json design_point_json(const DesignSolution& d) {
+// A percentage, or null where it has no value (a rise from zero to rounding: no ratio).
+json percent_json(double percent) { return std::isnan(percent) ? json(nullptr) : json(percent); }
+
+const char* trend_name(Trend t) { return t == Trend::Fall ? "fall" : t == Trend::Rise ? "rise" : "unchanged"; }
+
+// One design's peaks and RMS of the shaking screw, read from the summary (`of` picks the design).
+template <class Of>
+json design_point_json(const DesignSolution& d, const Summary& summary, Of of) {
+    auto stats = [&](double SeriesStats::*field) {
+        return json{{"torque", of(summary.torque).*field},
+                    {"force_x", of(summary.force_x).*field},
+                    {"force_y", of(summary.force_y).*field}};
+    };
     return {{"z", d.z},
             {"objective", d.objective},
-            {"peak", peaks_json(d.peak)},
-            {"rms", peaks_json(d.rms)},
+            {"peak", stats(&SeriesStats::peak)},
+            {"rms", stats(&SeriesStats::rms)},
             {"rms_force_coefficient", d.rms_force_coefficient},
             {"rms_torque_coefficient", d.rms_torque_coefficient}};
+}
+
+json series_summary_json(const SeriesSummary& s) {
+    auto stats = [](const SeriesStats& v) { return json{{"peak", v.peak}, {"rms", v.rms}}; };
+    return {{"unit", s.unit},
+            {"rounding_below", kRoundingFraction * s.scale},
+            {"initial", stats(s.initial)},
+            {"balanced", stats(s.balanced)},
+            {"peak_change_percent", percent_json(s.peak_change.percent)},
+            {"peak_trend", trend_name(s.peak_change.trend)},
+            {"rms_change_percent", percent_json(s.rms_change.percent)},
+            {"rms_trend", trend_name(s.rms_change.trend)}};
+}
+
+// The summary of every series: peaks, RMS over one turn (each pose once) and the changes, as every output
+// prints them.
+json summary_json(const Summary& s) {
+    json joints = json::object();
+    for (const SeriesSummary& j : s.joints) joints[j.name] = series_summary_json(j);
+    return {{"rms_over", "one turn, each pose once: the last state, the same pose as the first, left out"},
+            {"torque", series_summary_json(s.torque)},
+            {"force_x", series_summary_json(s.force_x)},
+            {"force_y", series_summary_json(s.force_y)},
+            {"force", series_summary_json(s.force)},
+            {"motor_torque", series_summary_json(s.motor_torque)},
+            {"joints", joints},
+            {"peak_delivered_power_w", {{"initial", s.peak_power_initial}, {"balanced", s.peak_power_balanced}}}};
 }
 
 // One number per state, read off each state's value with `get`.
@@ -169,10 +207,14 @@ std::string results_json(const Solution& s) {
         {"design_variables", names},
         {"nu", s.nu},
         {"states", s.states},
-        {"initial", design_point_json(s.initial)},
-        {"balanced", design_point_json(s.balanced)},
+        {"initial", design_point_json(s.initial, s.summary, [](const SeriesSummary& q) { return q.initial; })},
+        {"balanced", design_point_json(s.balanced, s.summary, [](const SeriesSummary& q) { return q.balanced; })},
         {"bounds", {{"lower", lower}, {"upper", upper}}},
-        {"reduction_percent", peaks_json(s.reduction_percent)},
+        {"reduction_percent",
+         {{"torque", percent_json(s.summary.torque.peak_change.reduction())},
+          {"force_x", percent_json(s.summary.force_x.peak_change.reduction())},
+          {"force_y", percent_json(s.summary.force_y.peak_change.reduction())}}},
+        {"summary", summary_json(s.summary)},
         {"no_effect", no_effect},
         {"optimizer", optimizer_json(s.optimizer)},
         {"mechanism", mechanism_json(s)},
@@ -230,7 +272,9 @@ std::string pareto_csv(const std::vector<ParetoPoint>& front, const std::vector<
         const std::size_t k = static_cast<std::size_t>(&p - front.data());
         for (std::size_t c = 0; c < row.size(); ++c) {
             auto column = [&] { return c < 7 ? column_name(kParetoHeader, c) : design_names.at(c - 7); };
-            out += fmt::format("{}{}", c ? "," : "", finite(row[c], "pareto.csv", k, column));
+            // A reduction from zero to rounding has no ratio (NaN): an empty cell.
+            if (c >= 4 && c < 7 && std::isnan(row[c])) out += c ? "," : "";
+            else out += fmt::format("{}{}", c ? "," : "", finite(row[c], "pareto.csv", k, column));
         }
         out += '\n';
     }

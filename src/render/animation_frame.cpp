@@ -1,5 +1,7 @@
 #include "animation_frame.hpp"
 
+#include "numbers.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -9,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "figures.hpp"
+#include "numbers.hpp"
 #include "text.hpp"
 
 namespace equibal::render {
@@ -35,6 +38,11 @@ int decimals_for(double magnitude) {
     if (magnitude >= 100) return 0;
     if (magnitude >= 10) return 1;
     return 2;
+}
+
+// A peak as the reports print it: four significant digits, or "≈ 0" when it is rounding (summary.hpp).
+string peak_text(const SeriesSummary& series, double peak) {
+    return series.rounding(peak) ? string("\u2248 0") : significant_text(peak, 4);
 }
 
 // 1, 2 or 5 times a power of ten, the nearest at or below `value`.
@@ -132,7 +140,6 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
     // each design's peaks under its title.
     for (int panel : {kInitialPanel, kBalancedPanel}) {
         const PixelBox& box = scene_.panel(panel);
-        const DesignSolution& d = scene_.design(panel);
         const double centre = pt(box.x + 0.5 * box.width);
         TextStyle title;
         title.size = 11.0;
@@ -142,16 +149,17 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
         const string name = panel == kInitialPanel ? "Initial design <i>z</i>_{0}"
                                                    : "Balanced design (" + kNu + " = " + number(s.nu, 2) + ")";
         draw_text(cr, name, centre, pt(scene_.title_band().bottom()) - 8, title);
-        double peak_force = 0;
-        for (const Screw& w : d.shaking) peak_force = std::max(peak_force, Eigen::Vector2d(w[1], w[2]).norm());
+        // The peaks of the summary, as the reports print them.
+        auto peak = [panel](const SeriesSummary& q) { return panel == kInitialPanel ? q.initial.peak : q.balanced.peak; };
+        const double peak_force = peak(s.summary.force), peak_torque = peak(s.summary.torque);
         TextStyle note;
         note.size = kTickLabelSize;
         note.colour = kLinkageColour;
         note.h = HAlign::Centre;
         note.v = VAlign::Top;
         draw_text(cr,
-                  "peak |<i>F</i>_{sh}| = " + number(peak_force, 0) + string(kThinSpace) + "N, peak |" + kTau + "_{sh}| = " +
-                      number(d.peak.torque, decimals_for(d.peak.torque)) + string(kThinSpace) + kNm,
+                  "peak |<i>F</i>_{sh}| = " + peak_text(s.summary.force, peak_force) + string(kThinSpace) + "N, peak |" + kTau +
+                      "_{sh}| = " + peak_text(s.summary.torque, peak_torque) + string(kThinSpace) + kNm,
                   centre, pt(scene_.title_band().bottom()) - 4, note);
     }
     // A hairline between the panels.

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "handles.hpp"
+#include "numbers.hpp"
 #include "text.hpp"
 
 namespace equibal::render {
@@ -49,19 +50,14 @@ string significant(double value) {
     return text;
 }
 
-double peak_of(const std::vector<double>& values) {
-    double peak = 0.0;
-    for (double v : values) peak = std::max(peak, std::abs(v));
-    return peak;
-}
-
-// The change of a peak, on two short lines so that the note fits a corner of a narrow panel:
-// "peak reduced" / "by 35.20 %", or "peak raised" (in bold: balancing made it worse) / "by 12.01 %".
-std::vector<string> change_note(double initial_peak, double balanced_peak) {
-    if (initial_peak <= 0.0) return {};
-    const double change = 100.0 * (balanced_peak / initial_peak - 1.0);
-    if (change <= 0.0) return {"peak reduced", "by " + format_percent(-change)};
-    return {"peak <b>raised</b>", "by " + format_percent(change)};
+// The change of a peak (from the summary), on two short lines so that the note fits a corner of a narrow
+// panel: "peak reduced" / "by 35.20 %", "peak increased" (in bold: balancing made it worse) / "by 12.01 %",
+// or "peak unchanged".
+std::vector<string> change_note(const SeriesSummary& series) {
+    const ChangeWords words = change_words(series.peak_change);
+    const string verb = series.peak_change.trend == Trend::Rise ? "<b>" + words.verb + "</b>" : words.verb;
+    if (words.amount.empty()) return {"peak " + verb};
+    return {"peak " + verb, words.amount};
 }
 
 // A measuring context: text metrics do not depend on the surface (hint metrics off, text.hpp).
@@ -197,8 +193,8 @@ const std::array<Fig3Component, 3>& fig3_components() {
     return components;
 }
 
-double reduction_of(const Solution& s, int component) {
-    return component == 0 ? s.reduction_percent.torque : component == 1 ? s.reduction_percent.force_x : s.reduction_percent.force_y;
+const SeriesSummary& shaking_summary(const Solution& s, int component) {
+    return component == 0 ? s.summary.torque : component == 1 ? s.summary.force_x : s.summary.force_y;
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -450,11 +446,6 @@ Series legend_only(const DesignLook& look, Marker marker, const string& label) {
 
 }  // namespace
 
-string format_percent(double percent) {
-    const double truncated = std::floor(std::abs(percent) * 100.0) / 100.0;
-    return number(percent < 0 ? -truncated : truncated, 2) + string(kThinSpace) + "%";
-}
-
 PlotStyle plot_style(const SizePreset& preset) { return {preset.label_size, preset.tick_label_size}; }
 
 const SizePreset* find_preset(std::string_view name) {
@@ -470,7 +461,7 @@ Plot fig3_panel(const Solution& s, int component) {
     plot.y.label = c.axis_label;
     for (const DesignLook& look : designs_of(s))
         plot.series.push_back(curve(s.crank_angle_deg, shaking_component(*look.design, component), look));
-    plot.notes = {"peak reduced", "by " + format_percent(reduction_of(s, component))};
+    plot.notes = change_note(shaking_summary(s, component));
     return plot;
 }
 
@@ -504,7 +495,7 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         p.x = crank_angle_axis();
         p.y.label = "Motor torque " + kTauSym + "_{m} [" + kNm + "]";
         for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, look.design->motor_torque, look));
-        p.notes = change_note(peak_of(s.initial.motor_torque), peak_of(s.balanced.motor_torque));
+        p.notes = change_note(s.summary.motor_torque);
         figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
                                        panel_height, std::move(p), style));
     }
@@ -588,7 +579,7 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
             for (const DesignLook& look : designs_of(s))
                 p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
             p.panel_label = string("(") + letter++ + ") " + joint.from + "\u2013" + joint.to;
-            p.notes = change_note(peak_of(s.initial.joint_loads[k].force_magnitude), peak_of(s.balanced.joint_loads[k].force_magnitude));
+            p.notes = change_note(s.summary.joints[k]);
             p.legend = false;
             panels.push_back(std::move(p));
         }

@@ -41,7 +41,4 @@ const SizePreset* find_preset(std::string_view name);
 // preset's full text width, for users who want LaTeX to typeset the figure.
 std::string fig3_tex(const Solution& solution, const SizePreset& preset = kDefaultPreset);
 
-// "99.99 %": a reduction truncated, not rounded, to two decimals, so that 99.999 never prints as 100.
-std::string format_percent(double percent);
-
 }  // namespace equibal::render

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "figures.hpp"
+#include "numbers.hpp"
 
 namespace equibal::render {
 
@@ -20,12 +21,16 @@ std::string tex_colour(const char* name, const Colour& c) {
     return std::string("\\definecolor{") + name + "}{RGB}{" + byte(c.r) + "," + byte(c.g) + "," + byte(c.b) + "}\n";
 }
 
-// "99.99\\,\\%": truncated as in the drawn figure (format_percent), with TeX's thin space.
-std::string tex_percent(double percent) {
-    const double truncated = std::floor(std::abs(percent) * 100.0) / 100.0;
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%s%.2f\\,\\%%", percent < 0 && truncated > 0 ? "-" : "", truncated);
-    return buffer;
+// Text of the numbers module (numbers.hpp) in TeX: its thin space, minus sign and "%".
+std::string tex_text(const std::string& text) {
+    std::string out;
+    for (std::size_t i = 0; i < text.size();) {
+        if (text.compare(i, kThinSpace.size(), kThinSpace) == 0) out += "\\,", i += kThinSpace.size();
+        else if (text.compare(i, kMinus.size(), kMinus) == 0) out += "$-$", i += kMinus.size();
+        else if (text[i] == '%') out += "\\%", ++i;
+        else out += text[i++];
+    }
+    return out;
 }
 
 }  // namespace
@@ -59,12 +64,12 @@ std::string fig3_tex(const Solution& solution, const SizePreset& preset) {
     struct Panel {
         const char* column;
         const char* ylabel;
-        double reduction;
+        const SeriesSummary& summary;
     };
     const Panel panels[3] = {
-        {"torque", "Shaking torque $\\tau_\\mathrm{sh}$ [N\\,m]", solution.reduction_percent.torque},
-        {"force_x", "Shaking force $F_{\\mathrm{sh},x}$ [N]", solution.reduction_percent.force_x},
-        {"force_y", "Shaking force $F_{\\mathrm{sh},y}$ [N]", solution.reduction_percent.force_y},
+        {"torque", "Shaking torque $\\tau_\\mathrm{sh}$ [N\\,m]", solution.summary.torque},
+        {"force_x", "Shaking force $F_{\\mathrm{sh},x}$ [N]", solution.summary.force_x},
+        {"force_y", "Shaking force $F_{\\mathrm{sh},y}$ [N]", solution.summary.force_y},
     };
     for (int k = 0; k < 3; ++k) {
         const Panel& p = panels[k];
@@ -76,7 +81,7 @@ std::string fig3_tex(const Solution& solution, const SizePreset& preset) {
         tex += std::string("\\addplot[equibalbalanced] table[y=") + p.column + "_balanced]{\\equibalcurves};\n";
         if (k == 0) tex += "\\legend{initial, balanced}\n";
         tex += "\\node[anchor=north east, font=\\scriptsize, fill=white, inner sep=1.5pt] at (rel axis cs:0.98,0.98) "
-               "{peak reduced by " + tex_percent(p.reduction) + "};\n";
+               "{peak " + tex_text(change_words(p.summary.peak_change).phrase()) + "};\n";
     }
     tex += "\\end{groupplot}\n";
     tex += "\\end{tikzpicture}\n";

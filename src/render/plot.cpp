@@ -295,7 +295,10 @@ Layout lay_out(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle
     return L;
 }
 
-void stroke_series(cairo_t* cr, const Series& s, const Frame& f) {
+thread_local PlotRecorder* recorder = nullptr;
+
+// `drawn`, when given, receives the points stroked (a recorder's copy).
+void stroke_series(cairo_t* cr, const Series& s, const Frame& f, DrawnSeries* drawn) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     if (s.line_width > 0.0 && n >= 2) {
         cairo_new_path(cr);
@@ -309,6 +312,7 @@ void stroke_series(cairo_t* cr, const Series& s, const Frame& f) {
             if (pen_down) cairo_line_to(cr, x, y);
             else cairo_move_to(cr, x, y);
             pen_down = true;
+            if (drawn != nullptr) drawn->x.push_back(x), drawn->y.push_back(y);
         }
         set_colour(cr, s.colour);
         set_dash(cr, s.dash);
@@ -589,6 +593,9 @@ Margins plot_margins(cairo_t* cr, const Plot& plot, const Rect& outer, const Plo
     return lay_out(cr, plot, outer, style, {}, plot.headroom).margins;
 }
 
+PlotRecorder::PlotRecorder() : previous_(recorder) { recorder = this; }
+PlotRecorder::~PlotRecorder() { recorder = previous_; }
+
 Frame draw_plot(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle& style, const Margins& margins) {
     // Room above the data until the legend and notes cover none of it (an automatic y range only).
     Layout L = lay_out(cr, plot, outer, style, margins, plot.headroom);
@@ -632,7 +639,20 @@ Frame draw_plot(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyl
         plot.underlay(cr, f);
         cairo_restore(cr);
     }
-    for (const Series& s : plot.series) stroke_series(cr, s, f);
+    DrawnPlot* drawn = nullptr;
+    if (recorder != nullptr) {
+        drawn = &recorder->plots_.emplace_back();
+        drawn->frame = f;
+        drawn->panel_label = plot.panel_label;
+        drawn->x_label = plot.x.label;
+        drawn->y_label = plot.y.label;
+        if (L.has_notes) drawn->notes = plot.notes;
+    }
+    for (const Series& s : plot.series) {
+        DrawnSeries* line = nullptr;
+        if (drawn != nullptr) line = &drawn->series.emplace_back(DrawnSeries{s.label, s.colour, s.dash, {}, {}});
+        stroke_series(cr, s, f, line);
+    }
     for (double x : plot.x_markers) {
         set_colour(cr, kAxisColour);
         set_dash(cr, kDotted);

@@ -128,6 +128,35 @@ Rect draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, double x,
                  const PlotStyle& style, bool framed = false);
 std::vector<LegendEntry> legend_entries(const std::vector<Series>& series);
 
+// What draw_plot drew, for tests that read a figure's data back: while a PlotRecorder lives, every
+// draw_plot on its thread appends the frame it laid out and, per series, the points it passed to Cairo (in
+// the user space of the frame: map them back with the frame to get data), and the notes it set.
+struct DrawnSeries {
+    std::string label;
+    Colour colour;
+    Dash dash;
+    std::vector<double> x, y;  // [pt], as stroked: finite points only
+};
+struct DrawnPlot {
+    Frame frame;
+    std::string panel_label, x_label, y_label;
+    std::vector<DrawnSeries> series;
+    std::vector<std::string> notes;  // empty when the plot had none or no room for them
+};
+class PlotRecorder {
+public:
+    PlotRecorder();
+    ~PlotRecorder();
+    PlotRecorder(const PlotRecorder&) = delete;
+    PlotRecorder& operator=(const PlotRecorder&) = delete;
+    const std::vector<DrawnPlot>& plots() const { return plots_; }
+
+private:
+    friend Frame draw_plot(cairo_t*, const Plot&, const Rect&, const PlotStyle&, const Margins&);
+    std::vector<DrawnPlot> plots_;
+    PlotRecorder* previous_;
+};
+
 // Drawing helpers shared with the figures.
 void set_colour(cairo_t* cr, const Colour& colour, double alpha = 1.0);
 void set_dash(cairo_t* cr, const Dash& dash);

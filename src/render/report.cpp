@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "figures.hpp"
+#include "numbers.hpp"
 
 namespace equibal::render {
 
@@ -67,50 +68,45 @@ string unit_text(const string& unit) {
 
 Rich bracket_unit(const string& unit) { return Rich().number("[" + unit_text(unit) + "]"); }
 
-double peak_abs(const std::vector<double>& values) {
-    double peak = 0.0;
-    for (double v : values) peak = std::max(peak, std::abs(v));
-    return peak;
+// A change as a signed percentage ("−65.93 %", "+61.15 %"), "unchanged", or "from zero" (summary.hpp).
+Rich change_cell(const Change& c) {
+    if (c.trend == Trend::Unchanged) return Rich("unchanged");
+    if (std::isnan(c.percent)) return Rich("from zero");
+    return Rich().number(signed_percent(c.percent));
 }
 
-// RMS over the states without the last (the same pose as the first), as the description's RMS.
-double rms_of(const std::vector<double>& values) {
-    if (values.size() < 2) return values.empty() ? 0.0 : std::abs(values[0]);
-    double sum = 0.0;
-    for (std::size_t i = 0; i + 1 < values.size(); ++i) sum += values[i] * values[i];
-    return std::sqrt(sum / static_cast<double>(values.size() - 1));
-}
-
-// 100 (1 - after / before), or nullopt when `before` is rounding (then no reduction can be stated).
-std::optional<double> reduction(double before, double after, double scale) {
-    if (!(before > 1e-9 * scale)) return std::nullopt;
-    return 100.0 * (1.0 - after / before);
-}
-
-std::optional<double> change(double before, double after, double scale) {
-    if (!(before > 1e-9 * scale)) return std::nullopt;
-    return 100.0 * (after / before - 1.0);
-}
-
-Rich percent_or_dash(std::optional<double> p) { return p ? Rich().number(format_percent(*p)) : Rich("\u2013"); }
-Rich change_or_dash(std::optional<double> p) { return p ? Rich().number(signed_percent(*p)) : Rich("\u2013"); }
-
-// `value`, or "= 0" when it is rounding: below 1e-9 of `scale` (the size the quantity has in this problem).
-// Digits of rounding say nothing and change with every solver change.
+// `value`, or "≈ 0" when it is rounding by the summary's one rule (summary.hpp): digits of rounding say
+// nothing and change with every solver change.
+Rich approx_zero() { return Rich().math(M::row({M::mo("\u2248"), M::mn("0")})); }
 Rich value_or_zero(double value, double scale, int digits = 6) {
-    if (scale > 0.0 && std::abs(value) <= 1e-9 * scale) return Rich().math(M::row({M::mo("\u2248"), M::mn("0")}));
+    if (scale > 0.0 && std::abs(value) <= kRoundingFraction * scale) return approx_zero();
     return significant(value, digits);
 }
+Rich value_of(const SeriesSummary& q, double value, int digits = 6) { return value_or_zero(value, q.scale, digits); }
 
-// The scales of the shaking force and torque: m l2 omega^2 and m l2^2 omega^2, with l2 the longest link.
-struct ShakingScales {
-    double force, torque;
-};
-ShakingScales shaking_scales(const Solution& s) {
-    double length = 0.0;
-    for (const Link& l : s.links) length = std::max(length, l.length);
-    const double force = s.total_mass * length * s.omega * s.omega;
-    return {force, force * length};
+// "reduced by 65.93 %", "increased by 61.15 %", "unchanged": a change in words, the number set as a number.
+Rich change_phrase(const Change& c) {
+    const ChangeWords w = change_words(c);
+    Rich r(w.verb);
+    if (w.amount.rfind("by ", 0) == 0) r.text(" by ").number(w.amount.substr(3));
+    else if (!w.amount.empty()) r.text(" " + w.amount);
+    return r;
+}
+
+// The note under the tables that states the rules once.
+Rich rounding_rule_note() {
+    return Rich("Changes are 100 (balanced / initial \u2212 1), negative for a fall, truncated to two decimals so "
+                "that 99.999 % does not print as 100 %; below 0.01 % a change counts as unchanged. ")
+        .append(approx_zero())
+        .text(": zero to rounding, at most ")
+        .math(M::sup(M::mn("10"), M::mn("\u22129")))
+        .text(" of ")
+        .math(M::row({M::mi("m"), M::mi("L"), M::sup(omega(), M::mn("2"))}))
+        .text(" for a force and of ")
+        .math(M::row({M::mi("m"), M::sup(M::mi("L"), M::mn("2")), M::sup(omega(), M::mn("2"))}))
+        .text(" for a moment (")
+        .math(M::mi("L"))
+        .text(" the longest link); a change from such a value is not a ratio.");
 }
 
 const JointInfo* motor_of(const Solution& s) {
@@ -135,31 +131,24 @@ Rich subtitle_of(const Solution& s, const ReportInputs& in) {
 
 std::vector<Rich> highlights_of(const Solution& s) {
     std::vector<Rich> out;
-    struct Line {
-        Rich what;
-        double initial, balanced, reduction;
-        const char* unit;
+    const std::pair<Rich, const SeriesSummary*> lines[] = {
+        {Rich("Peak shaking torque"), &s.summary.torque},
+        {Rich("Peak shaking force along ").math(M::mi("x")), &s.summary.force_x},
+        {Rich("Peak shaking force along ").math(M::mi("y")), &s.summary.force_y},
     };
-    const Line lines[] = {
-        {Rich("Peak shaking torque"), s.initial.peak.torque, s.balanced.peak.torque, s.reduction_percent.torque, "N m"},
-        {Rich("Peak shaking force along ").math(M::mi("x")), s.initial.peak.force_x, s.balanced.peak.force_x,
-         s.reduction_percent.force_x, "N"},
-        {Rich("Peak shaking force along ").math(M::mi("y")), s.initial.peak.force_y, s.balanced.peak.force_y,
-         s.reduction_percent.force_y, "N"},
-    };
-    const ShakingScales scales = shaking_scales(s);
-    for (std::size_t k = 0; k < 3; ++k) {
-        const Line& l = lines[k];
-        const double scale = k == 0 ? scales.torque : scales.force;
+    for (const auto& [what, q] : lines) {
         Rich r;
-        r.append(l.what)
-            .text(": ")
-            .append(significant(l.initial))
-            .text(" \u2192 ")
-            .append(value_or_zero(l.balanced, scale))
-            .text(" " + unit_text(l.unit) + ", reduced by ")
-            .number(format_percent(l.reduction))
-            .text(".");
+        r.append(what).text(": ");
+        if (q->rounding(q->initial.peak) && q->rounding(q->balanced.peak)) {
+            r.text("zero to rounding in both designs.");
+        } else {
+            r.append(value_of(*q, q->initial.peak))
+                .text(" \u2192 ")
+                .append(value_of(*q, q->balanced.peak))
+                .text(" " + unit_text(q->unit) + ", ")
+                .append(change_phrase(q->peak_change))
+                .text(".");
+        }
         out.push_back(std::move(r));
     }
     Rich objective;
@@ -493,58 +482,78 @@ Table shaking_table(const Solution& s, bool paper_case) {
     t.title = "Table 3: shaking torque and force";
     t.caption
         .text(
-            "Table 3. The shaking screw (Eq. 5): peak (largest absolute value over the turn) and RMS, initial "
-            "and balanced, and the reduction")
-        .text(paper_case ? ", beside the reductions the paper reports (Sec. 4)." : ".");
-    t.header = {Rich("Quantity"), Rich("Peak, initial"), Rich("Peak, balanced"), Rich("Reduction")};
+            "Table 3. The shaking screw (Eq. 5): peak (largest absolute value over the turn) and RMS (over one "
+            "turn, each pose once), initial and balanced, and their changes")
+        .text(paper_case ? ", beside the reductions the paper reports (Sec. 4), as changes." : ".");
+    t.header = {Rich("Quantity"), Rich("Peak, initial"), Rich("Peak, balanced"), Rich("Change")};
     t.align = "lrrr";
     if (paper_case) {
         t.header.push_back(Rich("Paper"));
         t.align += "r";
     }
-    for (const char* h : {"RMS, initial", "RMS, balanced", "Reduction"}) t.header.push_back(Rich(h));
+    for (const char* h : {"RMS, initial", "RMS, balanced", "Change"}) t.header.push_back(Rich(h));
     t.align += "rrr";
-    // The scales below which a value is rounding, as the description's reductions use.
-    const ShakingScales scales = shaking_scales(s);
-    const double force_scale = scales.force, torque_scale = scales.torque;
     struct Q {
         Rich name;
-        const char* unit;
-        double peak_i, peak_b, reduction, rms_i, rms_b, scale;
-        std::string_view paper;
+        const SeriesSummary& summary;
+        std::string_view paper;  // the reduction the paper prints [%]
     };
     const Q rows[] = {
-        {Rich("Torque ").math(tau_sh()), "N m", s.initial.peak.torque, s.balanced.peak.torque,
-         s.reduction_percent.torque, s.initial.rms.torque, s.balanced.rms.torque, torque_scale, paper.torque_reduction},
-        {Rich("Force ").math(F_sh("x")), "N", s.initial.peak.force_x, s.balanced.peak.force_x,
-         s.reduction_percent.force_x, s.initial.rms.force_x, s.balanced.rms.force_x, force_scale,
-         paper.force_x_reduction},
-        {Rich("Force ").math(F_sh("y")), "N", s.initial.peak.force_y, s.balanced.peak.force_y,
-         s.reduction_percent.force_y, s.initial.rms.force_y, s.balanced.rms.force_y, force_scale,
-         paper.force_y_reduction},
+        {Rich("Torque ").math(tau_sh()), s.summary.torque, paper.torque_reduction},
+        {Rich("Force ").math(F_sh("x")), s.summary.force_x, paper.force_x_reduction},
+        {Rich("Force ").math(F_sh("y")), s.summary.force_y, paper.force_y_reduction},
     };
     for (const Q& q : rows) {
-        std::vector<Rich> cells = {Rich(q.name).text(" ").append(bracket_unit(q.unit)),
-                                   value_or_zero(q.peak_i, q.scale), value_or_zero(q.peak_b, q.scale),
-                                   Rich().number(format_percent(q.reduction))};
-        if (paper_case) cells.push_back(Rich().number(string(q.paper) + "\u2009%"));
-        cells.push_back(value_or_zero(q.rms_i, q.scale));
-        cells.push_back(value_or_zero(q.rms_b, q.scale));
-        cells.push_back(percent_or_dash(reduction(q.rms_i, q.rms_b, q.scale)));
+        const SeriesSummary& v = q.summary;
+        std::vector<Rich> cells = {Rich(q.name).text(" ").append(bracket_unit(v.unit)), value_of(v, v.initial.peak),
+                                   value_of(v, v.balanced.peak), change_cell(v.peak_change)};
+        if (paper_case) cells.push_back(Rich().number(string(kMinus) + string(q.paper) + "\u2009%"));
+        cells.push_back(value_of(v, v.initial.rms));
+        cells.push_back(value_of(v, v.balanced.rms));
+        cells.push_back(change_cell(v.rms_change));
         t.rows.push_back(row_of(std::move(cells)));
     }
-    t.notes.push_back(
-        Rich("Reductions are 100 (1 \u2212 balanced / initial), truncated to two decimals so that "
-             "99.999 % does not print as 100 %; a peak that is only rounding counts as no reduction. ")
-            .math(M::row({M::mo("\u2248"), M::mn("0")}))
-            .text(": zero to rounding, below ")
-            .math(M::sup(M::mn("10"), M::mn("-9")))
-            .text(" of ")
-            .math(M::row({M::mi("m"), M::sym("l", "2"), M::sup(omega(), M::mn("2"))}))
-            .text(" for a force and of ")
-            .math(M::row({M::mi("m"), M::subsup(M::mi("l"), M::mn("2"), M::mn("2")), M::sup(omega(), M::mn("2"))}))
-            .text(" for a torque."));
+    t.notes.push_back(rounding_rule_note());
     return t;
+}
+
+// "the force along x", set as text with the axis as a formula.
+Rich force_along(const char* axis) { return Rich("the force along ").math(M::mi(axis)); }
+
+// What shaking force remains: the component with the larger balanced peak, in newtons (what a reader
+// feels), with its share of its initial peak. Along the slide, that is the reciprocating mass, which
+// moving mass within the links cannot cancel.
+Rich remaining_force(const Solution& s) {
+    const SeriesSummary &x = s.summary.force_x, &y = s.summary.force_y;
+    if (x.rounding(x.balanced.peak) && y.rounding(y.balanced.peak))
+        return Rich("No shaking force is left: both its components are zero to rounding in the balanced design.");
+    const bool along_x = x.balanced.peak >= y.balanced.peak;
+    const SeriesSummary& q = along_x ? x : y;
+    bool along_slide = false;
+    for (const Guide& g : s.guides)
+        along_slide = along_slide || (along_x ? std::abs(g.direction.x()) >= std::abs(g.direction.y())
+                                              : std::abs(g.direction.y()) > std::abs(g.direction.x()));
+    Rich r;
+    r.text("The larger part of the shaking force left is ")
+        .append(force_along(along_x ? "x" : "y"))
+        .text(", with a peak of ")
+        .append(value_of(q, q.balanced.peak, 4))
+        .text(" N");
+    if (q.rounding(q.initial.peak)) {
+        r.text(", where the initial design had none");
+    } else {
+        const double kept = 100.0 * q.balanced.peak / q.initial.peak;
+        r.text(" (").number(unsigned_percent(kept)).text(" of its initial peak");
+        r.text(q.peak_change.trend == Trend::Rise ? ": balancing for this " : ")");
+        if (q.peak_change.trend == Trend::Rise) r.math(nu()).text(" raised it)");
+    }
+    if (along_slide && q.peak_change.trend != Trend::Rise)
+        r.text(
+            ", along the slide: redistributing mass within the links can move their centres of mass but not the "
+            "mass that reciprocates with the slider.");
+    else
+        r.text(".");
+    return r;
 }
 
 std::vector<Block> shaking_text(const Solution& s, bool paper_case) {
@@ -556,36 +565,18 @@ std::vector<Block> shaking_text(const Solution& s, bool paper_case) {
         .math(M::sub(z_bold(), M::mn("0")))
         .text(" to ")
         .append(significant(s.balanced.objective))
-        .text(" at the optimum. RMS values are over one turn (the repeated last state left out).");
+        .text(" at the optimum. RMS values are over one turn, each pose once: of the " + std::to_string(s.states) +
+              " states from 0\u00B0 to 360\u00B0, the last, the same pose as the first, is left out.");
     b.push_back(paragraph(std::move(r)));
-    // What remains: the component with the largest balanced peak relative to its initial one. Along the
-    // slide, that is the reciprocating mass, which moving mass within the links cannot cancel.
-    const double kept_x = s.initial.peak.force_x > 0 ? s.balanced.peak.force_x / s.initial.peak.force_x : 0.0;
-    const double kept_y = s.initial.peak.force_y > 0 ? s.balanced.peak.force_y / s.initial.peak.force_y : 0.0;
-    const bool along_x = kept_x >= kept_y;
-    bool along_slide = false;
-    for (const Guide& g : s.guides)
-        along_slide = along_slide || (along_x ? std::abs(g.direction.x()) >= std::abs(g.direction.y())
-                                              : std::abs(g.direction.y()) > std::abs(g.direction.x()));
-    Rich rest;
-    rest.text("The largest part left is the force along ")
-        .math(M::mi(along_x ? "x" : "y"))
-        .text(" (" + fixed(100.0 * std::max(kept_x, kept_y), 1) + " % of its initial peak)");
-    if (along_slide)
-        rest.text(
-            ", the direction of the slide: redistributing mass within the links can move their centres of mass "
-            "but not the mass that reciprocates with the slider.");
-    else
-        rest.text(".");
-    b.push_back(paragraph(std::move(rest)));
+    b.push_back(paragraph(remaining_force(s)));
     if (paper_case) {
         Rich p;
-        p.text("The paper reports reductions of 99.99, 65.93 and 98.7 % for its case (Sec. 4); this run's are ")
-            .number(format_percent(s.reduction_percent.torque))
+        p.text("The paper reports reductions of 99.99, 65.93 and 98.7 % for its case (Sec. 4); this run's peaks are ")
+            .append(change_phrase(s.summary.torque.peak_change))
             .text(", ")
-            .number(format_percent(s.reduction_percent.force_x))
+            .append(change_phrase(s.summary.force_x.peak_change))
             .text(" and ")
-            .number(format_percent(s.reduction_percent.force_y))
+            .append(change_phrase(s.summary.force_y.peak_change))
             .text(".");
         b.push_back(paragraph(std::move(p)));
     }
@@ -603,19 +594,19 @@ FigureItem fig3_item(const Solution& s) {
         .math(M::mi("y"))
         .text(
             " (c) components of the shaking force over one turn, initial design dashed, balanced solid, as in "
-            "the paper's Fig. 3. Look for how far each solid curve lies inside its dashed one: the peaks fall by ")
-        .number(format_percent(s.reduction_percent.torque))
-        .text(", ")
-        .number(format_percent(s.reduction_percent.force_x))
-        .text(" and ")
-        .number(format_percent(s.reduction_percent.force_y))
-        .text(".");
+            "the paper's Fig. 3. Look for how far each solid curve lies inside its dashed one: the peaks are ")
+        .append(change_phrase(s.summary.torque.peak_change))
+        .text(" (a), ")
+        .append(change_phrase(s.summary.force_x.peak_change))
+        .text(" (b) and ")
+        .append(change_phrase(s.summary.force_y.peak_change))
+        .text(" (c).");
     return {"fig3", std::move(c)};
 }
 
 std::vector<FigureItem> other_figure_items(const Solution& s) {
     std::vector<FigureItem> out;
-    const bool x_dominates = s.balanced.peak.force_x >= s.balanced.peak.force_y;
+    const bool x_dominates = s.summary.force_x.balanced.peak >= s.summary.force_y.balanced.peak;
     out.push_back(
         {"shaking_force_polar",
          Rich()
@@ -652,43 +643,73 @@ std::vector<FigureItem> other_figure_items(const Solution& s) {
 
 bool same_value(double a, double b, double scale) { return std::abs(a - b) <= 1e-6 * scale + 1e-12; }
 
+// One optimum of the trade-off as the text compares them: the swept ones and, when its nu is not among
+// them, this run's own.
+struct TradeOffPoint {
+    double nu, rms4, rms5;
+};
+
+// "ν = 0.3", "ν = 0.3 and 0.5", "ν = 0.3, 0.4 and 0.5", or "ν = 0.3 to 0.9" for a run of neighbours.
+Rich nu_values(const std::vector<double>& values, bool neighbours) {
+    Rich r;
+    r.math(M::row({nu(), M::mo("="), M::mn(input_number(values.front()))}));
+    if (values.size() > 2 && neighbours) return r.text(" to ").math(M::mn(input_number(values.back())));
+    for (std::size_t i = 1; i < values.size(); ++i)
+        r.text(i + 1 == values.size() ? " and " : ", ").math(M::mn(input_number(values[i])));
+    return r;
+}
+
 std::vector<Block> pareto_text(const Solution& s, const std::vector<ParetoPoint>& front) {
     std::vector<Block> b;
     if (front.empty()) return b;
-    double best4 = std::numeric_limits<double>::infinity(), best5 = best4, worst4 = 0.0, worst5 = 0.0;
+    const ParetoPoint* chosen = nullptr;
+    std::vector<TradeOffPoint> points;
     for (const ParetoPoint& p : front) {
-        best4 = std::min(best4, p.rms_force_coefficient);
-        best5 = std::min(best5, p.rms_torque_coefficient);
-        worst4 = std::max(worst4, p.rms_force_coefficient);
-        worst5 = std::max(worst5, p.rms_torque_coefficient);
+        points.push_back({p.nu, p.rms_force_coefficient, p.rms_torque_coefficient});
+        if (std::abs(p.nu - s.nu) < 1e-12) chosen = &p;
+    }
+    if (chosen == nullptr) points.push_back({s.nu, s.balanced.rms_force_coefficient, s.balanced.rms_torque_coefficient});
+    std::sort(points.begin(), points.end(), [](const TradeOffPoint& a, const TradeOffPoint& c) { return a.nu < c.nu; });
+    double best4 = std::numeric_limits<double>::infinity(), best5 = best4, worst4 = 0.0, worst5 = 0.0;
+    for (const TradeOffPoint& p : points) {
+        best4 = std::min(best4, p.rms4);
+        best5 = std::min(best5, p.rms5);
+        worst4 = std::max(worst4, p.rms4);
+        worst5 = std::max(worst5, p.rms5);
     }
     const double scale4 = std::max(worst4, 1e-300), scale5 = std::max(worst5, 1e-300);
-    auto value = [](double v, double scale) { return v <= 1e-9 * scale ? Rich("0 (to rounding)") : significant(v, 4); };
-    // The optima that reach both least RMS coefficients at once (the utopia point).
-    std::vector<const ParetoPoint*> ideal;
-    for (const ParetoPoint& p : front)
-        if (same_value(p.rms_force_coefficient, best4, scale4) && same_value(p.rms_torque_coefficient, best5, scale5))
-            ideal.push_back(&p);
+    auto value = [](double v, double scale) {
+        return v <= kRoundingFraction * scale ? Rich("0 (to rounding)") : significant(v, 4);
+    };
+    // The optima that reach both least RMS coefficients at once (the utopia point), and whether they are
+    // neighbours in nu.
+    std::vector<double> ideal;
+    std::size_t first_ideal = points.size(), last_ideal = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (same_value(points[i].rms4, best4, scale4) && same_value(points[i].rms5, best5, scale5)) {
+            ideal.push_back(points[i].nu);
+            first_ideal = std::min(first_ideal, i);
+            last_ideal = i;
+        }
+    const bool neighbours = !ideal.empty() && last_ideal - first_ideal + 1 == ideal.size();
+    const bool this_run_ideal = same_value(s.balanced.rms_force_coefficient, best4, scale4) &&
+                                same_value(s.balanced.rms_torque_coefficient, best5, scale5);
     Rich intro;
     intro.text("Each point is the optimum for one ")
         .math(nu())
         .text(" of " + std::to_string(front.size()) + " from 0 to 1 (")
         .italic("equibal sweep")
-        .text("), placed by the RMS over the turn of its force coefficient ")
+        .text("), placed by the RMS over the states of Eq. 8 of its force coefficient ")
         .math(Pi(4))
         .text(" and torque coefficient ")
         .math(Pi(5))
-        .text(". Optima that coincide are labelled together; this run's ")
+        .text(". Optima that coincide to the printed digits are labelled together; this run's ")
         .math(nu())
-        .text(" is ringed.");
+        .text(chosen != nullptr ? " is ringed." : ", not one of them, is drawn as a point of its own.");
     b.push_back(paragraph(std::move(intro)));
     Rich what;
-    if (!ideal.empty()) {
-        what.text("For ")
-            .math(M::row({nu(), M::mo("="), M::mn(input_number(ideal.front()->nu))}))
-            .text(ideal.size() > 1 ? " to " : "");
-        if (ideal.size() > 1) what.math(M::mn(input_number(ideal.back()->nu)));
-        what.text(" the optimum reaches the least RMS ")
+    if (ideal.size() == points.size() && points.size() > 1) {
+        what.text("Every optimum reaches the least RMS ")
             .math(Pi(4))
             .text(" (")
             .append(value(best4, scale4))
@@ -696,9 +717,23 @@ std::vector<Block> pareto_text(const Solution& s, const std::vector<ParetoPoint>
             .math(Pi(5))
             .text(" (")
             .append(value(best5, scale5))
-            .text(") of the whole front at once: force and moment balancing do not compete there, so the choice of ")
+            .text(") at once: force and moment balancing do not compete here, and ")
             .math(nu())
-            .text(" within that range does not matter. ");
+            .text(" does not matter. ");
+    } else if (!ideal.empty()) {
+        what.text("For ")
+            .append(nu_values(ideal, neighbours))
+            .text(" the optimum reaches the least RMS ")
+            .math(Pi(4))
+            .text(" (")
+            .append(value(best4, scale4))
+            .text(") and the least RMS ")
+            .math(Pi(5))
+            .text(" (")
+            .append(value(best5, scale5))
+            .text(") of all these optima at once: there force and moment balancing do not compete")
+            .text(neighbours && ideal.size() > 1 ? ", so the choice of " : ". ");
+        if (neighbours && ideal.size() > 1) what.math(nu()).text(" within that range does not matter. ");
     } else {
         what.text("No optimum reaches both least coefficients at once: lowering RMS ")
             .math(Pi(5))
@@ -735,9 +770,6 @@ std::vector<Block> pareto_text(const Solution& s, const std::vector<ParetoPoint>
     }
     b.push_back(paragraph(std::move(what)));
     // Where this run's nu sits.
-    const ParetoPoint* chosen = nullptr;
-    for (const ParetoPoint& p : front)
-        if (std::abs(p.nu - s.nu) < 1e-12) chosen = &p;
     Rich here;
     here.text("This run's ")
         .math(M::row({nu(), M::mo("="), M::mn(input_number(s.nu))}))
@@ -749,20 +781,18 @@ std::vector<Block> pareto_text(const Solution& s, const std::vector<ParetoPoint>
         .math(Pi(5))
         .text(" ")
         .append(value(s.balanced.rms_torque_coefficient, scale5));
-    if (chosen == nullptr) {
-        here.text("; it is not one of the swept values.");
-    } else if (std::find(ideal.begin(), ideal.end(), chosen) != ideal.end()) {
+    if (this_run_ideal) {
         here.text(": nothing is given up in either coefficient.");
     } else {
         here.text(": ")
-            .append(change_or_dash(change(best4, chosen->rms_force_coefficient, scale4)))
-            .text(" in RMS ")
+            .append(value(s.balanced.rms_force_coefficient - best4, scale4))
+            .text(" above the least RMS ")
             .math(Pi(4))
             .text(" and ")
-            .append(value(chosen->rms_torque_coefficient - best5, scale5))
+            .append(value(s.balanced.rms_torque_coefficient - best5, scale5))
             .text(" above the least RMS ")
             .math(Pi(5))
-            .text(" of the front.");
+            .text(" of these optima.");
     }
     b.push_back(paragraph(std::move(here)));
     return b;
@@ -774,7 +804,7 @@ Table pareto_table(const Solution& s, const std::vector<ParetoPoint>& front) {
     t.title = "Table 4: the optima over \u03BD";
     t.caption.text("Table 4. The optima of the sweep over ")
         .math(nu())
-        .text(" (pareto.csv): objective, RMS coefficients and the peak reductions; this run's ")
+        .text(" (pareto.csv): objective, RMS coefficients and the changes of the peaks; this run's ")
         .math(nu())
         .text(" marked.");
     t.header = {Rich().math(nu()),     Rich().math(M::mi("f")), Rich("RMS ").math(Pi(4)), Rich("RMS ").math(Pi(5)),
@@ -790,15 +820,15 @@ Table pareto_table(const Solution& s, const std::vector<ParetoPoint>& front) {
         t.rows.push_back(
             row_of({Rich().number(input_number(p.nu)), value_or_zero(p.objective, most_f),
                     value_or_zero(p.rms_force_coefficient, most4), value_or_zero(p.rms_torque_coefficient, most5),
-                    Rich().number(format_percent(p.reduction_percent.torque)),
-                    Rich().number(format_percent(p.reduction_percent.force_x)),
-                    Rich().number(format_percent(p.reduction_percent.force_y))},
+                    change_cell(p.torque_change), change_cell(p.force_x_change), change_cell(p.force_y_change)},
                    std::abs(p.nu - s.nu) < 1e-12));
     }
-    t.notes.push_back(Rich("The last three columns are the peak reductions of the shaking torque and force. ")
-                          .math(M::row({M::mo("\u2248"), M::mn("0")}))
-                          .text(": zero to rounding, below ")
-                          .math(M::sup(M::mn("10"), M::mn("-9")))
+    t.notes.push_back(Rich("The last three columns are the changes of the peak shaking torque and force from ")
+                          .math(M::sub(z_bold(), M::mn("0")))
+                          .text(" to each optimum, by the rules of Table 3. In the other columns, ")
+                          .append(approx_zero())
+                          .text(" is zero to rounding, at most ")
+                          .math(M::sup(M::mn("10"), M::mn("\u22129")))
                           .text(" of the column's largest value."));
     return t;
 }
@@ -806,137 +836,132 @@ Table pareto_table(const Solution& s, const std::vector<ParetoPoint>& front) {
 // ---------------------------------------------------------------------------------------------------------
 // What balancing costs the bearings and the motor
 
-struct JointPeaks {
-    const JointInfo* joint;
-    double initial, balanced;  // peak force magnitude [N] (or |torque| for the motor)
-    double rms_initial, rms_balanced;
-    std::optional<double> change;
-};
-
-std::vector<JointPeaks> joint_peaks(const Solution& s) {
-    std::vector<JointPeaks> out;
-    const ShakingScales scales = shaking_scales(s);
-    const double force_scale = scales.force, l2 = scales.torque / scales.force;
-    for (std::size_t j = 0; j < s.joints.size(); ++j) {
-        const JointInfo& info = s.joints[j];
-        const JointLoadSeries& a = s.initial.joint_loads[j];
-        const JointLoadSeries& b = s.balanced.joint_loads[j];
-        JointPeaks p{&info, 0, 0, 0, 0, std::nullopt};
-        const bool motor = info.kind == "motor";
-        const std::vector<double>& series_a = motor ? a.components[0] : a.force_magnitude;
-        const std::vector<double>& series_b = motor ? b.components[0] : b.force_magnitude;
-        p.initial = peak_abs(series_a);
-        p.balanced = peak_abs(series_b);
-        p.rms_initial = rms_of(series_a);
-        p.rms_balanced = rms_of(series_b);
-        p.change = change(p.initial, p.balanced, motor ? force_scale * l2 : force_scale);
-        out.push_back(p);
-    }
-    return out;
-}
-
 Table loads_table(const Solution& s) {
     Table t;
     t.id = "table-5";
     t.title = "Table 5: joint loads and motor torque";
     t.caption.text(
-        "Table 5. Joint loads and motor torque: peak and RMS over the turn, initial and balanced, and the "
-        "change of the peak (the force's magnitude at a joint, the torque of the motor).");
-    t.header = {Rich("Joint"),  Rich("Acts"),         Rich("Peak, initial"), Rich("Peak, balanced"),
-                Rich("Change"), Rich("RMS, initial"), Rich("RMS, balanced"), Rich("Unit")};
-    t.align = "llrrrrrl";
-    for (const JointPeaks& p : joint_peaks(s)) {
-        const JointInfo& j = *p.joint;
-        const bool motor = j.kind == "motor";
+        "Table 5. Joint loads and motor torque: peak and RMS (over one turn, each pose once), initial and "
+        "balanced, and their changes (the force's magnitude at a joint, the torque of the motor).");
+    t.header = {Rich("Joint"),        Rich("Acts"),          Rich("Peak, initial"), Rich("Peak, balanced"), Rich("Change"),
+                Rich("RMS, initial"), Rich("RMS, balanced"), Rich("Change"),        Rich("Unit")};
+    t.align = "llrrrrrrl";
+    for (std::size_t k = 0; k < s.joints.size(); ++k) {
+        const JointInfo& j = s.joints[k];
+        const SeriesSummary& q = s.summary.joints[k];
         Rich name = Rich().math(M::mi(j.name));
-        name.text(motor ? " (motor)" : j.kind == "prismatic" ? " (slide)" : "");
-        t.rows.push_back(row_of({name, Rich(j.from + " on " + j.to), significant(p.initial), significant(p.balanced),
-                                 change_or_dash(p.change), significant(p.rms_initial), significant(p.rms_balanced),
-                                 Rich().number(motor ? unit_text("N m") : "N")}));
+        name.text(j.kind == "motor" ? " (motor)" : j.kind == "prismatic" ? " (slide)" : "");
+        t.rows.push_back(row_of({name, Rich(j.from + " on " + j.to), value_of(q, q.initial.peak),
+                                 value_of(q, q.balanced.peak), change_cell(q.peak_change), value_of(q, q.initial.rms),
+                                 value_of(q, q.balanced.rms), change_cell(q.rms_change),
+                                 Rich().number(unit_text(q.unit))}));
     }
     t.notes.push_back(
         Rich("Each load is the action of the first body on the second; the slide's couple is left out "
-             "(its force is normal to the slide)."));
+             "(its force is normal to the slide). Changes and ")
+            .append(approx_zero())
+            .text(" as in Table 3."));
     return t;
+}
+
+// "O (ground on crank, −65.93 %)": a joint and its change, for the sentences.
+Rich joint_change(const JointInfo& j, const Change& c) {
+    return Rich().math(M::mi(j.name)).text(" (" + j.from + " on " + j.to + ", ").append(change_cell(c)).text(")");
+}
+
+// "A, B and C" of joint changes.
+Rich joint_list(const Solution& s, const std::vector<std::size_t>& joints, bool rms = false) {
+    Rich r;
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+        if (i > 0) r.text(i + 1 == joints.size() ? " and " : ", ");
+        const SeriesSummary& q = s.summary.joints[joints[i]];
+        r.append(joint_change(s.joints[joints[i]], rms ? q.rms_change : q.peak_change));
+    }
+    return r;
+}
+
+// The joints (not the motor) whose peak, or RMS, has trend `t`, largest change first.
+std::vector<std::size_t> joints_with(const Solution& s, Trend t, bool rms = false) {
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < s.joints.size(); ++k) {
+        const Change& c = rms ? s.summary.joints[k].rms_change : s.summary.joints[k].peak_change;
+        if (s.joints[k].kind != "motor" && c.trend == t) out.push_back(k);
+    }
+    // A rise from zero (NaN) counts as the largest rise.
+    auto size = [&](std::size_t k) {
+        const Change& c = rms ? s.summary.joints[k].rms_change : s.summary.joints[k].peak_change;
+        return std::isnan(c.percent) ? std::numeric_limits<double>::infinity() : std::abs(c.percent);
+    };
+    std::stable_sort(out.begin(), out.end(), [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
+    return out;
 }
 
 std::vector<Block> loads_text(const Solution& s) {
     std::vector<Block> b;
-    const std::vector<JointPeaks> peaks = joint_peaks(s);
-    const JointPeaks* worst = nullptr;
-    const JointPeaks* best = nullptr;
-    const JointPeaks* motor = nullptr;
-    for (const JointPeaks& p : peaks) {
-        if (p.joint->kind == "motor") {
-            motor = &p;
-            continue;
-        }
-        if (!p.change) continue;
-        if (worst == nullptr || *p.change > *worst->change) worst = &p;
-        if (best == nullptr || *p.change < *best->change) best = &p;
+    const std::vector<std::size_t> rises = joints_with(s, Trend::Rise), falls = joints_with(s, Trend::Fall),
+                                   same = joints_with(s, Trend::Unchanged);
+    std::vector<Rich> sentences = {Rich("Balancing moves mass, and the bearings carry the inertia of the moved mass.")};
+    if (!rises.empty())
+        sentences.push_back(Rich("The peak load rises at ")
+                                .append(joint_list(s, rises))
+                                .text(rises.size() > 1 ? ", largest first." : "."));
+    else
+        sentences.push_back(Rich("No joint's peak load rises."));
+    if (falls.size() == 1)
+        sentences.push_back(Rich("It falls at ").append(joint_list(s, falls)).text("."));
+    else if (falls.size() > 1)
+        sentences.push_back(Rich("It falls most at ")
+                                .append(joint_list(s, {falls.front()}))
+                                .text(" and least at ")
+                                .append(joint_list(s, {falls.back()}))
+                                .text("."));
+    if (!same.empty()) {
+        Rich r(same.size() == 1 ? "The peak at " : "The peaks at ");
+        for (std::size_t i = 0; i < same.size(); ++i)
+            r.text(i == 0 ? "" : i + 1 == same.size() ? " and " : ", ").math(M::mi(s.joints[same[i]].name));
+        sentences.push_back(r.text(same.size() == 1 ? " is unchanged." : " are unchanged."));
     }
-    Rich r;
-    r.text("Balancing moves mass, and the bearings carry the inertia of the moved mass. ");
-    if (worst != nullptr && *worst->change > 0.0) {
-        r.text("The largest rise is at ")
-            .math(M::mi(worst->joint->name))
-            .text(" (" + worst->joint->from + " on " + worst->joint->to + "), whose peak goes from ")
-            .append(significant(worst->initial, 4))
-            .text(" to ")
-            .append(significant(worst->balanced, 4))
-            .text(" N (")
-            .number(signed_percent(*worst->change))
-            .text(")");
-        if (best != nullptr && best != worst && *best->change < 0.0) {
-            r.text("; the peak at ")
-                .math(M::mi(best->joint->name))
-                .text(" falls by ")
-                .number(format_percent(-*best->change));
-        }
-        r.text(". Bearings are rated for the balanced peaks of Table 5, not the initial ones.");
-    } else if (worst != nullptr) {
-        r.text("Here no joint's peak load rises: the largest change is ")
-            .number(signed_percent(*worst->change))
-            .text(" at ")
-            .math(M::mi(worst->joint->name))
-            .text(".");
-    }
+    if (!rises.empty()) sentences.push_back(Rich("Bearings are rated for the balanced peaks of Table 5, not the initial ones."));
     // A peak can fall while the load's RMS rises: the bearing's wear follows the RMS.
-    const JointPeaks* rms_rise = nullptr;
-    for (const JointPeaks& p : peaks) {
-        if (p.joint->kind == "motor" || !(p.rms_initial > 0.0)) continue;
-        const double rise = p.rms_balanced / p.rms_initial - 1.0;
-        if (rise > 0.005 && (rms_rise == nullptr || rise > rms_rise->rms_balanced / rms_rise->rms_initial - 1.0))
-            rms_rise = &p;
-    }
-    if (rms_rise != nullptr) {
-        r.text(" The RMS load, which the bearing's wear follows, does rise at ")
-            .math(M::mi(rms_rise->joint->name))
-            .text(": from ")
-            .append(significant(rms_rise->rms_initial, 4))
-            .text(" to ")
-            .append(significant(rms_rise->rms_balanced, 4))
-            .text(" N (")
-            .number(signed_percent(100.0 * (rms_rise->rms_balanced / rms_rise->rms_initial - 1.0)))
-            .text(").");
-    }
+    std::vector<std::size_t> rms_rises;
+    for (std::size_t k : joints_with(s, Trend::Rise, true))
+        if (s.summary.joints[k].peak_change.trend != Trend::Rise) rms_rises.push_back(k);
+    if (!rms_rises.empty())
+        sentences.push_back(Rich("The RMS load, which the bearing's wear follows, rises where the peak does not: at ")
+                                .append(joint_list(s, rms_rises, true))
+                                .text("."));
+    Rich r;
+    for (std::size_t i = 0; i < sentences.size(); ++i) r.text(i == 0 ? "" : " ").append(sentences[i]);
     b.push_back(paragraph(std::move(r)));
+    const JointInfo* motor = motor_of(s);
     if (motor != nullptr) {
+        const SeriesSummary& q = s.summary.motor_torque;
         Rich m;
+        if (q.rounding(q.initial.peak) && q.rounding(q.balanced.peak)) {
+            m.text("The motor's torque is zero to rounding in both designs: at these states the links need none.");
+            b.push_back(paragraph(std::move(m)));
+            return b;
+        }
         m.text("The motor's peak torque goes from ")
-            .append(significant(motor->initial, 4))
+            .append(value_of(q, q.initial.peak, 4))
             .text(" to ")
-            .append(significant(motor->balanced, 4))
+            .append(value_of(q, q.balanced.peak, 4))
             .text(" N\u2009m (")
-            .append(change_or_dash(motor->change))
+            .append(change_cell(q.peak_change))
             .text("), its RMS from ")
-            .append(significant(motor->rms_initial, 4))
+            .append(value_of(q, q.initial.rms, 4))
             .text(" to ")
-            .append(significant(motor->rms_balanced, 4))
-            .text(" N\u2009m; the peak power it must deliver at ")
+            .append(value_of(q, q.balanced.rms, 4))
+            .text(" N\u2009m (")
+            .append(change_cell(q.rms_change))
+            .text("). The largest power it delivers, the largest ")
+            .math(M::row({M::sub(M::mi("tau"), M::mi("m")), omega()}))
+            .text(" at ")
             .math(M::row({omega(), M::mo("="), M::mn(fixed(s.omega, 2))}))
-            .text(" rad/s is ")
-            .append(significant(motor->balanced * s.omega, 4))
+            .text(" rad/s, goes from ")
+            .append(value_or_zero(s.summary.peak_power_initial, q.scale * s.omega, 4))
+            .text(" to ")
+            .append(value_or_zero(s.summary.peak_power_balanced, q.scale * s.omega, 4))
             .text(
                 " W. With no friction and no load on the slider, its mean power over a turn is zero either way: the "
                 "torque only exchanges kinetic energy with the links.");
@@ -974,35 +999,10 @@ Table optimizer_table(const Solution& s) {
 
 }  // namespace
 
-std::string fixed(double value, int decimals) {
-    string s = fmt::format("{:.{}f}", value, decimals);
-    if (s.find_first_not_of("-0.") == string::npos && s[0] == '-') s.erase(0, 1);  // no "-0.000"
-    return minus_sign(s);
-}
-
 Rich significant(double value, int digits) {
-    Rich r;
-    if (value == 0.0 || !std::isfinite(value)) return r.number(value == 0.0 ? "0" : fmt::format("{}", value));
-    const double magnitude = std::abs(value);
-    if (magnitude >= 1e-3 && magnitude < 1e6) {
-        // %g turns to an exponent once the integer part has more digits than the precision: keep them all.
-        const int integer_digits = static_cast<int>(std::floor(std::log10(magnitude))) + 1;
-        return r.number(minus_sign(fmt::format("{:.{}g}", value, std::max(digits, integer_digits))));
-    }
-    // m x 10^e, with the exponent as a superscript.
-    int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
-    double mantissa = value / std::pow(10.0, exponent);
-    string m = fmt::format("{:.{}g}", mantissa, std::max(digits - 4, 2));
-    if (m == "10" || m == "-10") {  // rounding carried into the next power
-        ++exponent;
-        m = value < 0 ? "-1" : "1";
-    }
-    return r.math(M::row({M::mn(m), M::mo("x"), M::sup(M::mn("10"), M::mn(std::to_string(exponent)))}));
-}
-
-std::string signed_percent(double percent) {
-    const string number = fixed(std::abs(percent), 2);
-    return string(percent >= 0.005 ? "+" : percent <= -0.005 ? "\u2212" : "") + number + "\u2009%";
+    const SignificantParts p = significant_parts(value, digits);
+    if (p.exponent == 0) return Rich().number(p.mantissa);
+    return Rich().math(M::row({M::mn(p.mantissa), M::mo("x"), M::sup(M::mn("10"), M::mn(std::to_string(p.exponent)))}));
 }
 
 Report build_report(const ReportInputs& in) {
@@ -1066,7 +1066,9 @@ Report build_report(const ReportInputs& in) {
         Rich()
             .text("Every figure compares the initial design (vermillion, dashed) with the balanced one (blue, solid); "
                   "each is also written beside this report as PDF, SVG and PNG.")
-            .text(in.animation ? "" : " No animation was made in this run.")));
+            .text(in.animation ? ""
+                               : " No animation was made in this run: an animation.mp4 or animation.gif beside this "
+                                 "report is from an earlier run, not of these results.")));
     r.other_figures = other_figure_items(s);
 
     r.pareto = {"pareto", "The force\u2013moment trade-off", pareto_text(s, front)};

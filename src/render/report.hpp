@@ -13,6 +13,7 @@
 
 #include "core/solution.hpp"
 #include "core/values.hpp"
+#include "numbers.hpp"
 #include "report_text.hpp"
 
 namespace equibal::render {
@@ -143,10 +144,7 @@ Report build_report(const ReportInputs& inputs);
 // The figures the reports show, by name, in the order they appear: the writers need exactly these.
 std::vector<std::string> report_figure_names(const Report& report);
 
-// Number formats shared by the reports, exposed for tests. A real minus sign, no "-0".
-std::string fixed(double value, int decimals);
-// `digits` significant digits; beyond [1e-3, 1e6) as "3.1 x 10^-13" (Rich, with a superscript).
+// `digits` significant digits (numbers.hpp); beyond [1e-3, 1e6) as "3.1 x 10^-13" (Rich, with a superscript).
 Rich significant(double value, int digits = 6);
-std::string signed_percent(double percent);  // "+12.3 %", "-40.1 %" (two decimals)
 
 }  // namespace equibal::render
