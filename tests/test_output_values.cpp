@@ -405,6 +405,44 @@ TEST_CASE("report sentences: the force that remains, named by its newtons", "[re
     // Three states: y is rounding, x keeps its newtons; x is named.
     text = plain_of_markup(report_of(solved("paper", std::nullopt, 3)).shaking.text.at(1).paragraph.pango());
     CHECK_THAT(text, Catch::Matchers::Contains("the force along x"));
+    // No slider mass, a heavy crank and wide bounds: at nu = 0 the force is balanced completely.
+    const std::string links = R"(
+[mechanism]
+crank_length = 0.25
+coupler_length = 0.4
+speed_rpm = 500.0
+[design]
+lower = [0.0, -0.25, -0.25, 0.0, -0.4, -0.4]
+upper = [0.5, 0.25, 0.25, 0.5, 0.4, 0.4]
+)";
+    const std::string full = "name = \"full\"\n" + links + R"(
+initial = [0.1, 0.125, 0.0, 0.1, 0.2, 0.0]
+[mass]
+crank = 3.0
+coupler = 1.0
+slider = 0.0
+[balancing]
+nu = 0.0
+)";
+    text = plain_of_markup(report_of(solved(full)).shaking.text.at(1).paragraph.pango());
+    CHECK_THAT(text, Catch::Matchers::Contains("No shaking force is left"));
+    // A heavy coupler balanced for the moment alone (nu = 1): the larger force, along x, rises a little.
+    const std::string rise = "name = \"rise\"\n" + links + R"(
+initial = [0.1, 0.0, 0.0, 0.05, 0.0, 0.0]
+[mass]
+crank = 1.0
+coupler = 3.0
+slider = 0.0
+[balancing]
+nu = 1.0
+)";
+    const Case& c = solved(rise);
+    REQUIRE(c.solution.summary.force_x.peak_change.trend == Trend::Rise);
+    REQUIRE(c.solution.summary.force_x.balanced.peak > c.solution.summary.force_y.balanced.peak);
+    text = plain_of_markup(report_of(c).shaking.text.at(1).paragraph.pango());
+    CHECK_THAT(text, Catch::Matchers::Contains("the force along x"));
+    CHECK_THAT(text, Catch::Matchers::Contains("100.49"));
+    CHECK_THAT(text, Catch::Matchers::Contains("raised it"));
 }
 
 TEST_CASE("report sentences: the joint loads name the peaks that rise and those that fall most and least",

@@ -708,19 +708,7 @@ std::vector<Block> pareto_text(const Solution& s, const std::vector<ParetoPoint>
         .text(chosen != nullptr ? " is ringed." : ", not one of them, is drawn as a point of its own.");
     b.push_back(paragraph(std::move(intro)));
     Rich what;
-    if (ideal.size() == points.size() && points.size() > 1) {
-        what.text("Every optimum reaches the least RMS ")
-            .math(Pi(4))
-            .text(" (")
-            .append(value(best4, scale4))
-            .text(") and the least RMS ")
-            .math(Pi(5))
-            .text(" (")
-            .append(value(best5, scale5))
-            .text(") at once: force and moment balancing do not compete here, and ")
-            .math(nu())
-            .text(" does not matter. ");
-    } else if (!ideal.empty()) {
+    if (!ideal.empty()) {
         what.text("For ")
             .append(nu_values(ideal, neighbours))
             .text(" the optimum reaches the least RMS ")
