@@ -96,18 +96,13 @@ void print_written(const fs::path& folder, const std::vector<io::OutputFile>& fi
 // ---------------------------------------------------------------------------------------------------------
 // solve
 
-bool has_no_effect(const BalancingResult& r, int i) {
-    return std::find(r.no_effect.begin(), r.no_effect.end(), i) != r.no_effect.end();
-}
-
-// The paper's Table 2: bounds, initial guess and optimum of every design variable.
-void print_design_table(const Problem& problem, const BalancingResult& r) {
-    const DesignSpace& space = problem.design;
+// The paper's Table 2: bounds, initial guess and optimum of every design variable, from the description.
+void print_design_table(const Solution& s) {
     fmt::print("{:<9}{:>19}{:>19}{:>19}{:>19}  {}\n", "Variable", "lower", "upper", "z0", "optimum", "units");
-    for (int i = 0; i < kDesignSize; ++i) {
-        fmt::print("{:<9}{:>19.15f}{:>19.15f}{:>19.15f}{:>19.15f}  [m]{}\n", kDesignNames[static_cast<std::size_t>(i)],
-                   space.lower(i), space.upper(i), r.z_initial(i), r.z_balanced(i),
-                   has_no_effect(r, i) ? "  (no effect: kept at z0)" : "");
+    for (std::size_t i = 0; i < s.design.size(); ++i) {
+        const DesignVariable& v = s.design[i];
+        fmt::print("{:<9}{:>19.15f}{:>19.15f}{:>19.15f}{:>19.15f}  [{}]{}\n", v.name, v.lower, v.upper, s.initial.z[i],
+                   s.balanced.z[i], v.unit, v.no_effect ? "  (no effect: kept at z0)" : "");
     }
 }
 
@@ -141,12 +136,12 @@ void print_optimizer(const OptimizerReport& o) {
                    o.flat_directions);
 }
 
-void print_solve_report(const Problem& problem, const BalancingResult& r, const Solution& s) {
+void print_solve_report(const Solution& s) {
     fmt::print("\n");
-    print_design_table(problem, r);
-    fmt::print("\nobjective (Eq. 8): {:.6g} -> {:.6g}\n", r.objective_initial, r.objective_balanced);
+    print_design_table(s);
+    fmt::print("\nobjective (Eq. 8): {:.6g} -> {:.6g}\n", s.initial.objective, s.balanced.objective);
     print_peaks(s);
-    print_optimizer(r.optimizer);
+    print_optimizer(s.optimizer);
 }
 
 int run_solve(const SolveOptions& options) {
@@ -162,7 +157,7 @@ int run_solve(const SolveOptions& options) {
     const PreparedProblem prepared = prepare(problem);
     const BalancingResult result = balance(prepared, problem.settings.nu);
     const Solution solution = describe(prepared, result);
-    print_solve_report(problem, result, solution);
+    print_solve_report(solution);
 
     const std::vector<io::OutputFile> files = {{"results.json", io::results_json(solution)},
                                                {"curves.csv", io::curves_csv(solution)}};
