@@ -36,9 +36,9 @@ std::vector<Parameter> parameters_of(const Mechanism& m) {
 
 std::vector<Link> links_of(const Mechanism& m) {
     const auto designed = designed_links(m);
-    return {{name_of(kCrank), m.crank_mass, {"O", "B"}, m.crank_length, designed[0].block},
-            {name_of(kCoupler), m.coupler_mass, {"B", "C"}, m.coupler_length, designed[1].block},
-            {name_of(kSlider), m.slider_mass, {"C"}, 0.0, -1}};
+    return {{name_of(kCrank), m.crank_mass, {"O", "B"}, m.crank_length, designed[0].block, "l_1"},
+            {name_of(kCoupler), m.coupler_mass, {"B", "C"}, m.coupler_length, designed[1].block, "l_2"},
+            {name_of(kSlider), m.slider_mass, {"C"}, 0.0, -1, ""}};
 }
 
 std::vector<JointInfo> joints_of() {
@@ -235,7 +235,7 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
         C.positions.push_back(L::C(q));
     }
     s.points = {std::move(O), std::move(B), std::move(C)};
-    s.guides = {{"slide", name_of(kSlider), m.slider_line_point, m.slide_unit()}};
+    s.guides = {{"slide", name_of(kSlider), m.slider_line_point, m.slide_unit(), "O", "e"}};
     s.joints = joints_of();
     s.design = design_of(problem, r.no_effect);
 

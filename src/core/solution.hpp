@@ -39,6 +39,7 @@ struct Link {
     std::vector<std::string> joints;  // the named points it carries, in frame order: {"O", "B"}
     double length = 0.0;              // distance between its two joints [m]; 0 for a link with one joint
     int design_block = -1;            // index in z of its (r, xC, yC), or -1 when it is not designed
+    std::string length_symbol;        // the paper's symbol of its length, "l_1"; "" for a link with one joint
 };
 
 // A point of the linkage, its position at every state (a fixed point repeats its position).
@@ -54,6 +55,9 @@ struct Guide {
     std::string link;  // the link that moves along it
     Vector2d point;    // [m]
     Vector2d direction;  // unit
+    // Where the guide's offset is measured from (a fixed point, e.g. the crank pivot) and its symbol ("e"):
+    // the figures dimension it.
+    std::string offset_from, offset_symbol;
 };
 
 // A coupling whose action the solve gives: the action of body `from` on body `to`. Its components are the

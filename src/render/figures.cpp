@@ -207,94 +207,145 @@ int pose_index(const Solution& s, double pose_deg) {
     return best;
 }
 
+// The linkage at one state, from the description alone: its points, its links as bars between two joints,
+// a block for a link with one joint on a guide, the guides, and the circle the driven link's moving joint
+// runs on. No joint or link is known by name.
 struct Pose {
-    Vector2d O, B, C;
-    Vector2d guide_point, guide_direction;
-    double crank_length, coupler_length;
+    struct Joint {
+        string name;
+        Vector2d at;
+        bool fixed;
+    };
+    struct Bar {
+        int a, b;       // indices into joints
+        string symbol;  // the length's symbol, "l_1"
+    };
+    struct Block {
+        int joint;
+        Vector2d direction;  // the guide's, unit
+    };
+    struct Guide {
+        Vector2d point, direction;
+        int offset_from = -1;  // the fixed joint its offset is measured from, or -1
+        string offset_symbol;
+    };
+    std::vector<Joint> joints;
+    std::vector<Bar> bars;
+    std::vector<Block> blocks;
+    std::vector<Guide> guides;
+    int driven_pivot = -1;    // the fixed joint the driven link turns about
+    double driven_length = 0;  // [m]: the radius of its moving joint's circle, and the scale of the small parts
 };
 
 Pose pose_of(const Solution& s, int j) {
     Pose p;
-    p.O = s.point("O").positions[j];
-    p.B = s.point("B").positions[j];
-    p.C = s.point("C").positions[j];
-    p.guide_point = s.guides.empty() ? Vector2d(0, 0) : s.guides[0].point;
-    p.guide_direction = s.guides.empty() ? Vector2d(1, 0) : s.guides[0].direction;
-    p.crank_length = s.links[s.link_index("crank")].length;
-    p.coupler_length = s.links[s.link_index("coupler")].length;
+    auto joint_index = [&](const string& name) { return s.point_index(name); };
+    for (const NamedPoint& q : s.points) p.joints.push_back({q.name, q.positions[static_cast<std::size_t>(j)], q.fixed});
+    for (const Link& l : s.links)
+        if (l.joints.size() == 2) p.bars.push_back({joint_index(l.joints[0]), joint_index(l.joints[1]), l.length_symbol});
+    for (const Guide& g : s.guides) {
+        p.guides.push_back({g.point, g.direction.normalized(), g.offset_from.empty() ? -1 : joint_index(g.offset_from),
+                            g.offset_symbol});
+        const Link& on = s.links[static_cast<std::size_t>(s.link_index(g.link))];
+        if (on.joints.size() == 1) p.blocks.push_back({joint_index(on.joints[0]), g.direction.normalized()});
+    }
+    for (const JointInfo& m : s.joints) {
+        if (m.kind != "motor") continue;
+        const Link& driven = s.links[static_cast<std::size_t>(s.link_index(m.to))];
+        for (const string& name : driven.joints)
+            if (s.point(name).fixed) p.driven_pivot = joint_index(name);
+        p.driven_length = driven.length;
+    }
+    if (p.driven_length <= 0.0)
+        for (const Link& l : s.links) p.driven_length = std::max(p.driven_length, l.length);
     return p;
 }
+
+const Vector2d& pivot_of(const Pose& p) { return p.joints[static_cast<std::size_t>(std::max(p.driven_pivot, 0))].at; }
 
 void line(cairo_t* cr, const Frame& f, const Vector2d& a, const Vector2d& b) {
     cairo_move_to(cr, f.px(a.x()), f.py(a.y()));
     cairo_line_to(cr, f.px(b.x()), f.py(b.y()));
 }
 
-// The slide guide across the axes with hatching under it, the crank's circle, the links, the slider block
-// and the joints, in grey: the stage on which the data is drawn.
+// Each guide across the axes with hatching under it, the driven link's circle, the links, the blocks on the
+// guides and the joints, in grey: the stage on which the data is drawn.
 void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     set_dash(cr, kSolid);
-    // Slide guide: a line through the axes along u, with short hatches on the side away from O.
-    const Vector2d u = p.guide_direction.normalized();
-    // The guide's surface is on the side of the slide line away from O (below it when O is on the line).
-    Vector2d n = rotate90(u);
-    const double side_of_O = n.dot(p.O - p.guide_point);
-    if (side_of_O > 1e-12 * p.crank_length || (std::abs(side_of_O) <= 1e-12 * p.crank_length && n.y() > 0)) n = -n;
-    const double reach = 4.0 * (std::abs(f.x1 - f.x0) + std::abs(f.y1 - f.y0));
-    const double block_h = 0.12 * p.crank_length, block_w = 0.22 * p.crank_length;
-    const Vector2d base = p.guide_point + n * (0.5 * block_h);  // the guide's surface, under the block
-    set_colour(cr, kLinkageColour);
-    cairo_set_line_width(cr, kAxisLineWidth);
-    line(cr, f, base - reach * u, base + reach * u);
-    cairo_stroke(cr);
-    const double hatch = 5.0 / f.scale_x();  // 5 pt apart
-    const double t0 = u.dot(Vector2d(f.x0, f.y0) - base), t1 = u.dot(Vector2d(f.x1, f.y1) - base);
-    cairo_set_line_width(cr, 0.4);
-    for (double t = std::floor(std::min(t0, t1) / hatch) * hatch - hatch; t <= std::max(t0, t1) + hatch; t += hatch) {
-        const Vector2d a = base + t * u;
-        line(cr, f, a, a + (0.6 * hatch) * (n - u));
+    const double l = p.driven_length;
+    const double block_h = 0.12 * l, block_w = 0.22 * l;
+    const Vector2d pivot = pivot_of(p);
+    for (const Pose::Guide& g : p.guides) {
+        // A line through the axes along u, with short hatches on its surface, on the side away from the
+        // driven link's pivot (below the line when the pivot is on it).
+        const Vector2d& u = g.direction;
+        Vector2d n = rotate90(u);
+        const double side_of_pivot = n.dot(pivot - g.point);
+        if (side_of_pivot > 1e-12 * l || (std::abs(side_of_pivot) <= 1e-12 * l && n.y() > 0)) n = -n;
+        const double reach = 4.0 * (std::abs(f.x1 - f.x0) + std::abs(f.y1 - f.y0));
+        const Vector2d base = g.point + n * (0.5 * block_h);  // the guide's surface, under the block
+        set_colour(cr, kLinkageColour);
+        cairo_set_line_width(cr, kAxisLineWidth);
+        line(cr, f, base - reach * u, base + reach * u);
+        cairo_stroke(cr);
+        const double hatch = 5.0 / f.scale_x();  // 5 pt apart
+        const double t0 = u.dot(Vector2d(f.x0, f.y0) - base), t1 = u.dot(Vector2d(f.x1, f.y1) - base);
+        cairo_set_line_width(cr, 0.4);
+        for (double t = std::floor(std::min(t0, t1) / hatch) * hatch - hatch; t <= std::max(t0, t1) + hatch; t += hatch) {
+            const Vector2d a = base + t * u;
+            line(cr, f, a, a + (0.6 * hatch) * (n - u));
+        }
+        cairo_stroke(cr);
     }
-    cairo_stroke(cr);
 
-    // The crank's circle, faint: where B goes over a turn.
-    cairo_set_line_width(cr, kGridLineWidth);
-    set_dash(cr, kDotted);
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, f.px(p.O.x()), f.py(p.O.y()), p.crank_length * f.scale_x(), 0, 2 * std::numbers::pi);
-    cairo_stroke(cr);
-    set_dash(cr, kSolid);
+    // The driven link's circle, faint: where its moving joint goes over a turn.
+    if (p.driven_pivot >= 0) {
+        cairo_set_line_width(cr, kGridLineWidth);
+        set_dash(cr, kDotted);
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, f.px(pivot.x()), f.py(pivot.y()), l * f.scale_x(), 0, 2 * std::numbers::pi);
+        cairo_stroke(cr);
+        set_dash(cr, kSolid);
+    }
 
-    // Links, then the slider block at C, then the joints on top.
+    // Links, then the blocks, then the joints on top.
     set_colour(cr, {0.72, 0.72, 0.72});
     cairo_set_line_width(cr, kLinkLineWidth * 1.6);
-    line(cr, f, p.O, p.B);
-    line(cr, f, p.B, p.C);
+    for (const Pose::Bar& b : p.bars) line(cr, f, p.joints[static_cast<std::size_t>(b.a)].at, p.joints[static_cast<std::size_t>(b.b)].at);
     cairo_stroke(cr);
-    cairo_save(cr);
-    cairo_translate(cr, f.px(p.C.x()), f.py(p.C.y()));
-    cairo_rotate(cr, -std::atan2(u.y(), u.x()));
-    cairo_rectangle(cr, -0.5 * block_w * f.scale_x(), -0.5 * block_h * f.scale_x(), block_w * f.scale_x(), block_h * f.scale_x());
-    cairo_restore(cr);
-    set_colour(cr, {0.9, 0.9, 0.9});
-    cairo_fill_preserve(cr);
-    set_colour(cr, kLinkageColour);
-    cairo_set_line_width(cr, kAxisLineWidth);
-    cairo_stroke(cr);
+    for (const Pose::Block& b : p.blocks) {
+        const Vector2d& at = p.joints[static_cast<std::size_t>(b.joint)].at;
+        cairo_save(cr);
+        cairo_translate(cr, f.px(at.x()), f.py(at.y()));
+        cairo_rotate(cr, -std::atan2(b.direction.y(), b.direction.x()));
+        cairo_rectangle(cr, -0.5 * block_w * f.scale_x(), -0.5 * block_h * f.scale_x(), block_w * f.scale_x(),
+                        block_h * f.scale_x());
+        cairo_restore(cr);
+        set_colour(cr, {0.9, 0.9, 0.9});
+        cairo_fill_preserve(cr);
+        set_colour(cr, kLinkageColour);
+        cairo_set_line_width(cr, kAxisLineWidth);
+        cairo_stroke(cr);
+    }
 
-    // The fixed pivot O: a small triangle under it.
-    const double ox = f.px(p.O.x()), oy = f.py(p.O.y());
-    cairo_move_to(cr, ox, oy);
-    cairo_line_to(cr, ox + 4.0, oy + 7.0);
-    cairo_line_to(cr, ox - 4.0, oy + 7.0);
-    cairo_close_path(cr);
-    set_colour(cr, {0.9, 0.9, 0.9});
-    cairo_fill_preserve(cr);
-    set_colour(cr, kLinkageColour);
-    cairo_stroke(cr);
-    for (const Vector2d& q : {p.O, p.B, p.C}) {
+    // Every fixed joint on a small triangle; every joint a ring.
+    for (const Pose::Joint& q : p.joints) {
+        if (!q.fixed) continue;
+        const double ox = f.px(q.at.x()), oy = f.py(q.at.y());
+        cairo_move_to(cr, ox, oy);
+        cairo_line_to(cr, ox + 4.0, oy + 7.0);
+        cairo_line_to(cr, ox - 4.0, oy + 7.0);
+        cairo_close_path(cr);
+        set_colour(cr, {0.9, 0.9, 0.9});
+        cairo_fill_preserve(cr);
+        set_colour(cr, kLinkageColour);
+        cairo_set_line_width(cr, kAxisLineWidth);
+        cairo_stroke(cr);
+    }
+    for (const Pose::Joint& q : p.joints) {
         cairo_new_sub_path(cr);
-        cairo_arc(cr, f.px(q.x()), f.py(q.y()), 1.6, 0, 2 * std::numbers::pi);
+        cairo_arc(cr, f.px(q.at.x()), f.py(q.at.y()), 1.6, 0, 2 * std::numbers::pi);
         set_colour(cr, kBackgroundColour);
         cairo_fill_preserve(cr);
         set_colour(cr, kLinkageColour);
@@ -303,19 +354,42 @@ void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
     }
 }
 
-// Labels of the joints, beside them, away from the links.
+// "l_1" (a description's symbol) as markup: <i>l</i>_{1}.
+string symbol_markup(const string& symbol) {
+    const std::size_t underscore = symbol.find('_');
+    if (underscore == string::npos) return "<i>" + symbol + "</i>";
+    return "<i>" + symbol.substr(0, underscore) + "</i>_{" + symbol.substr(underscore + 1) + "}";
+}
+
+// Labels of the joints: a joint on a block above the block; any other above it, on the side of the page
+// away from its links (left when its links run to the right), clear of its ring and of a ground triangle.
 void label_joints(cairo_t* cr, const Frame& f, const Pose& p, const PlotStyle& style) {
     TextStyle text;
     text.size = style.tick_label_size;
     text.colour = kLinkageColour;
-    text.h = HAlign::Right;
-    text.v = VAlign::Bottom;
-    draw_text(cr, "<i>O</i>", f.px(p.O.x()) - 3.0, f.py(p.O.y()) - 1.5, text);
-    text.h = HAlign::Right;
-    text.v = VAlign::Bottom;
-    draw_text(cr, "<i>B</i>", f.px(p.B.x()) - 2.5, f.py(p.B.y()) - 2.0, text);
-    text.h = HAlign::Centre;
-    draw_text(cr, "<i>C</i>", f.px(p.C.x()), f.py(p.C.y()) - 0.06 * p.crank_length * f.scale_x() - 1.5, text);
+    for (std::size_t k = 0; k < p.joints.size(); ++k) {
+        const Pose::Joint& q = p.joints[k];
+        const double x = f.px(q.at.x()), y = f.py(q.at.y());
+        const string label = "<i>" + q.name + "</i>";
+        bool on_block = false;
+        for (const Pose::Block& b : p.blocks) on_block = on_block || b.joint == static_cast<int>(k);
+        if (on_block) {
+            text.h = HAlign::Centre;
+            text.v = VAlign::Bottom;
+            draw_text(cr, label, x, y - 0.06 * p.driven_length * f.scale_x() - 1.5, text);
+            continue;
+        }
+        double reach_right = 0.0;  // how far its links run to the right of it on the page
+        for (const Pose::Bar& b : p.bars) {
+            if (b.a != static_cast<int>(k) && b.b != static_cast<int>(k)) continue;
+            const Vector2d& other = p.joints[static_cast<std::size_t>(b.a == static_cast<int>(k) ? b.b : b.a)].at;
+            reach_right += f.px(other.x()) - x;
+        }
+        text.h = reach_right >= 0.0 ? HAlign::Right : HAlign::Left;
+        text.v = VAlign::Bottom;
+        const double dx = q.fixed ? 3.0 : 2.5, dy = q.fixed ? 1.5 : 2.0;
+        draw_text(cr, label, reach_right >= 0.0 ? x - dx : x + dx, y - dy, text);
+    }
 }
 
 void arrowhead(cairo_t* cr, double x, double y, double dx, double dy, double size) {
@@ -373,15 +447,20 @@ std::vector<std::pair<double, double>> linkage_points(const Pose& p) {
             points.emplace_back(q.x(), q.y());
         }
     };
-    along(p.O, p.B);
-    along(p.B, p.C);
-    for (int k = 0; k < 72; ++k) {
-        const double a = k * std::numbers::pi / 36;
-        points.emplace_back(p.O.x() + p.crank_length * std::cos(a), p.O.y() + p.crank_length * std::sin(a));
+    for (const Pose::Bar& b : p.bars) along(p.joints[static_cast<std::size_t>(b.a)].at, p.joints[static_cast<std::size_t>(b.b)].at);
+    const double l = p.driven_length;
+    if (p.driven_pivot >= 0)
+        for (int k = 0; k < 72; ++k) {
+            const double a = k * std::numbers::pi / 36;
+            points.emplace_back(pivot_of(p).x() + l * std::cos(a), pivot_of(p).y() + l * std::sin(a));
+        }
+    for (const Pose::Block& b : p.blocks) {
+        const Vector2d& at = p.joints[static_cast<std::size_t>(b.joint)].at;
+        const Vector2d& u = b.direction;
+        const Vector2d n = rotate90(u) * (0.08 * l);
+        along(at - 0.12 * l * u - n, at + 0.12 * l * u + n);
+        along(at - 0.12 * l * u + n, at + 0.12 * l * u - n);
     }
-    const Vector2d u = p.guide_direction.normalized(), n = rotate90(u) * (0.08 * p.crank_length);
-    along(p.C - 0.12 * p.crank_length * u - n, p.C + 0.12 * p.crank_length * u + n);
-    along(p.C - 0.12 * p.crank_length * u + n, p.C + 0.12 * p.crank_length * u - n);
     return points;
 }
 
@@ -553,8 +632,11 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
             c.marker_at = {j};
             p.series.push_back(std::move(c));
         }
-        const double l1 = pose.crank_length;
-        p.series.push_back(extent({pose.O + Vector2d(-l1, -l1), pose.O + Vector2d(l1, l1), pose.C + Vector2d(0.15 * l1, 0)}));
+        // The driven link's circle and room for a block beside every joint.
+        const double l1 = pose.driven_length;
+        std::vector<Vector2d> reach = {pivot_of(pose) + Vector2d(-l1, -l1), pivot_of(pose) + Vector2d(l1, l1)};
+        for (const Pose::Joint& q : pose.joints) reach.push_back(q.at + Vector2d(0.15 * l1, 0)), reach.push_back(q.at - Vector2d(0.15 * l1, 0));
+        p.series.push_back(extent(reach));
         p.notes = {"linkage at " + pose_note};
         p.keep_clear = linkage_points(pose);
         p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
@@ -635,14 +717,15 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         p.x.label = "<i>x</i> [m]";
         p.y.label = "<i>y</i> [m]";
         p.equal_scale = true;
-        std::vector<Vector2d> points = {pose.O, pose.B, pose.C};
+        std::vector<Vector2d> points;
+        for (const Pose::Joint& q : pose.joints) points.push_back(q.at);
         double heaviest = 0.0;
         for (const DesignLook& look : designs_of(s))
             for (const PointMassTrack& t : look.design->point_masses) {
                 points.push_back(t.positions[static_cast<std::size_t>(j)]);
                 heaviest = std::max(heaviest, t.mass);
             }
-        const double l1 = pose.crank_length;
+        const double l1 = pose.driven_length;
         std::vector<Vector2d> padded;
         for (const Vector2d& q : points)
             for (const Vector2d& d : {Vector2d(0.12 * l1, 0.12 * l1), Vector2d(-0.12 * l1, -0.12 * l1)}) padded.push_back(q + d);
@@ -658,12 +741,20 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         com.marker_size = 4.5;
         p.series.push_back(com);
         p.legend_above = true;
-        double offset = 0.0;
-        for (const Parameter& parameter : s.parameters)
-            if (parameter.key == "slide_offset_m" && !parameter.values.empty()) offset = parameter.values[0];
-        p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass",
-                   "<i>l</i>_{1} = " + significant(pose.crank_length) + " m, <i>l</i>_{2} = " + significant(pose.coupler_length) +
-                       " m, " + (std::abs(offset) < 1e-12 ? string("<i>e</i> = 0") : "<i>e</i> = " + significant(offset) + " m")};
+        // The links' lengths and the guides' offsets (signed: the point left of the guide's direction positive).
+        string dimensions;
+        for (const Pose::Bar& b : pose.bars) {
+            if (b.symbol.empty()) continue;
+            const double length = (pose.joints[static_cast<std::size_t>(b.a)].at - pose.joints[static_cast<std::size_t>(b.b)].at).norm();
+            dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(b.symbol) + " = " + significant(length) + " m";
+        }
+        for (const Pose::Guide& g : pose.guides) {
+            if (g.offset_from < 0 || g.offset_symbol.empty()) continue;
+            const double offset = cross(g.direction, pose.joints[static_cast<std::size_t>(g.offset_from)].at - g.point);
+            dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(g.offset_symbol) +
+                          (std::abs(offset) < 1e-12 ? string(" = 0") : " = " + significant(offset) + " m");
+        }
+        p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass", dimensions};
         p.keep_clear = linkage_points(pose);
         for (const Vector2d& q : padded) p.keep_clear.emplace_back(q.x(), q.y());
         for (const DesignLook& look : designs_of(s))
@@ -715,11 +806,17 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
                     draw_marker(cr, Marker::CentreOfMass, f.px(c.position.x()), f.py(c.position.y()), 4.5, look.colour, true);
             }
             // The links' names on them; the offset as a dimension normal to the slide when there is one.
-            label_link(cr, f, pose.O, pose.B, "<i>l</i>_{1}", style);
-            label_link(cr, f, pose.B, pose.C, "<i>l</i>_{2}", style);
-            const Vector2d u = pose.guide_direction.normalized();
-            const Vector2d foot = pose.guide_point + u * u.dot(pose.O - pose.guide_point);
-            if ((foot - pose.O).norm() * f.scale_x() > 6.0) dimension(cr, f, foot, pose.O, 14.0, "<i>e</i>", style);
+            for (const Pose::Bar& b : pose.bars)
+                if (!b.symbol.empty())
+                    label_link(cr, f, pose.joints[static_cast<std::size_t>(b.a)].at, pose.joints[static_cast<std::size_t>(b.b)].at,
+                               symbol_markup(b.symbol), style);
+            for (const Pose::Guide& g : pose.guides) {
+                if (g.offset_from < 0) continue;
+                const Vector2d& from = pose.joints[static_cast<std::size_t>(g.offset_from)].at;
+                const Vector2d foot = g.point + g.direction * g.direction.dot(from - g.point);
+                if ((foot - from).norm() * f.scale_x() > 6.0)
+                    dimension(cr, f, foot, from, 14.0, symbol_markup(g.offset_symbol), style);
+            }
         };
         const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
         figures.push_back(single_panel("mechanism", "The linkage with both designs' equimomental point masses", narrow,
