@@ -218,6 +218,12 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
     s.name = m.name;
     s.linkage = "slider-crank";
     s.parameters = parameters_of(m);
+    s.words = {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a slider at $C$ on a "
+               "straight guide (the paper's Fig. 2).",
+               {"x_B", "y_B", "x_C", "y_C", "phi"},
+               "the coupler's length, $C$ on the slide line, $B$ on the crank at the angle",
+               "the slider's distance",
+               {"O", "C"}};
     s.nu = r.nu;
     s.states = n;
     s.omega = m.omega();

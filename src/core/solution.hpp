@@ -113,10 +113,21 @@ struct DesignSolution {
     double rms_torque_coefficient = 0.0;         // sqrt(mean Pi5^2)
 };
 
+// The linkage's own words for the reports, so that no writer or renderer knows which linkage it is. In
+// prose, $...$ marks a run of symbols (joint names) to be set as a formula: "a coupler $BC$".
+struct LinkageWords {
+    std::string description;               // one or two sentences: its links, driver and ground
+    std::vector<std::string> coordinates;  // the generalised coordinates q, as symbols: "x_B", ..., "phi"
+    std::string constraints;               // what Phi(q) = 0 says, in words
+    std::string characteristic_length;     // what x of Eq. 6-7 is, in words: "the slider's distance"
+    std::vector<std::string> characteristic_points;  // the two points x is the distance between: {"O", "C"}
+};
+
 struct Solution {
     std::string name;      // the mechanism's name (the output folder)
     std::string linkage;   // "slider-crank"
     std::vector<Parameter> parameters;  // the mechanism's inputs (Table 1)
+    LinkageWords words;
     double nu = 0.5;       // weight of the torque coefficient in Eq. 8
     int states = 0;
     double omega = 0.0;       // driver speed [rad/s]

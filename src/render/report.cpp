@@ -51,6 +51,28 @@ M parameter_symbol(const string& symbol) {
     return M::sym(symbol.substr(0, underscore), symbol.substr(underscore + 1));
 }
 
+// The description's prose with its $...$ runs of symbols set as formulas (solution.hpp, LinkageWords).
+Rich linkage_prose(const string& text) {
+    Rich r;
+    std::size_t at = 0;
+    while (at < text.size()) {
+        const std::size_t open = text.find('$', at);
+        if (open == string::npos) return r.text(text.substr(at));
+        const std::size_t close = text.find('$', open + 1);
+        if (close == string::npos) return r.text(text.substr(at));
+        r.text(text.substr(at, open - at)).math(M::mi(text.substr(open + 1, close - open - 1)));
+        at = close + 1;
+    }
+    return r;
+}
+
+// "A, B and C" of formulas.
+Rich symbol_list(const std::vector<string>& names) {
+    Rich r;
+    for (std::size_t i = 0; i < names.size(); ++i) r.text(i == 0 ? "" : i + 1 == names.size() ? " and " : ", ").math(M::mi(names[i]));
+    return r;
+}
+
 string minus_sign(string s) {
     string out;
     for (char c : s) out += c == '-' ? string("\u2212") : string(1, c);
@@ -235,18 +257,22 @@ std::vector<Block> method_text(const Solution& s) {
         M::row({z_bold(), M::mo("="), M::sup(M::row({M::mo("["), M::row(z_row), M::mo("]")}), M::mi("T"))}), "1"));
 
     // Sec. 3: natural coordinates.
+    std::vector<M> q_row = {M::mo("[")};
+    for (std::size_t i = 0; i < s.words.coordinates.size(); ++i) {
+        if (i > 0) q_row.push_back(M::mo("\u2009"));
+        q_row.push_back(parameter_symbol(s.words.coordinates[i]));
+    }
+    q_row.push_back(M::mo("]"));
     b.push_back(paragraph(
         Rich()
             .bold("Natural coordinates (Eq. 3\u20134).")
             .text(" The positions ")
-            .math(M::row({M::bold("q"), M::mo("="),
-                          M::sup(M::row({M::mo("["), M::sym("x", "B"), M::mo("\u2009"), M::sym("y", "B"),
-                                         M::mo("\u2009"), M::sym("x", "C"), M::mo("\u2009"), M::sym("y", "C"),
-                                         M::mo("\u2009"), phi(), M::mo("]")}),
-                                 M::mi("T"))}))
+            .math(M::row({M::bold("q"), M::mo("="), M::sup(M::row(q_row), M::mi("T"))}))
             .text(" satisfy the constraints ")
             .math(M::row({M::mi("Phi"), M::mo("("), M::bold("q"), M::mo(")"), M::mo("="), M::bold("0")}))
-            .text(" (the coupler's length, C on the slide line, B on the crank at the angle ")
+            .text(" (")
+            .append(linkage_prose(s.words.constraints))
+            .text(" ")
             .math(phi())
             .text("), solved by Newton\u2013Raphson once per crank angle. Differentiating them twice gives the "
                   "accelerations, and with them those of every point mass, which are linear in ")
@@ -272,14 +298,25 @@ std::vector<Block> method_text(const Solution& s) {
                 M::column({M::row({M::sup(M::row({M::mo("("), M::bold("S"), p_k, M::mo(")")}), M::mi("T")), ddot(p_k)}),
                            ddot(p_k)})}),
         "2"));
-    b.push_back(paragraph(
-        Rich()
-            .bold("Davies' method and the shaking screw (Eq. 5).")
-            .text(" The mechanism is a network of couplings: the revolute joints O, B and C, the slide P, the motor M, "
-                  "and each link's inertial screw as a known action. One cut-set around each moving body gives nine "
-                  "linear equations for the nine unknown magnitudes (two per joint, the slide's force and couple, the "
-                  "motor torque) at every crank angle. The actions on the ground of the couplings that touch it "
-                  "sum to the shaking screw, the load the mechanism puts on its base:")));
+    // The network's couplings and unknowns, counted from the description's joints.
+    std::vector<string> revolutes, prismatics, motors;
+    std::size_t unknowns = 0;
+    for (const JointInfo& j : s.joints) {
+        (j.kind == "revolute" ? revolutes : j.kind == "prismatic" ? prismatics : motors).push_back(j.name);
+        unknowns += j.components.size();
+    }
+    const string count = std::to_string(unknowns);
+    Rich davies;
+    davies.bold("Davies' method and the shaking screw (Eq. 5).").text(" The mechanism is a network of couplings: the revolute joint");
+    davies.text(revolutes.size() == 1 ? " " : "s ").append(symbol_list(revolutes));
+    if (!prismatics.empty()) davies.text(prismatics.size() == 1 ? ", the slide " : ", the slides ").append(symbol_list(prismatics));
+    if (!motors.empty()) davies.text(", the motor ").append(symbol_list(motors));
+    davies.text(", and each link's inertial screw as a known action. One cut-set around each moving body gives " + count +
+                " linear equations for the " + count +
+                " unknown magnitudes (two per revolute joint, a force and a couple per slide, the motor torque) at every "
+                "crank angle. The actions on the ground of the couplings that touch it sum to the shaking screw, the "
+                "load the mechanism puts on its base:");
+    b.push_back(paragraph(std::move(davies)));
     b.push_back(equation(
         M::row(
             {M::sub(M::mi("$"), M::mi("sh")), M::mo("="), M::column({tau_sh(), M::sub(M::bold("F"), M::mi("sh"))}),
@@ -302,8 +339,9 @@ std::vector<Block> method_text(const Solution& s) {
             .math(M::mi("m"))
             .text(", the crank speed ")
             .math(omega())
-            .text(" and the slider's distance ")
-            .math(M::row({M::mi("x"), M::mo("="), M::mo("|"), M::mi("O"), M::mi("C"), M::mo("|")}))
+            .text(" and " + s.words.characteristic_length + " ")
+            .math(M::row({M::mi("x"), M::mo("="), M::mo("|"), M::mi(s.words.characteristic_points.at(0)),
+                          M::mi(s.words.characteristic_points.at(1)), M::mo("|")}))
             .text(" at each state as the repeating variables:")));
     b.push_back(equation(M::row({Pi(4), M::mo("="),
                                  M::frac(M::row({M::mo("|"), M::sub(M::bold("F"), M::mi("sh")), M::mo("|")}),
@@ -993,6 +1031,18 @@ Rich significant(double value, int digits) {
     return Rich().math(M::row({M::mn(p.mantissa), M::mo("x"), M::sup(M::mn("10"), M::mn(std::to_string(p.exponent)))}));
 }
 
+Rich joint_loads_caption(const Solution& s) {
+    std::vector<string> revolutes, prismatics;
+    for (const JointInfo& j : s.joints)
+        if (j.kind == "revolute") revolutes.push_back(j.name);
+        else if (j.kind == "prismatic") prismatics.push_back(j.name);
+    Rich r("The force magnitude at the joint");
+    r.text(revolutes.size() == 1 ? " " : "s ").append(symbol_list(revolutes));
+    if (!prismatics.empty()) r.text(" and on the slide");
+    return r.text(" over one turn, with each peak's change. Look for the joints whose balanced curve lies above the "
+                  "initial one.");
+}
+
 Report build_report(const ReportInputs& in) {
     const Solution& s = *in.solution;
     const std::vector<ParetoPoint> no_front;
@@ -1005,17 +1055,9 @@ Report build_report(const ReportInputs& in) {
 
     r.mechanism = {"mechanism", "The mechanism", {}};
     r.mechanism.text.push_back(paragraph(
-        Rich()
-            .text("A crank ")
-            .math(M::mi("OB"))
-            .text(" driven at constant speed by a motor at ")
-            .math(M::mi("O"))
-            .text(", a coupler ")
-            .math(M::mi("BC"))
-            .text(" and a slider at ")
-            .math(M::mi("C"))
-            .text(" on a straight guide (the paper's Fig. 2). Table 1 lists the inputs; the drawing shows the linkage "
-                  "with the point masses of both designs, three per link (Sec. 2).")));
+        linkage_prose(s.words.description)
+            .text(" Table 1 lists the inputs; the drawing shows the linkage with the point masses of both designs, "
+                  "three per link (Sec. 2).")));
     r.parameters = parameter_table(s);
     r.mechanism_figure = {"mechanism",
                           Rich()
@@ -1075,8 +1117,7 @@ Report build_report(const ReportInputs& in) {
     r.loads = {"loads", "Joint loads and motor torque", loads_text(s)};
     r.loads_table = loads_table(s);
     r.load_figures = {
-        {"joint_loads", Rich("The force magnitude at the joints O, B and C and on the slide over one turn, with each "
-                             "peak's change. Look for the joints whose balanced curve lies above the initial one.")},
+        {"joint_loads", joint_loads_caption(s)},
         {"motor_torque", Rich()
                              .text("The torque the motor gives to keep the crank's speed constant, ")
                              .math(M::sub(M::mi("tau"), M::mi("m")))
