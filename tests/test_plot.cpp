@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "approval.hpp"
 #include "render/figure.hpp"
 #include "render/handles.hpp"
 #include "render/plot.hpp"
@@ -104,13 +105,6 @@ Image render_image(const Plot& plot, double scale) {
     draw_plot(cr.get(), plot, {0, 0, 300, 200}, {}, kMargins);
     cairo_surface_flush(image.surface.get());
     return image;
-}
-
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
 }
 
 }  // namespace
@@ -279,7 +273,7 @@ TEST_CASE("svg: ids and references get the figure's prefix", "[plot][svg]") {
 }
 
 // The SVG of a small fixed plot against the approved file; on a difference, the new output is written
-// beside it as .received.svg to look at (and to approve by renaming).
+// beside it as plot_small.svg.received to look at (and to approve by copying it over, by hand).
 TEST_CASE("svg: approval of a small fixed plot", "[plot][svg][approval]") {
     Plot plot = fixed_plot();
     Series a;
@@ -302,12 +296,9 @@ TEST_CASE("svg: approval of a small fixed plot", "[plot][svg][approval]") {
                       draw_plot(cr, plot, {0, 0, 300, 200}, {}, kMargins);
                   }};
     const std::string svg = svg_bytes(figure, SvgMode::File);
-    const fs::path approved = fs::path(EQUIBAL_SOURCE_DIR) / "tests" / "approval" / "plot_small.svg";
-    const std::string expected = read_file(approved);
-    if (svg != expected) {
-        std::ofstream(fs::path(approved).replace_extension(".received.svg"), std::ios::binary) << svg;
-        FAIL("the SVG differs from " << approved.string() << " (new output written as .received.svg)");
-    }
+    const equibal::test::Approval approval =
+        equibal::test::check_approval(svg, fs::path(EQUIBAL_SOURCE_DIR) / "tests" / "approval" / "plot_small.svg");
+    if (!approval.approved) FAIL(approval.message());
     CHECK(svg.find("<?xml") == 0);
     CHECK(svg_bytes(figure, SvgMode::Inline).find("<svg") == 0);
 }

@@ -11,6 +11,7 @@
 #include "render/report.hpp"
 #include "render/report_html.hpp"
 #include "render/report_pdf.hpp"
+#include "approval.hpp"
 #include "render/text.hpp"
 #include "report_support.hpp"
 
@@ -198,15 +199,10 @@ TEST_CASE("report.html: the paper's case against its approval file (times and ve
     const Report r = build_report(paper_inputs(true));
     const AnimationMedia media{"MP4 bytes", "PNG bytes"};
     const std::string html = normalised(report_html(r, placeholder_assets(r, &media)));
-    const fs::path approved = fs::path(EQUIBAL_SOURCE_DIR) / "tests" / "approval" / "report.html";
-    if (std::getenv("EQUIBAL_APPROVE") != nullptr) test::write_bytes(approved, html);
-    const std::string expected = read_bytes(approved);
-    if (html != expected) {
-        const fs::path received = fs::temp_directory_path() / "report.received.html";
-        test::write_bytes(received, html);
-        FAIL("report.html differs from tests/approval/report.html; the new page is " + received.string() +
-             " (diff them; if the change is intended, run the test with EQUIBAL_APPROVE=1)");
-    }
+    const test::Approval approval =
+        test::check_approval(html, fs::path(EQUIBAL_SOURCE_DIR) / "tests" / "approval" / "report.html");
+    if (!approval.approved) FAIL(approval.message());
+    CHECK_FALSE(fs::exists(approval.received_file));
 }
 
 TEST_CASE("report.html: every section, table, figure, caption and cell is filled", "[report]") {
