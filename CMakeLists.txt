@@ -158,7 +158,20 @@ target_compile_options(equibal-tests PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
 # (Not in main.cpp, which defines CATCH_CONFIG_MAIN before it includes Catch2.)
 target_precompile_headers(equibal-tests PRIVATE <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp>)
 set_source_files_properties(tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-catch_discover_tests(equibal-tests)
+# Each Catch2 test case is its own CTest test, run with -w NoAssertions so that a test case that checks
+# nothing fails. A test case that lacks a GL backend or a tool here prints "EQUIBAL-SKIPPED: <reason>"
+# (tests/support.hpp) and CTest reports it as skipped; under CI=true it fails instead.
+# Label "core": the solver's and the input's tests, by their Catch2 tags (ctest -L core, README); the
+# rest (figures, animation, reports, the command line end to end) is labelled "outputs".
+# (Written out: CMake's list commands do not split inside square brackets.)
+set(EQUIBAL_CORE_SPEC "[kinematics],[dynamics],[equimomental],[objective],[optimize],[balance],[solution],[io]")
+string(REPLACE "," "~" EQUIBAL_OUTPUTS_SPEC "~${EQUIBAL_CORE_SPEC}")  # none of those tags
+foreach(label core outputs)
+  string(TOUPPER ${label} upper)
+  catch_discover_tests(equibal-tests TEST_SPEC "${EQUIBAL_${upper}_SPEC}" EXTRA_ARGS -w NoAssertions
+                       TEST_LIST equibal_${label}_tests
+                       PROPERTIES LABELS ${label} SKIP_REGULAR_EXPRESSION "EQUIBAL-SKIPPED: ")
+endforeach()
 
 # The libFuzzer target of the mechanism-file parser, where the compiler is clang (README "Robustness").
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")

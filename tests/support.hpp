@@ -1,8 +1,11 @@
 #pragma once
-// Shared test helpers: an element-wise closeness matcher for Eigen values.
+// Shared test helpers: an element-wise closeness matcher for Eigen values, and what a test does when this
+// machine lacks something it needs (a GL backend, ffprobe, chromium).
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
@@ -39,4 +42,21 @@ AllCloseMatcher<typename Derived::PlainObject> AllClose(const Eigen::MatrixBase<
     return {expected.eval(), atol, rtol};
 }
 
+// Whether this is CI: CI=true, as .ci/run and most CI services set it.
+inline bool in_ci() {
+    const char* ci = std::getenv("CI");
+    return ci != nullptr && std::string_view(ci) == "true";
+}
+
 }  // namespace equibal::test
+
+// Ends the test case when this machine lacks what it needs (`reason`: what is missing and how to get it).
+// Under CI=true, where everything must be installed, that fails the test. Elsewhere the test says
+// "EQUIBAL-SKIPPED: <reason>", which CTest then reports as skipped (SKIP_REGULAR_EXPRESSION in
+// CMakeLists.txt), so that a missing backend is never a silent pass. Use in a TEST_CASE's own body.
+#define EQUIBAL_SKIP(reason)                                                               \
+    do {                                                                                   \
+        if (::equibal::test::in_ci()) FAIL("missing under CI=true: " << reason);          \
+        WARN("EQUIBAL-SKIPPED: " << reason);                                               \
+        return;                                                                            \
+    } while (false)

@@ -10,6 +10,7 @@
 
 #include "core/balance.hpp"
 #include "core/describe.hpp"
+#include "gl_support.hpp"
 #include "render/animation_frame.hpp"
 
 using namespace equibal;
@@ -92,6 +93,7 @@ TEST_CASE("the projection keeps the world's proportions, with y up", "[animation
 }
 
 TEST_CASE("every frame draws each point mass where the solution puts it, at that frame's crank angle", "[animation]") {
+    EQUIBAL_REQUIRE_GL(gl::Backend::automatic);
     Frames frames;
     const Solution& s = paper_solution();
     const AnimationScene& scene = frames.renderer->scene();
@@ -121,6 +123,7 @@ TEST_CASE("every frame draws each point mass where the solution puts it, at that
 }
 
 TEST_CASE("the shaking force's arrow points along the force, at the ground pivot, to scale", "[animation]") {
+    EQUIBAL_REQUIRE_GL(gl::Backend::automatic);
     Frames frames;
     const Solution& s = paper_solution();
     const AnimationScene& scene = frames.renderer->scene();
@@ -141,6 +144,7 @@ TEST_CASE("the shaking force's arrow points along the force, at the ground pivot
 }
 
 TEST_CASE("frames differ from one to the next and the crank turns once", "[animation]") {
+    EQUIBAL_REQUIRE_GL(gl::Backend::automatic);
     Frames frames;
     const std::vector<std::uint32_t> first = frames.frame(0), second = frames.frame(1), last = frames.frame(71);
     CHECK(first != second);
@@ -155,6 +159,7 @@ TEST_CASE("frames differ from one to the next and the crank turns once", "[anima
 }
 
 TEST_CASE("a frame's edges are smooth: intermediate values across a disc's edge", "[animation]") {
+    EQUIBAL_REQUIRE_GL(gl::Backend::automatic);
     Frames frames;
     const std::vector<std::uint32_t> image = frames.frame(18);
     const Solution& s = paper_solution();
@@ -177,25 +182,15 @@ TEST_CASE("a frame's edges are smooth: intermediate values across a disc's edge"
 }
 
 TEST_CASE("EGL and OSMesa render the same frame", "[animation]") {
-    std::vector<std::uint32_t> egl, osmesa;
-    try {
-        Frames frames(gl::Backend::egl);
-        egl = frames.frame(13);
-    } catch (const gl::ContextError& e) {
-        WARN("skipped: " << e.what());
-        return;
-    }
-    try {
-        Frames frames(gl::Backend::osmesa);
-        osmesa = frames.frame(13);
-    } catch (const gl::ContextError& e) {
-        WARN("skipped: " << e.what());
-        return;
-    }
+    EQUIBAL_REQUIRE_GL(gl::Backend::egl);
+    EQUIBAL_REQUIRE_GL(gl::Backend::osmesa);
+    const std::vector<std::uint32_t> egl = Frames(gl::Backend::egl).frame(13);
+    const std::vector<std::uint32_t> osmesa = Frames(gl::Backend::osmesa).frame(13);
     CHECK(egl == osmesa);
 }
 
 TEST_CASE("a frame as a Cairo surface for the report", "[animation]") {
+    EQUIBAL_REQUIRE_GL(gl::Backend::automatic);
     Frames frames;
     const SurfacePtr surface = frames.renderer->render_surface(5);
     REQUIRE(cairo_surface_status(surface.get()) == CAIRO_STATUS_SUCCESS);

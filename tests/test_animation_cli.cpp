@@ -16,8 +16,12 @@
 #include <fmt/format.h>
 #include <png.h>
 
+#include "gl_support.hpp"
+#include "report_support.hpp"
+
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
+using equibal::render::gl::Backend;
 namespace fs = std::filesystem;
 
 namespace {
@@ -99,6 +103,8 @@ const char* const kSmall = "--frames 4 --resolution 320x180 --gif-width 160";
 }  // namespace
 
 TEST_CASE("animate writes 72 different 1280x720 frames, a 3 s MP4 and a GIF of 72 frames each", "[cli][animation]") {
+    EQUIBAL_REQUIRE_GL(Backend::egl);  // the default, auto, starts EGL where it can
+    if (!equibal::test::on_path("ffprobe")) EQUIBAL_SKIP("ffprobe is not installed (bash .ci/install installs ffmpeg)");
     const Sandbox box;
     const Run run = box.run("animate");
     REQUIRE(run.exit_code == 0);
@@ -140,13 +146,13 @@ TEST_CASE("animate writes 72 different 1280x720 frames, a 3 s MP4 and a GIF of 7
 }
 
 TEST_CASE("animate: EGL and OSMesa give the same frames", "[cli][animation]") {
+    EQUIBAL_REQUIRE_GL(Backend::egl);
+    EQUIBAL_REQUIRE_GL(Backend::osmesa);
     const Sandbox box;
     const Run egl = box.run(fmt::format("animate {} --gl egl --out egl -q", kSmall));
     const Run osmesa = box.run(fmt::format("animate {} --gl osmesa --out osmesa -q", kSmall));
-    if (egl.exit_code != 0 || osmesa.exit_code != 0) {
-        WARN("a backend is missing here: " << egl.err << osmesa.err);
-        return;
-    }
+    REQUIRE(egl.exit_code == 0);
+    REQUIRE(osmesa.exit_code == 0);
     CHECK_THAT(egl.out, Contains("rendering with EGL"));
     CHECK_THAT(osmesa.out, Contains("rendering with OSMesa"));
     for (int k = 0; k < 4; ++k) {
@@ -157,6 +163,7 @@ TEST_CASE("animate: EGL and OSMesa give the same frames", "[cli][animation]") {
 }
 
 TEST_CASE("animate: a backend that cannot start is one line and exit 1; auto then uses the other", "[cli][animation]") {
+    EQUIBAL_REQUIRE_GL(Backend::osmesa);  // what auto falls back to
     const Sandbox box;
     // Mesa's EGL without its driver (what libegl-mesa0 without libgl1-mesa-dri looks like): OSMesa keeps its
     // own copy of llvmpipe, so only EGL fails.
@@ -190,6 +197,7 @@ TEST_CASE("animate: bad options are one line naming the option, exit 2, nothing 
 }
 
 TEST_CASE("animate: --quiet prints no progress; a shorter run leaves no frames of a longer one", "[cli][animation]") {
+    EQUIBAL_REQUIRE_GL(Backend::automatic);
     const Sandbox box;
     REQUIRE(box.run("animate --frames 6 --resolution 320x180 --gif-width 160 -q").exit_code == 0);
     CHECK(fs::exists(box.path("output/paper/frames/frame_0005.png")));

@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "gl_support.hpp"
 #include "render/gl/context.hpp"
 #include "render/gl/shape_renderer.hpp"
 
@@ -22,15 +23,8 @@ namespace {
 constexpr Rgba kWhite{1, 1, 1, 1};
 constexpr Rgba kBlack{0, 0, 0, 1};
 
-// The backend, or nullptr with a warning when this machine does not have it (a system without OSMesa).
-std::unique_ptr<Context> try_open(Backend backend) {
-    try {
-        return open_context(backend).context;
-    } catch (const ContextError& e) {
-        WARN("skipped: " << e.what());
-        return nullptr;
-    }
-}
+// The backend's context; the tests check first (EQUIBAL_REQUIRE_GL) that this machine has it.
+std::unique_ptr<Context> open(Backend backend) { return open_context(backend).context; }
 
 struct Image {
     int width, height;
@@ -73,9 +67,10 @@ TEST_CASE("backend options parse and print back", "[gl]") {
 }
 
 TEST_CASE("each backend gives a 3.3+ core context and says what it is", "[gl]") {
+    EQUIBAL_REQUIRE_GL(Backend::egl);
+    EQUIBAL_REQUIRE_GL(Backend::osmesa);
     for (Backend b : {Backend::egl, Backend::osmesa}) {
-        auto context = try_open(b);
-        if (!context) continue;
+        auto context = open(b);
         CHECK(context->backend() == b);
         CHECK_THAT(context->description(), StartsWith(std::string(backend_name(b))));
         CHECK_THAT(context->description(), Contains("OpenGL"));
@@ -115,7 +110,8 @@ TEST_CASE("a backend that cannot start fails with one line naming it", "[gl]") {
 }
 
 TEST_CASE("auto tries EGL first and falls back to OSMesa", "[gl]") {
-    if (!try_open(Backend::osmesa)) return;
+    EQUIBAL_REQUIRE_GL(Backend::osmesa);
+    EQUIBAL_REQUIRE_GL(Backend::egl);
     Libraries no_egl;
     no_egl.egl = "libEGL-not-here.so.1";
     const OpenedContext opened = open_context(Backend::automatic, no_egl);
@@ -123,15 +119,14 @@ TEST_CASE("auto tries EGL first and falls back to OSMesa", "[gl]") {
     REQUIRE(opened.failures.size() == 1);
     CHECK_THAT(opened.failures[0], StartsWith("EGL: "));
 
-    if (!try_open(Backend::egl)) return;
     const OpenedContext first = open_context(Backend::automatic);
     CHECK(first.context->backend() == Backend::egl);
     CHECK(first.failures.empty());
 }
 
 TEST_CASE("rows come back top row first", "[gl]") {
-    auto context = try_open(Backend::automatic);
-    REQUIRE(context);
+    EQUIBAL_REQUIRE_GL(Backend::automatic);
+    auto context = open(Backend::automatic);
     // An asymmetric scene: a red square at the top left, a blue one at the bottom right, in image pixels.
     const ShapeList shapes = {box({10, 8}, 6, 4, 0, 0, {1, 0, 0, 1}), box({50, 30}, 5, 5, 0, 0, {0, 0, 1, 1})};
     const Image image = draw(*context, shapes, 64, 40);
@@ -145,8 +140,8 @@ TEST_CASE("rows come back top row first", "[gl]") {
 }
 
 TEST_CASE("analytic coverage gives each shape its area and smooth edges", "[gl]") {
-    auto context = try_open(Backend::automatic);
-    REQUIRE(context);
+    EQUIBAL_REQUIRE_GL(Backend::automatic);
+    auto context = open(Backend::automatic);
     const double pi = std::numbers::pi;
     struct Case {
         const char* name;
@@ -187,8 +182,8 @@ TEST_CASE("analytic coverage gives each shape its area and smooth edges", "[gl]"
 }
 
 TEST_CASE("a disc's edge goes from inside to outside through intermediate values within a pixel or two", "[gl]") {
-    auto context = try_open(Backend::automatic);
-    REQUIRE(context);
+    EQUIBAL_REQUIRE_GL(Backend::automatic);
+    auto context = open(Backend::automatic);
     const Image image = draw(*context, {disc({40.0f, 20.5f}, 15.25f, kBlack)}, 80, 41);
     // Along row 20 (centre at y = 20.5) the edge crosses x = 24.75 and x = 55.25.
     std::vector<int> row;
@@ -202,8 +197,8 @@ TEST_CASE("a disc's edge goes from inside to outside through intermediate values
 }
 
 TEST_CASE("the centre-of-mass symbol fills the quarters up-right and down-left", "[gl]") {
-    auto context = try_open(Backend::automatic);
-    REQUIRE(context);
+    EQUIBAL_REQUIRE_GL(Backend::automatic);
+    auto context = open(Backend::automatic);
     const Image image = draw(*context, {quartered_disc({20, 20}, 12, {0, 0, 1, 1}, kWhite, 3.0f)}, 40, 40);
     CHECK(image.at(26, 14) == 0xFF0000FFu);  // up-right on the page
     CHECK(image.at(14, 26) == 0xFF0000FFu);  // down-left
@@ -215,8 +210,8 @@ TEST_CASE("the centre-of-mass symbol fills the quarters up-right and down-left",
 }
 
 TEST_CASE("analytic coverage matches 4x multisampling", "[gl]") {
-    auto context = try_open(Backend::automatic);
-    REQUIRE(context);
+    EQUIBAL_REQUIRE_GL(Backend::automatic);
+    auto context = open(Backend::automatic);
     const ShapeList shapes = {disc({30.4f, 31.1f}, 17.0f, {0.0f, 0.45f, 0.7f, 1}, 2.0f, kBlack),
                               segment({5, 60}, {95, 70}, 3.0f, {0.84f, 0.37f, 0, 1}),
                               triangle({60, 10}, {95, 20}, {70, 45}, {0, 0, 0, 0.5f}),
@@ -243,11 +238,10 @@ TEST_CASE("EGL and OSMesa draw the same pixels", "[gl]") {
     const ShapeList shapes = {disc({30.4f, 31.1f}, 17.0f, {0.0f, 0.45f, 0.7f, 0.8f}, 2.0f, kBlack),
                               segment({5, 60}, {95, 70}, 3.0f, {0.84f, 0.37f, 0, 1}),
                               quartered_disc({70, 30}, 8, kBlack, kWhite, 1.0f)};
-    std::vector<std::uint32_t> egl_pixels;
-    if (auto egl = try_open(Backend::egl)) egl_pixels = draw(*egl, shapes, 100, 90).pixels;
-    std::vector<std::uint32_t> osmesa_pixels;
-    if (auto osmesa = try_open(Backend::osmesa)) osmesa_pixels = draw(*osmesa, shapes, 100, 90).pixels;
-    if (egl_pixels.empty() || osmesa_pixels.empty()) return;
+    EQUIBAL_REQUIRE_GL(Backend::egl);
+    EQUIBAL_REQUIRE_GL(Backend::osmesa);
+    const std::vector<std::uint32_t> egl_pixels = draw(*open(Backend::egl), shapes, 100, 90).pixels;
+    const std::vector<std::uint32_t> osmesa_pixels = draw(*open(Backend::osmesa), shapes, 100, 90).pixels;
     CHECK(egl_pixels == osmesa_pixels);
 }
 

@@ -1,5 +1,5 @@
 // report.html in a real browser: headless Chromium (the Debian package chromium, installed by .ci/install;
-// these tests install nothing and fail, not skip, when it is missing). The page must render the tables and
+// these tests install nothing; without it they are reported as skipped, and fail under CI=true). The page must render the tables and
 // figures (probed in a screenshot), make no network request (Chromium's own net log), print no console
 // message, link only to data:, #anchors and the run's own files, and play its video (the duration read by
 // a probe in a copy of the page).
@@ -11,7 +11,9 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "gl_support.hpp"
 #include "report_support.hpp"
+#include "support.hpp"
 
 using namespace equibal;
 namespace fs = std::filesystem;
@@ -21,12 +23,12 @@ using equibal::test::ScratchFolder;
 
 namespace {
 
-void require_chromium() {
-    if (!test::on_path("chromium"))
-        FAIL(
-            "chromium is not installed: bash .ci/install installs it (Debian package chromium); the browser tests "
-            "need it and install nothing themselves");
-}
+// Ends the test (skipped, or failed under CI=true) where chromium is not installed.
+#define REQUIRE_CHROMIUM()                                                                                  \
+    do {                                                                                                    \
+        if (!test::on_path("chromium"))                                                                     \
+            EQUIBAL_SKIP("chromium is not installed: bash .ci/install installs it (Debian package chromium)"); \
+    } while (false)
 
 struct BrowserRun {
     int exit_code = 0;
@@ -100,6 +102,7 @@ long pixels_near(cairo_surface_t* image, Rgb colour, int tolerance) {
 }  // namespace
 
 TEST_CASE("report.html links to nothing but data:, #anchors and the run's own files", "[browser][report]") {
+    EQUIBAL_REQUIRE_GL(render::gl::Backend::automatic);  // paper_run() animates
     REQUIRE(paper_run().result.exit_code == 0);
     const std::string html = read_bytes(paper_run().out() / "report.html");
     REQUIRE(html.size() > 100'000);
@@ -136,7 +139,8 @@ TEST_CASE("report.html links to nothing but data:, #anchors and the run's own fi
 
 TEST_CASE("report.html in headless Chromium: tables and figures shown, no request, no console message",
           "[browser][report]") {
-    require_chromium();
+    EQUIBAL_REQUIRE_GL(render::gl::Backend::automatic);  // paper_run() animates
+    REQUIRE_CHROMIUM();
     REQUIRE(paper_run().result.exit_code == 0);
     ScratchFolder folder("browser");
     const fs::path shot = folder.path() / "shot.png";
@@ -169,7 +173,8 @@ TEST_CASE("report.html in headless Chromium: tables and figures shown, no reques
 }
 
 TEST_CASE("report.html: the video plays in Chromium and lasts one turn", "[browser][report]") {
-    require_chromium();
+    EQUIBAL_REQUIRE_GL(render::gl::Backend::automatic);  // paper_run() animates
+    REQUIRE_CHROMIUM();
     REQUIRE(paper_run().result.exit_code == 0);
     ScratchFolder folder("browser-video");
     // A copy of the page with a probe that writes the video's duration into the DOM (the report itself has
@@ -198,7 +203,7 @@ TEST_CASE("report.html: the video plays in Chromium and lasts one turn", "[brows
 }
 
 TEST_CASE("the browser checks see a request and a console message when a page makes them", "[browser]") {
-    require_chromium();
+    REQUIRE_CHROMIUM();
     ScratchFolder folder("browser-control");
     const fs::path page = folder.path() / "control.html";
     test::write_bytes(page,

@@ -9,6 +9,7 @@
 
 #include "cli/run.hpp"
 #include "render/figures.hpp"
+#include "gl_support.hpp"
 #include "report_support.hpp"
 
 using namespace equibal;
@@ -21,6 +22,7 @@ using equibal::test::paper_run;
 using equibal::test::PaperRun;
 
 TEST_CASE("run: the paper's case writes every output, both reports and the animation", "[run][cli]") {
+    EQUIBAL_REQUIRE_GL(render::gl::Backend::automatic);  // paper_run() animates
     const PaperRun& run = paper_run();
     INFO(run.result.err);
     REQUIRE(run.result.exit_code == 0);
