@@ -302,7 +302,7 @@ TEST_CASE("figures: fig3.tex reads the columns curves.csv has", "[figures][tex]"
 TEST_CASE("figures: the Pareto figure of a sweep", "[figures][pareto]") {
     std::vector<ParetoPoint> front;
     for (int i = 0; i <= 4; ++i) front.push_back({0.25 * i, 1.0, 0.1 + 0.1 * i, 0.4 - 0.1 * i, {}, {}});
-    const Figure f = pareto_figure(front, 0.5);
+    const Figure f = pareto_figure(front, front[2]);
     CHECK(f.name == "pareto");
     CHECK(f.width_pt == Approx(84.0 * 72 / 25.4));
     const fs::path folder = temporary_folder("pareto");
@@ -310,7 +310,8 @@ TEST_CASE("figures: the Pareto figure of a sweep", "[figures][pareto]") {
     const auto [code, text] = shell("pdftotext '" + (folder / "pareto.pdf").string() + "' -", folder);
     REQUIRE(code == 0);
     CHECK_THAT(text, Catch::Matchers::Contains("RMS"));
-    CHECK_THAT(text, Catch::Matchers::Contains("0.5 (this file)"));
+    CHECK_THAT(text, Catch::Matchers::Contains("this file"));
+    CHECK_THAT(text, Catch::Matchers::Contains("= 0.5)"));
     CHECK_THAT(text, Catch::Matchers::Contains("= 0.75"));
     fs::remove_all(folder);
 }

@@ -268,7 +268,7 @@ TEST_CASE("report.html and report.pdf: a name with <script>, quotes and & is tex
 
     const std::vector<Figure> figures = [&] {
         std::vector<Figure> f = solution_figures(s);
-        f.push_back(pareto_figure(paper_case().front, s.nu));
+        f.push_back(pareto_figure(paper_case().front, trade_off_point(s)));
         return f;
     }();
     const std::string pdf = report_pdf(r, figures, "equibal test");
@@ -306,7 +306,7 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
     const test::PaperCase& c = paper_case();
     const Report r = build_report(paper_inputs(true));
     std::vector<Figure> figures = solution_figures(c.solution);
-    figures.push_back(pareto_figure(c.front, c.solution.nu));
+    figures.push_back(pareto_figure(c.front, trade_off_point(c.solution)));
     int asked = 0;
     const std::string pdf = report_pdf(r, figures, "equibal test", [&] {
         ++asked;

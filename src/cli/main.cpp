@@ -4,6 +4,7 @@
 //   1 anything else (a bug or a mechanism the solver cannot handle).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -367,11 +368,17 @@ int run_sweep(const SweepOptions& options) {
     std::fflush(stdout);
 
     render::require_fonts();  // before the sweep: pareto.* needs the fonts
-    const std::vector<ParetoPoint> front = pareto_front(prepare(problem), options.nu_steps);
+    const PreparedProblem prepared = prepare(problem);
+    const std::vector<ParetoPoint> front = pareto_front(prepared, options.nu_steps);
     print_front(front);
+    // The figure marks the file's own optimum: the sweep's where its nu is one of them, else solved here.
+    const auto in_sweep = std::find_if(front.begin(), front.end(), [&](const ParetoPoint& p) {
+        return std::abs(p.nu - problem.settings.nu) < 1e-12;
+    });
+    const ParetoPoint file_optimum = in_sweep != front.end() ? *in_sweep : pareto_front(prepared, 1).front();
 
     std::vector<io::OutputFile> files = output_files(
-        render::render_all({render::pareto_figure(front, problem.settings.nu)}, {}, render::kDefaultDpi, creator()));
+        render::render_all({render::pareto_figure(front, file_optimum)}, {}, render::kDefaultDpi, creator()));
     files.insert(files.begin(),
                  {"pareto.csv", io::pareto_csv(front, std::vector<std::string>(kDesignNames.begin(), kDesignNames.end()))});
     io::write_files(folder, files);

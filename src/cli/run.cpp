@@ -254,7 +254,7 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     std::map<string, render::HtmlFigure> svgs;
     stage(progress, hook, "figures", "drawing the figures", [&] {
         figures = render::solution_figures(solution);
-        figures.push_back(render::pareto_figure(front, problem.settings.nu));
+        figures.push_back(render::pareto_figure(front, render::trade_off_point(solution)));
         std::vector<render::RenderedFile> rendered = render::render_all(figures, {}, render::kDefaultDpi, creator());
         for (render::RenderedFile& f : rendered) {
             const fs::path name(f.name);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <limits>
 #include <numbers>
+#include <optional>
 
 #include "handles.hpp"
 #include "text.hpp"
@@ -737,14 +739,281 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
     return figures;
 }
 
-Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_nu, const FigureOptions& options) {
+namespace {
+
+// The Pareto figure's labels.
+
+// A coefficient as Table 4 and `equibal sweep` print it: six significant digits, and "0" for rounding
+// (at most 1e-9 of the largest value of the sweep). Two optima coincide when both coefficients print alike.
+constexpr int kParetoDigits = 6;
+string printed_coefficient(double value, double largest) {
+    if (largest > 0.0 && std::abs(value) <= 1e-9 * largest) return "0";
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.*g", kParetoDigits, value);
+    return buffer;
+}
+
+// The sweep's points in groups that print alike, each in the sweep's order, the groups by their first point.
+std::vector<std::vector<std::size_t>> coinciding_groups(const std::vector<ParetoPoint>& front) {
+    double largest4 = 0.0, largest5 = 0.0;
+    for (const ParetoPoint& q : front)
+        largest4 = std::max(largest4, std::abs(q.rms_force_coefficient)),
+        largest5 = std::max(largest5, std::abs(q.rms_torque_coefficient));
+    std::vector<std::pair<string, string>> keys;
+    for (const ParetoPoint& q : front)
+        keys.emplace_back(printed_coefficient(q.rms_force_coefficient, largest4),
+                          printed_coefficient(q.rms_torque_coefficient, largest5));
+    std::vector<std::vector<std::size_t>> groups;
+    std::vector<bool> taken(front.size(), false);
+    for (std::size_t i = 0; i < front.size(); ++i) {
+        if (taken[i]) continue;
+        groups.push_back({});
+        for (std::size_t k = i; k < front.size(); ++k)
+            if (!taken[k] && keys[k] == keys[i]) groups.back().push_back(k), taken[k] = true;
+    }
+    return groups;
+}
+
+// "ν = 0.1–0.9" for a run of neighbours in the sweep, "ν = 0.1, 0.3" for others.
+string group_label(const std::vector<ParetoPoint>& front, const std::vector<std::size_t>& group) {
+    string text = kNuSym + " = ";
+    for (std::size_t a = 0; a < group.size();) {
+        std::size_t b = a;
+        while (b + 1 < group.size() && group[b + 1] == group[b] + 1) ++b;
+        if (a > 0) text += ", ";
+        text += significant(front[group[a]].nu);
+        if (b > a) text += "\u2013" + significant(front[group[b]].nu);
+        a = b + 1;
+    }
+    return text;
+}
+
+bool overlap(const Rect& a, const Rect& b, double gap) {
+    return a.x < b.right() + gap && b.x < a.right() + gap && a.y < b.bottom() + gap && b.y < a.bottom() + gap;
+}
+
+bool inside(const Rect& inner, const Rect& outer, double pad) {
+    return inner.x >= outer.x + pad && inner.right() <= outer.right() - pad && inner.y >= outer.y + pad &&
+           inner.bottom() <= outer.bottom() - pad;
+}
+
+struct Segment {
+    double x0, y0, x1, y1;
+};
+
+// Whether the segment crosses the rectangle (Liang-Barsky clipping).
+bool crosses(const Segment& s, const Rect& r) {
+    double t0 = 0.0, t1 = 1.0;
+    const double dx = s.x1 - s.x0, dy = s.y1 - s.y0;
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {s.x0 - r.x, r.right() - s.x0, s.y0 - r.y, r.bottom() - s.y0};
+    for (int k = 0; k < 4; ++k) {
+        if (p[k] == 0.0) {
+            if (q[k] < 0.0) return false;
+        } else {
+            const double t = q[k] / p[k];
+            if (p[k] < 0.0) t0 = std::max(t0, t);
+            else t1 = std::min(t1, t);
+        }
+    }
+    return t0 <= t1;
+}
+
+bool segments_cross(const Segment& a, const Segment& b) {
+    auto side = [](double ax, double ay, double bx, double by, double cx, double cy) {
+        return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+    };
+    const double d1 = side(a.x0, a.y0, a.x1, a.y1, b.x0, b.y0), d2 = side(a.x0, a.y0, a.x1, a.y1, b.x1, b.y1);
+    const double d3 = side(b.x0, b.y0, b.x1, b.y1, a.x0, a.y0), d4 = side(b.x0, b.y0, b.x1, b.y1, a.x1, a.y1);
+    return d1 * d2 < 0.0 && d3 * d4 < 0.0;
+}
+
+// The point of `r` nearest to (x, y): where a leader line ends.
+std::pair<double, double> nearest_on(const Rect& r, double x, double y) {
+    return {std::clamp(x, r.x, r.right()), std::clamp(y, r.y, r.bottom())};
+}
+
+struct LabelSpot {
+    Rect box;
+    bool leader;
+};
+
+// Places each label (its size in `sizes`, its point at `anchors` with a marker of half-size `radius`) inside
+// `axes`, clear of every marker box, of the other labels and their leader lines, and off the curve where it
+// can. First each label beside its point (right, left, above, below, the diagonals), taken only where
+// nothing is in the way. Labels of points too close together for that are then set as a column beside
+// the group, in the points' order from the top so that their leader lines do not cross, at the nearest
+// place where the whole column is clear. A label that fits neither goes to the free place nearest its
+// point, with a leader.
+std::vector<LabelSpot> place_labels(const std::vector<std::pair<double, double>>& anchors,
+                                    const std::vector<std::pair<double, double>>& sizes, double radius,
+                                    const std::vector<Rect>& markers, const std::vector<Segment>& curve,
+                                    const Rect& axes) {
+    constexpr double kGap = 1.0;     // between a label and anything else [pt]
+    constexpr double kBeside = 2.0;  // between a label beside its point and the marker [pt]
+    constexpr double kNear = 8.0;    // markers this close to a point overlap its own: its leader may leave them
+    std::vector<LabelSpot> spots(anchors.size());
+    std::vector<bool> done(anchors.size(), false);
+    std::vector<Rect> placed;
+    std::vector<Segment> leaders;
+    auto leader_of = [&](std::size_t i, const Rect& box) {
+        const auto [ex, ey] = nearest_on(box, anchors[i].first, anchors[i].second);
+        return Segment{anchors[i].first, anchors[i].second, ex, ey};
+    };
+    // What a label at `box` (with a leader or not) would be in the way of, or have in its way.
+    auto conflicts_of = [&](std::size_t i, const Rect& box, bool leader) {
+        int n = inside(box, axes, 1.0) ? 0 : 1;
+        for (const Rect& m : markers) n += overlap(box, m, kGap);
+        for (const Rect& other : placed) n += overlap(box, other, kGap);
+        for (const Segment& l : leaders) n += crosses(l, box);
+        if (leader) {
+            const Segment line = leader_of(i, box);
+            for (const Rect& other : placed) n += crosses(line, other);
+            for (const Segment& l : leaders) n += segments_cross(line, l);
+            for (const Rect& m : markers) {
+                const double mx = m.x + 0.5 * m.width, my = m.y + 0.5 * m.height;
+                if (std::hypot(mx - anchors[i].first, my - anchors[i].second) > kNear) n += crosses(line, m);
+            }
+        }
+        return n;
+    };
+    auto on_curve = [&](const Rect& box) {
+        for (const Segment& c : curve)
+            if (crosses(c, box)) return true;
+        return false;
+    };
+    auto take = [&](std::size_t i, const Rect& box, bool leader) {
+        spots[i] = {box, leader};
+        done[i] = true;
+        placed.push_back(box);
+        if (leader) leaders.push_back(leader_of(i, box));
+    };
+
+    // From the top of the page down.
+    std::vector<std::size_t> order(anchors.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return anchors[a].second < anchors[b].second - 0.5; });
+
+    // 1. Beside the point, where nothing is in the way and it is off the curve, and where no other point
+    //    is so close that the label could be taken for its.
+    for (const std::size_t i : order) {
+        const auto [ax, ay] = anchors[i];
+        const auto [w, h] = sizes[i];
+        bool crowded = false;
+        for (std::size_t k = 0; k < anchors.size(); ++k)
+            crowded = crowded || (k != i && std::hypot(anchors[k].first - ax, anchors[k].second - ay) < 0.8 * h);
+        if (crowded) continue;
+        const double r = radius + kBeside, d = 0.7 * r;
+        const Rect beside[] = {{ax + r, ay - 0.5 * h, w, h},     {ax - r - w, ay - 0.5 * h, w, h},
+                               {ax - 0.5 * w, ay - r - h, w, h}, {ax - 0.5 * w, ay + r, w, h},
+                               {ax + d, ay - d - h, w, h},       {ax + d, ay + d, w, h},
+                               {ax - d - w, ay - d - h, w, h},   {ax - d - w, ay + d, w, h}};
+        for (const Rect& box : beside) {
+            if (conflicts_of(i, box, false) == 0 && !on_curve(box)) {
+                take(i, box, false);
+                break;
+            }
+        }
+    }
+
+    // 2. The rest in columns: runs of labels (top down) whose points are close together.
+    std::vector<std::vector<std::size_t>> runs;
+    for (const std::size_t i : order) {
+        if (done[i]) continue;
+        if (!runs.empty()) {
+            const std::size_t last = runs.back().back();
+            if (std::hypot(anchors[i].first - anchors[last].first, anchors[i].second - anchors[last].second) < 20.0) {
+                runs.back().push_back(i);
+                continue;
+            }
+        }
+        runs.push_back({i});
+    }
+    for (const std::vector<std::size_t>& run : runs) {
+        double row = 0.0, widest = 0.0, mean_y = 0.0, left = axes.right(), right = axes.x;
+        for (std::size_t i : run) {
+            row = std::max(row, sizes[i].second);
+            widest = std::max(widest, sizes[i].first);
+            mean_y += anchors[i].second / static_cast<double>(run.size());
+            left = std::min(left, anchors[i].first), right = std::max(right, anchors[i].first);
+        }
+        row += 1.0;  // a point between rows, so that a leader ends on its own label only
+        const double height = row * static_cast<double>(run.size());
+        double best_cost = std::numeric_limits<double>::infinity();
+        std::vector<Rect> best;
+        for (const int side : {1, -1}) {
+            for (double dx = radius + 6.0; dx < axes.width; dx += 4.0) {
+                // Labels flush against the column's inner edge: left-aligned on the right, right-aligned on the left.
+                const double edge = side > 0 ? right + dx : left - dx;
+                if (side > 0 ? edge + widest > axes.right() : edge - widest < axes.x) break;
+                for (double top = axes.y; top + height <= axes.bottom(); top += 0.5 * row) {
+                    std::vector<Rect> boxes;
+                    double cost = 0.0;
+                    for (std::size_t j = 0; j < run.size(); ++j) {
+                        const double w = sizes[run[j]].first, y = top + row * static_cast<double>(j);
+                        boxes.push_back({side > 0 ? edge : edge - w, y, w, sizes[run[j]].second});
+                        const Segment l = leader_of(run[j], boxes.back());
+                        cost += std::hypot(l.x1 - l.x0, l.y1 - l.y0);
+                    }
+                    cost += std::abs(top + 0.5 * height - mean_y) * 0.25 + (side > 0 ? 0.0 : 5.0);
+                    if (cost >= best_cost) continue;
+                    bool clear = true;
+                    for (std::size_t j = 0; j < run.size() && clear; ++j) {
+                        clear = conflicts_of(run[j], boxes[j], true) == 0 && !on_curve(boxes[j]);
+                        const Segment line = leader_of(run[j], boxes[j]);
+                        for (std::size_t k = 0; k < run.size() && clear; ++k)
+                            if (k != j) clear = !crosses(line, boxes[k]) && !segments_cross(line, leader_of(run[k], boxes[k]));
+                    }
+                    if (clear) best_cost = cost, best = boxes;
+                }
+            }
+        }
+        if (!best.empty())
+            for (std::size_t j = 0; j < run.size(); ++j) take(run[j], best[j], true);
+    }
+
+    // 3. Anything left: the free place nearest its point (fewest conflicts if none is free), with a leader.
+    for (const std::size_t i : order) {
+        if (done[i]) continue;
+        const auto [ax, ay] = anchors[i];
+        const auto [w, h] = sizes[i];
+        std::pair<int, double> best_score{std::numeric_limits<int>::max(), 0.0};
+        Rect best{ax + radius + kBeside, ay - 0.5 * h, w, h};
+        for (double y = axes.y; y + h <= axes.bottom(); y += 0.5 * h)
+            for (double x = axes.x; x + w <= axes.right(); x += 2.0) {
+                const Rect box{x, y, w, h};
+                const Segment l = leader_of(i, box);
+                const std::pair<int, double> score{conflicts_of(i, box, true) + (on_curve(box) ? 1 : 0),
+                                                   std::hypot(l.x1 - l.x0, l.y1 - l.y0)};
+                if (score < best_score) best_score = score, best = box;
+            }
+        take(i, best, true);
+    }
+    return spots;
+}
+
+}  // namespace
+
+ParetoPoint trade_off_point(const Solution& s) {
+    return {s.nu, s.balanced.objective, s.balanced.rms_force_coefficient, s.balanced.rms_torque_coefficient,
+            s.reduction_percent, s.balanced.z};
+}
+
+Figure pareto_figure(const std::vector<ParetoPoint>& front, const ParetoPoint& file_optimum,
+                     const FigureOptions& options, std::shared_ptr<ParetoDrawing> drawn) {
     const PlotStyle style = plot_style(options.preset);
     const double width = single_width(options.preset);
     Plot p;
     p.x.label = "RMS " + kPiSym + "_{4} (force coefficient)";
     p.y.label = "RMS " + kPiSym + "_{5} (torque coefficient)";
+    // The file's nu is one of the sweep's when it equals one to rounding (as Table 4 marks its row).
+    std::optional<std::size_t> file_index;
+    for (std::size_t i = 0; i < front.size(); ++i)
+        if (std::abs(front[i].nu - file_optimum.nu) < 1e-12) file_index = i;
     // From zero (the ideal), a little below it on y so that markers on zero are not cut by the frame.
-    double x_max = 0.0, y_max = 0.0;
+    double x_max = file_index ? 0.0 : file_optimum.rms_force_coefficient;
+    double y_max = file_index ? 0.0 : file_optimum.rms_torque_coefficient;
     for (const ParetoPoint& q : front) x_max = std::max(x_max, q.rms_force_coefficient), y_max = std::max(y_max, q.rms_torque_coefficient);
     if (!(x_max > 0)) x_max = 1.0;
     if (!(y_max > 0)) y_max = 1.0;
@@ -756,40 +1025,68 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_n
     c.marker_size = 3.0;
     for (const ParetoPoint& q : front) c.x.push_back(q.rms_force_coefficient), c.y.push_back(q.rms_torque_coefficient);
     p.series.push_back(c);
-    std::size_t highlighted = 0;
-    for (std::size_t i = 0; i < front.size(); ++i)
-        if (std::abs(front[i].nu - highlighted_nu) < std::abs(front[highlighted].nu - highlighted_nu)) highlighted = i;
-    if (!front.empty()) {
-        Series ring;
-        ring.label = kNuSym + " = " + significant(front[highlighted].nu) + " (this file)";
-        ring.colour = kInitialColour;
-        ring.line_width = 0.0;
-        ring.marker = Marker::Circle;
-        ring.marker_filled = false;
-        ring.marker_size = 7.0;
-        ring.x = {front[highlighted].rms_force_coefficient};
-        ring.y = {front[highlighted].rms_torque_coefficient};
-        p.series.push_back(ring);
-    }
-    // nu beside each point; optima that coincide (within a point) share one label "nu = 0.1 ... 0.9".
-    p.overlay = [front, style](cairo_t* cr, const Frame& f) {
+    // The file's point: a ring round its optimum in the sweep, or a point of its own in the other colour.
+    Series mine;
+    mine.colour = kInitialColour;
+    mine.line_width = 0.0;
+    mine.marker = file_index ? Marker::Circle : Marker::Diamond;
+    mine.marker_filled = !file_index;
+    mine.marker_size = file_index ? 7.0 : 4.5;
+    mine.label = "this file (" + kNuSym + " = " + significant(file_optimum.nu) + ")";
+    const ParetoPoint& shown = file_index ? front[*file_index] : file_optimum;
+    mine.x = {shown.rms_force_coefficient};
+    mine.y = {shown.rms_torque_coefficient};
+    p.series.push_back(mine);
+    // The legend above the axes, where no label placed below can meet it.
+    p.legend_above = true;
+    // nu beside each group of points that print alike, placed clear of the markers and of each other.
+    const std::vector<std::vector<std::size_t>> groups = coinciding_groups(front);
+    p.overlay = [front, groups, style, mine, file_index, drawn](cairo_t* cr, const Frame& f) {
         TextStyle text;
         text.size = style.tick_label_size;
-        text.v = VAlign::Middle;
-        std::size_t i = 0;
-        while (i < front.size()) {
-            std::size_t k = i;
-            auto at = [&](std::size_t n) { return std::pair(f.px(front[n].rms_force_coefficient), f.py(front[n].rms_torque_coefficient)); };
-            while (k + 1 < front.size() && std::hypot(at(k + 1).first - at(i).first, at(k + 1).second - at(i).second) < 1.5) ++k;
-            const string label = kNuSym + " = " + significant(front[i].nu) + (k > i ? "\u2013" + significant(front[k].nu) : "");
-            const auto [x, y] = at(i);
-            const TextBox box = measure_text(cr, label, text);
-            // Right of the point, unless that leaves the axes; above it when it sits on the bottom.
-            text.h = x + 5.0 + box.width > f.box.right() ? HAlign::Right : HAlign::Left;
-            const double dx = text.h == HAlign::Left ? 5.0 : -5.0;
-            const double dy = y > f.box.bottom() - 8.0 ? -6.0 : 0.0;
-            draw_text(cr, label, x + dx, y + dy, text);
-            i = k + 1;
+        text.h = HAlign::Left;
+        text.v = VAlign::Top;
+        // Markers' boxes: half the marker's width, its stroke and a little more.
+        auto marker_box = [&](double x, double y, double size) {
+            const double h = 0.5 * size * 1.2 + 0.4;
+            return Rect{f.px(x) - h, f.py(y) - h, 2 * h, 2 * h};
+        };
+        std::vector<Rect> markers;
+        for (const ParetoPoint& q : front) markers.push_back(marker_box(q.rms_force_coefficient, q.rms_torque_coefficient, 3.0));
+        markers.push_back(marker_box(mine.x[0], mine.y[0], mine.marker_size));
+        std::vector<Segment> curve;
+        for (std::size_t i = 1; i < front.size(); ++i)
+            curve.push_back({f.px(front[i - 1].rms_force_coefficient), f.py(front[i - 1].rms_torque_coefficient),
+                             f.px(front[i].rms_force_coefficient), f.py(front[i].rms_torque_coefficient)});
+        std::vector<string> labels;
+        std::vector<std::pair<double, double>> anchors, sizes;
+        std::vector<TextBox> boxes;
+        for (const std::vector<std::size_t>& g : groups) {
+            labels.push_back(group_label(front, g));
+            const ParetoPoint& q = front[g.front()];
+            anchors.emplace_back(f.px(q.rms_force_coefficient), f.py(q.rms_torque_coefficient));
+            boxes.push_back(measure_text(cr, labels.back(), text));
+            sizes.emplace_back(boxes.back().width, boxes.back().height);
+        }
+        // The ring is larger than the points: labels of its point keep clear of it like of any marker.
+        const std::vector<LabelSpot> spots = place_labels(anchors, sizes, 0.5 * 3.0 * 1.2 + 0.4, markers, curve, f.box);
+        if (drawn) *drawn = ParetoDrawing{f, markers, {}, file_index.has_value(), file_index.value_or(0), mine.label};
+        for (std::size_t k = 0; k < groups.size(); ++k) {
+            const LabelSpot& s = spots[k];
+            if (s.leader) {
+                // From the marker's edge, so that the line does not cross the point it names.
+                const auto [ax, ay] = anchors[k];
+                const auto [ex, ey] = nearest_on(s.box, ax, ay);
+                const double length = std::hypot(ex - ax, ey - ay), start = std::min(2.5, 0.5 * length);
+                set_colour(cr, kLinkageColour);
+                set_dash(cr, kSolid);
+                cairo_set_line_width(cr, 0.4);
+                cairo_move_to(cr, ax + (ex - ax) * start / length, ay + (ey - ay) * start / length);
+                cairo_line_to(cr, ex, ey);
+                cairo_stroke(cr);
+            }
+            draw_text(cr, labels[k], s.box.x - boxes[k].left, s.box.y - boxes[k].top, text);
+            if (drawn) drawn->labels.push_back({labels[k], groups[k], s.box, s.leader});
         }
     };
     return single_panel("pareto", "Force-moment trade-off of the balancing (Eq. 8 for nu from 0 to 1)", width,

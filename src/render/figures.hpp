@@ -2,6 +2,7 @@
 // The figures of a solved problem (issue 8): the paper's Fig. 3 and the charts a machine-dynamics paper
 // needs, each comparing the initial design with the balanced one. They read the description of the solved
 // problem (core/solution.hpp) and nothing of the solver.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,9 +24,33 @@ struct FigureOptions {
 // The figures hold copies of the data they draw: they outlive `solution`.
 std::vector<Figure> solution_figures(const Solution& solution, const FigureOptions& options = {});
 
-// The force-moment trade-off of `equibal sweep`: RMS Pi4 against RMS Pi5, nu along the curve, the
-// file's nu (`highlighted_nu`) ringed.
-Figure pareto_figure(const std::vector<ParetoPoint>& front, double highlighted_nu, const FigureOptions& options = {});
+// What pareto_figure drew, in points on the page, as it drew it: for tests that read the figure back.
+struct ParetoDrawing {
+    Frame frame;                   // the axes, mapping data to the page
+    std::vector<Rect> markers;     // every marker's box: the sweep's points in order, then the file's
+    struct Label {
+        std::string text;                 // "ν = 0.5–0.6" (markup)
+        std::vector<std::size_t> points;  // the indices in the sweep it names
+        Rect box;                         // where its text is
+        bool leader = false;              // a line joins it to its point (too far to read as beside it)
+    };
+    std::vector<Label> labels;
+    bool file_in_sweep = false;    // the file's nu is one of the sweep's: that point ringed
+    std::size_t file_index = 0;    // then its index in the sweep
+    std::string file_legend;       // the legend's words for the file's point
+};
+
+// The force-moment trade-off of `equibal sweep`: RMS Pi4 against RMS Pi5 of each optimum, nu beside the
+// points. `file_optimum` is the file's own optimum (its nu and RMS coefficients): ringed where its nu is
+// one of the sweep's, otherwise drawn as a point of its own. Labels sit off each other and off the
+// markers; optima that print alike (both coefficients to the digits Table 4 prints) share one label.
+// `drawn`, if given, receives what the figure drew each time it is drawn.
+Figure pareto_figure(const std::vector<ParetoPoint>& front, const ParetoPoint& file_optimum,
+                     const FigureOptions& options = {}, std::shared_ptr<ParetoDrawing> drawn = nullptr);
+
+// A solved problem's optimum as a point of the trade-off (its nu, objective, RMS coefficients, reductions
+// and z), for pareto_figure's `file_optimum`.
+ParetoPoint trade_off_point(const Solution& solution);
 
 // One panel of Fig. 3 as a plot, for drawing into any rectangle (e.g. under an animation's frames, with
 // x_markers set to the current crank angle). component: 0 shaking torque, 1 force x, 2 force y.
