@@ -25,7 +25,7 @@ endfunction()
 
 # The description of a solved problem (and the problem's inputs): the one thing of core that writers and
 # renderers see. Its include root holds copies of these headers only, so that src/io and src/render cannot
-# include the solver's kinematics, dynamics or Davies headers even by mistake (DESIGN.md).
+# include the solver's kinematics, dynamics or Davies headers even by mistake (docs/design.md).
 set(EQUIBAL_DESCRIPTION_HEADERS mechanism.hpp planar.hpp values.hpp solution.hpp)
 set(EQUIBAL_DESCRIPTION_ROOT ${CMAKE_BINARY_DIR}/description)
 foreach(header ${EQUIBAL_DESCRIPTION_HEADERS})

@@ -1,5 +1,5 @@
 #pragma once
-// The description of a solved problem: the seam between the solver and every output (DESIGN.md).
+// The description of a solved problem: the seam between the solver and every output (docs/design.md).
 //
 // One function in core (describe(), core/describe.hpp) fills it from the prepared problem and the balancing
 // result; writers (src/io) and renderers (src/render) read it and nothing else of the solver. It names no

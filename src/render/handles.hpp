@@ -1,6 +1,6 @@
 #pragma once
 // Owners for the C handles of Cairo, Pango and GLib: each lives in a std::unique_ptr whose deleter is its
-// destroy function, so that an exception on any path frees it (DESIGN.md).
+// destroy function, so that an exception on any path frees it (docs/design.md).
 #include <memory>
 
 #include <cairo.h>
