@@ -144,32 +144,46 @@ equibal_target_defaults(equibal-bench)
 
 enable_testing()
 include(Catch)
-file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+# Two test executables. equibal-core-tests: the solver's and the input's tests; it links core and io only,
+# so each of its test cases starts in milliseconds and `ctest -L core` is the fast subset (README).
+# equibal-tests: everything else (figures, animation, reports, the command line end to end).
+set(EQUIBAL_CORE_TEST_NAMES kinematics dynamics equimomental objective optimize global io robust_io
+                            robust_optimize solution)
+list(TRANSFORM EQUIBAL_CORE_TEST_NAMES PREPEND ${CMAKE_SOURCE_DIR}/tests/test_ OUTPUT_VARIABLE EQUIBAL_CORE_TEST_SOURCES)
+list(TRANSFORM EQUIBAL_CORE_TEST_SOURCES APPEND .cpp)
+file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
+list(REMOVE_ITEM EQUIBAL_TEST_SOURCES ${EQUIBAL_CORE_TEST_SOURCES})
+add_library(equibal_test_main OBJECT tests/main.cpp)  # Catch2's runner, compiled once for both
+target_link_libraries(equibal_test_main PRIVATE Catch2::Catch2)
+target_compile_options(equibal_test_main PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
 target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render equibal_animation equibal_report equibal_run
                                             Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt PkgConfig::FFMPEG)
-target_compile_definitions(equibal-tests PRIVATE
-  EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
-  EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(equibal-tests equibal)
-equibal_target_defaults(equibal-tests)
-target_compile_options(equibal-tests PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
-# Catch2, Eigen and JSON are parsed once for all test files.
-# (Not in main.cpp, which defines CATCH_CONFIG_MAIN before it includes Catch2.)
+add_executable(equibal-core-tests ${EQUIBAL_CORE_TEST_SOURCES})
+target_link_libraries(equibal-core-tests PRIVATE equibal_core equibal_io Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+# -pthread, as Cairo's and Pango's pkg-config flags give equibal-tests: the precompiled header is shared only
+# between targets compiled with the same flags.
+target_compile_options(equibal-core-tests PRIVATE -pthread)
+foreach(tests equibal-tests equibal-core-tests)
+  target_sources(${tests} PRIVATE $<TARGET_OBJECTS:equibal_test_main>)
+  target_compile_definitions(${tests} PRIVATE
+    EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
+    EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  equibal_target_defaults(${tests})
+  target_compile_options(${tests} PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
+endforeach()
+# Catch2, Eigen and JSON are parsed once for all test files of both executables.
 target_precompile_headers(equibal-tests PRIVATE <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp>)
-set_source_files_properties(tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+target_precompile_headers(equibal-core-tests REUSE_FROM equibal-tests)
 # Each Catch2 test case is its own CTest test, run with -w NoAssertions so that a test case that checks
 # nothing fails. A test case that lacks a GL backend or a tool here prints "EQUIBAL-SKIPPED: <reason>"
-# (tests/support.hpp) and CTest reports it as skipped; under CI=true it fails instead.
-# Label "core": the solver's and the input's tests, by their Catch2 tags (ctest -L core, README); the
-# rest (figures, animation, reports, the command line end to end) is labelled "outputs".
-# (Written out: CMake's list commands do not split inside square brackets.)
-set(EQUIBAL_CORE_SPEC "[kinematics],[dynamics],[equimomental],[objective],[optimize],[balance],[solution],[io]")
-string(REPLACE "," "~" EQUIBAL_OUTPUTS_SPEC "~${EQUIBAL_CORE_SPEC}")  # none of those tags
-foreach(label core outputs)
-  string(TOUPPER ${label} upper)
-  catch_discover_tests(equibal-tests TEST_SPEC "${EQUIBAL_${upper}_SPEC}" EXTRA_ARGS -w NoAssertions
-                       TEST_LIST equibal_${label}_tests
+# (tests/support.hpp) and CTest reports it as skipped; under CI=true it fails instead. Labels: core
+# (ctest -L core) and outputs.
+foreach(tests equibal-core-tests equibal-tests)
+  string(REGEX REPLACE "^equibal-core-tests$" "core" label ${tests})
+  string(REGEX REPLACE "^equibal-tests$" "outputs" label ${label})
+  catch_discover_tests(${tests} EXTRA_ARGS -w NoAssertions
                        PROPERTIES LABELS ${label} SKIP_REGULAR_EXPRESSION "EQUIBAL-SKIPPED: ")
 endforeach()
 
