@@ -162,7 +162,7 @@ TEST_CASE("animate: EGL and OSMesa give the same frames", "[cli][animation]") {
     }
 }
 
-TEST_CASE("animate: a backend that cannot start is one line and exit 1; auto then uses the other", "[cli][animation]") {
+TEST_CASE("animate: a backend that cannot start is one line and exit 1, and auto then uses the other", "[cli][animation]") {
     EQUIBAL_REQUIRE_GL(Backend::osmesa);  // what auto falls back to
     const Sandbox box;
     // Mesa's EGL without its driver (what libegl-mesa0 without libgl1-mesa-dri looks like): OSMesa keeps its
@@ -196,7 +196,7 @@ TEST_CASE("animate: bad options are one line naming the option, exit 2, nothing 
     CHECK_FALSE(fs::exists(box.path("output")));
 }
 
-TEST_CASE("animate: --quiet prints no progress; a shorter run leaves no frames of a longer one", "[cli][animation]") {
+TEST_CASE("animate: --quiet prints no progress, and a shorter run leaves no frames of a longer one", "[cli][animation]") {
     EQUIBAL_REQUIRE_GL(Backend::automatic);
     const Sandbox box;
     REQUIRE(box.run("animate --frames 6 --resolution 320x180 --gif-width 160 -q").exit_code == 0);

@@ -123,7 +123,7 @@ TEST_CASE("inertial parameters are the first moments and the polar moment about 
     }
 }
 
-TEST_CASE("Eq. 2 from the point masses equals the regressor times [m; pi] for any motion", "[equimomental]") {
+TEST_CASE("Eq. 2 from the point masses equals the regressor times [m, pi] for any motion", "[equimomental]") {
     // A point and its acceleration first: p = r_i + (x d + y S d) / l, the link's x axis from point i to point j.
     const LinkMotion hand{Vector2d(1.0, 2.0), Vector2d(0.0, 0.5), Vector2d(3.0, -1.0), Vector2d(-2.0, 4.0), 0.5};
     CHECK_THAT(hand.point(Vector2d(0.5, 0.0)), AllClose(Vector2d(1.0, 2.5), 1e-15));  // the second point

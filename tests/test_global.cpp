@@ -84,7 +84,7 @@ TEST_CASE("a peak at rounding level has nothing to reduce and reports 0 %", "[ba
           Approx(100.0 * (1.0 - r.balanced.peak.force_x / r.initial.peak.force_x)).epsilon(1e-12));
 }
 
-TEST_CASE("an optimum that is one of a family says so; a unique one does not", "[optimize][global]") {
+TEST_CASE("an optimum that is one of a family says so, and a unique one does not", "[optimize][global]") {
     // nu = 1: any coupler with r2^2 = xC2 (l2 - xC2), yC2 = 0 cancels the moment exactly (masses at B and C).
     Problem moment_only;
     moment_only.settings.nu = 1.0;

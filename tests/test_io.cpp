@@ -294,7 +294,7 @@ TEST_CASE("NaN and infinities are rejected", "[io][validation]") {
                Contains("design.upper[0] (r1): must be a finite number"));
 }
 
-TEST_CASE("a negative or zero mass is rejected; the slider's may be zero", "[io][validation]") {
+TEST_CASE("a negative or zero mass is rejected, but the slider's may be zero", "[io][validation]") {
     CHECK(error_of(replaced("crank = 1.64346901", "crank = -1")) ==
           "case.toml:10: mass.crank: must be a positive number, got -1");
     CHECK_THAT(error_of(replaced("coupler = 2.51946901", "coupler = 0")), Contains("mass.coupler: must be a positive number, got 0"));

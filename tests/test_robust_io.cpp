@@ -124,7 +124,7 @@ TEST_CASE("magnitudes where doubles stop being exact are refused, naming the key
     CHECK(refusal(replaced(valid, "[design]", "slider = 0\n[design]")).empty());
 }
 
-TEST_CASE("a pivot far away is refused naming it; any length of slide direction is the same direction",
+TEST_CASE("a pivot far away is refused naming it, and any length of slide direction is the same direction",
           "[robust][io]") {
     CHECK_THAT(refusal(paper_file("crank_pivot = [1e9, 0.0]\nslider_line_point = [1e9, 0.0]\n")),
                Contains("mechanism.crank_pivot[0]") && Contains("coupler lengths"));

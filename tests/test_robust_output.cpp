@@ -265,7 +265,7 @@ TEST_CASE("a failed --out a/b/<name too long> leaves no folder behind", "[robust
     CHECK_FALSE(fs::exists(box.path("x")));
 }
 
-TEST_CASE("empty arguments are refused; - reads the mechanism from standard input", "[robust][cli]") {
+TEST_CASE("empty arguments are refused, and - reads the mechanism from standard input", "[robust][cli]") {
     const Sandbox box;
     for (const char* arguments :
          {"solve ''", "solve --nu ''", "solve --states ''", "solve --out ''", "sweep ''", "sweep --nu-steps ''"}) {

@@ -262,7 +262,7 @@ TEST_CASE("results.json geometry: joints on the closed form, the slide, the link
                                          {"name": "slider", "joints": ["C"]}])"));
 }
 
-TEST_CASE("results.json geometry: point masses reproduce each link's mass, centre and m r^2; the slider sits at C",
+TEST_CASE("results.json geometry: point masses reproduce each link's mass, centre and m r^2, and the slider sits at C",
           "[solution][geometry]") {
     const Solved& s = solved();
     const Mechanism& m = s.problem.mechanism;
