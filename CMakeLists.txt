@@ -25,7 +25,7 @@ endfunction()
 
 # The description of a solved problem (and the problem's inputs): the one thing of core that writers and
 # renderers see. Its include root holds copies of these headers only, so that src/io and src/render cannot
-# include the solver's kinematics, dynamics or Davies headers even by mistake (DESIGN.md).
+# include the solver's kinematics, dynamics or Davies headers even by mistake (docs/design.md).
 set(EQUIBAL_DESCRIPTION_HEADERS mechanism.hpp planar.hpp values.hpp summary.hpp solution.hpp)
 set(EQUIBAL_DESCRIPTION_ROOT ${CMAKE_BINARY_DIR}/description)
 foreach(header ${EQUIBAL_DESCRIPTION_HEADERS})
@@ -145,21 +145,48 @@ equibal_target_defaults(equibal-bench)
 
 enable_testing()
 include(Catch)
-file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+# Two test executables. equibal-core-tests: the solver's and the input's tests; it links core and io only,
+# so each of its test cases starts in milliseconds and `ctest -L core` is the fast subset (README).
+# equibal-tests: everything else (figures, animation, reports, the command line end to end).
+set(EQUIBAL_CORE_TEST_NAMES kinematics dynamics equimomental objective optimize global io robust_io
+                            robust_optimize solution summary)
+list(TRANSFORM EQUIBAL_CORE_TEST_NAMES PREPEND ${CMAKE_SOURCE_DIR}/tests/test_ OUTPUT_VARIABLE EQUIBAL_CORE_TEST_SOURCES)
+list(TRANSFORM EQUIBAL_CORE_TEST_SOURCES APPEND .cpp)
+file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
+list(REMOVE_ITEM EQUIBAL_TEST_SOURCES ${EQUIBAL_CORE_TEST_SOURCES})
+add_library(equibal_test_main OBJECT tests/main.cpp)  # Catch2's runner, compiled once for both
+target_link_libraries(equibal_test_main PRIVATE Catch2::Catch2)
+target_compile_options(equibal_test_main PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
 add_executable(equibal-tests ${EQUIBAL_TEST_SOURCES})
 target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_render equibal_animation equibal_report equibal_run
                                             Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt PkgConfig::FFMPEG)
-target_compile_definitions(equibal-tests PRIVATE
-  EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
-  EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(equibal-tests equibal)
-equibal_target_defaults(equibal-tests)
-target_compile_options(equibal-tests PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
-# Catch2, Eigen and JSON are parsed once for all test files.
-# (Not in main.cpp, which defines CATCH_CONFIG_MAIN before it includes Catch2.)
+add_executable(equibal-core-tests ${EQUIBAL_CORE_TEST_SOURCES})
+target_link_libraries(equibal-core-tests PRIVATE equibal_core equibal_io Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+# -pthread, as Cairo's and Pango's pkg-config flags give equibal-tests: the precompiled header is shared only
+# between targets compiled with the same flags.
+target_compile_options(equibal-core-tests PRIVATE -pthread)
+foreach(tests equibal-tests equibal-core-tests)
+  target_sources(${tests} PRIVATE $<TARGET_OBJECTS:equibal_test_main>)
+  target_compile_definitions(${tests} PRIVATE
+    EQUIBAL_EXECUTABLE="$<TARGET_FILE:equibal>"
+    EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  equibal_target_defaults(${tests})
+  target_compile_options(${tests} PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
+endforeach()
+# Catch2, Eigen and JSON are parsed once for all test files of both executables.
 target_precompile_headers(equibal-tests PRIVATE <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp>)
-set_source_files_properties(tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-catch_discover_tests(equibal-tests)
+target_precompile_headers(equibal-core-tests REUSE_FROM equibal-tests)
+# Each Catch2 test case is its own CTest test, run with -w NoAssertions so that a test case that checks
+# nothing fails. A test case that lacks a GL backend or a tool here prints "EQUIBAL-SKIPPED: <reason>"
+# (tests/support.hpp) and CTest reports it as skipped; under CI=true it fails instead. Labels: core
+# (ctest -L core) and outputs.
+foreach(tests equibal-core-tests equibal-tests)
+  string(REGEX REPLACE "^equibal-core-tests$" "core" label ${tests})
+  string(REGEX REPLACE "^equibal-tests$" "outputs" label ${label})
+  catch_discover_tests(${tests} EXTRA_ARGS -w NoAssertions
+                       PROPERTIES LABELS ${label} SKIP_REGULAR_EXPRESSION "EQUIBAL-SKIPPED: ")
+endforeach()
 
 # The libFuzzer target of the mechanism-file parser, where the compiler is clang (README "Robustness").
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")

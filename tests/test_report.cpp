@@ -11,6 +11,7 @@
 #include "render/report.hpp"
 #include "render/report_html.hpp"
 #include "render/report_pdf.hpp"
+#include "approval.hpp"
 #include "render/text.hpp"
 #include "report_support.hpp"
 
@@ -189,15 +190,10 @@ TEST_CASE("report.html: the paper's case against its approval file (times and ve
     const Report r = build_report(paper_inputs(true));
     const AnimationMedia media{"MP4 bytes", "PNG bytes"};
     const std::string html = normalised(report_html(r, placeholder_assets(r, &media)));
-    const fs::path approved = fs::path(EQUIBAL_SOURCE_DIR) / "tests" / "approval" / "report.html";
-    if (std::getenv("EQUIBAL_APPROVE") != nullptr) test::write_bytes(approved, html);
-    const std::string expected = read_bytes(approved);
-    if (html != expected) {
-        const fs::path received = fs::temp_directory_path() / "report.received.html";
-        test::write_bytes(received, html);
-        FAIL("report.html differs from tests/approval/report.html; the new page is " + received.string() +
-             " (diff them; if the change is intended, run the test with EQUIBAL_APPROVE=1)");
-    }
+    const test::Approval approval =
+        test::check_approval(html, fs::path(EQUIBAL_SOURCE_DIR) / "tests" / "approval" / "report.html");
+    if (!approval.approved) FAIL(approval.message());
+    CHECK_FALSE(fs::exists(approval.received_file));
 }
 
 TEST_CASE("report.html: every section, table, figure, caption and cell is filled", "[report]") {
@@ -263,7 +259,7 @@ TEST_CASE("report.html and report.pdf: a name with <script>, quotes and & is tex
 
     const std::vector<Figure> figures = [&] {
         std::vector<Figure> f = solution_figures(s);
-        f.push_back(pareto_figure(paper_case().front, s.nu));
+        f.push_back(pareto_figure(paper_case().front, trade_off_point(s)));
         return f;
     }();
     const std::string pdf = report_pdf(r, figures, "equibal test");
@@ -301,7 +297,7 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
     const test::PaperCase& c = paper_case();
     const Report r = build_report(paper_inputs(true));
     std::vector<Figure> figures = solution_figures(c.solution);
-    figures.push_back(pareto_figure(c.front, c.solution.nu));
+    figures.push_back(pareto_figure(c.front, trade_off_point(c.solution)));
     int asked = 0;
     const std::string pdf = report_pdf(r, figures, "equibal test", [&] {
         ++asked;

@@ -28,7 +28,7 @@ std::vector<double> cosine_turn(int states) {
 
 }  // namespace
 
-TEST_CASE("summary: RMS over one turn, each pose once; peak the largest magnitude", "[core][summary]") {
+TEST_CASE("summary: RMS over one turn, each pose once, and the peak the largest magnitude", "[core][summary]") {
     const SeriesStats s = stats_of(cosine_turn(361));
     CHECK(s.rms == Approx(std::sqrt(0.5)).epsilon(1e-13));
     CHECK(std::abs(s.rms - std::sqrt(181.0 / 361.0)) > 9e-4);  // not over all 361 states
