@@ -73,6 +73,8 @@ std::vector<DesignVariable> design_of(const Problem& p, const std::vector<int>& 
     static constexpr std::array<const char*, 3> kRoles = {"radius of gyration about the normal axis",
                                                           "centre of mass x in the link frame",
                                                           "centre of mass y in the link frame"};
+    static constexpr std::array<DesignVariable::Quantity, 3> kQuantities = {
+        DesignVariable::Quantity::Radius, DesignVariable::Quantity::CentreX, DesignVariable::Quantity::CentreY};
     std::vector<DesignVariable> design;
     for (const DesignedLink& link : designed_links(p.mechanism)) {
         const char* link_name = link.block == kCrankBlock ? "crank" : "coupler";
@@ -80,7 +82,7 @@ std::vector<DesignVariable> design_of(const Problem& p, const std::vector<int>& 
             const int i = link.block + k;
             const bool without = std::find(no_effect.begin(), no_effect.end(), i) != no_effect.end();
             design.push_back({std::string(kDesignNames[static_cast<std::size_t>(i)]), "m", link_name, kRoles[k],
-                              p.design.lower(i), p.design.upper(i), without});
+                              kQuantities[k], p.design.lower(i), p.design.upper(i), without});
         }
     }
     return design;

@@ -77,7 +77,9 @@ struct DesignVariable {
     std::string name;  // "r1", "xC1", ...
     std::string unit;  // "m"
     std::string link;  // the link whose inertia it sets
-    std::string role;  // "radius of gyration", "centre of mass x (link frame)", ...
+    std::string role;  // words: "radius of gyration about the normal axis", ...
+    // What it sets, as data for the code that reasons about it (why it has no effect, say).
+    enum class Quantity { Radius, CentreX, CentreY } quantity = Quantity::Radius;
     double lower = 0.0, upper = 0.0;
     bool no_effect = false;  // f does not depend on it: kept at its initial value
 };

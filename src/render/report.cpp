@@ -413,8 +413,8 @@ std::vector<Block> method_text(const Solution& s) {
 Rich no_effect_reason(const Solution& s, const DesignVariable& v) {
     const JointInfo* motor = motor_of(s);
     const bool driven = motor != nullptr && motor->to == v.link;
-    const bool radius = v.role.rfind("radius", 0) == 0;
-    const bool centre = v.role.rfind("centre of mass", 0) == 0;
+    const bool radius = v.quantity == DesignVariable::Quantity::Radius;
+    const bool centre = !radius;
     bool pivot_at_origin = false;
     if (driven) {
         const int l = s.link_index(v.link);
