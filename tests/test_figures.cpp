@@ -188,6 +188,9 @@ TEST_CASE("figures: every SVG is XML and no two figures share an id", "[figures]
             if (!fresh && where->second != f.name) FAIL("id " << name << " in both " << where->second << " and " << f.name);
         }
         CHECK(!mine.empty());
+        // An accessible name: the figure's title, referenced from the root element.
+        CHECK(svg.find("<svg role=\"img\" aria-labelledby=\"" + f.name + "-title\"") == 0);
+        CHECK(svg.find("<title id=\"" + f.name + "-title\">" + f.title + "</title>") != std::string::npos);
     }
     const auto [code, output] = shell("xmllint --noout '" + folder.string() + "'/*.svg", folder);
     INFO(output);

@@ -180,6 +180,25 @@ std::string prefix_svg_ids(std::string_view svg, std::string_view prefix) {
     return out;
 }
 
+// The figure's title as the SVG's accessible name: role="img" and aria-labelledby on the root and a <title>
+// first inside it. Its text is glyph outlines, so without these nothing in it can be read aloud or searched.
+std::string with_accessible_name(std::string svg, const Figure& figure) {
+    const std::size_t open = svg.find("<svg");
+    const std::size_t close = open == std::string::npos ? std::string::npos : svg.find('>', open);
+    if (close == std::string::npos) return svg;
+    std::string title;
+    for (char c : figure.title) {
+        if (c == '&') title += "&amp;";
+        else if (c == '<') title += "&lt;";
+        else if (c == '>') title += "&gt;";
+        else title += c;
+    }
+    const std::string id = figure.name + "-title";
+    svg.insert(close + 1, "\n<title id=\"" + id + "\">" + title + "</title>");
+    svg.insert(open + 4, " role=\"img\" aria-labelledby=\"" + id + "\"");
+    return svg;
+}
+
 std::string svg_bytes(const Figure& figure, SvgMode mode) {
     require_fonts();
     std::string bytes;
@@ -192,7 +211,7 @@ std::string svg_bytes(const Figure& figure, SvgMode mode) {
         cairo_surface_finish(surface.get());
         check(surface.get(), "SVG surface");
     }
-    std::string svg = number_svg_surfaces(prefix_svg_ids(bytes, figure.name), figure.name);
+    std::string svg = with_accessible_name(number_svg_surfaces(prefix_svg_ids(bytes, figure.name), figure.name), figure);
     if (mode == SvgMode::Inline && svg.compare(0, 5, "<?xml") == 0) {
         std::size_t end = svg.find("?>");
         end = end == std::string::npos ? 0 : end + 2;
