@@ -125,9 +125,9 @@ equibal_target_defaults(equibal_report)
 
 # equibal run: the stages from a mechanism file to the reports, with their timing and progress (src/cli).
 # A library so that the tests can run it in-process and make a stage fail.
-add_library(equibal_run src/cli/run.cpp src/cli/progress.cpp)
+add_library(equibal_run src/cli/run.cpp src/cli/progress.cpp src/cli/options.cpp src/cli/command_line.cpp src/cli/estimate.cpp)
 target_include_directories(equibal_run PRIVATE ${CMAKE_BINARY_DIR}/generated INTERFACE src)
-target_link_libraries(equibal_run PUBLIC equibal_core equibal_io equibal_report equibal_animation PRIVATE fmt::fmt)
+target_link_libraries(equibal_run PUBLIC equibal_core equibal_io equibal_report equibal_animation PRIVATE CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal_run)
 
 add_executable(equibal src/cli/main.cpp)

@@ -1,5 +1,6 @@
 // Issue 7, the outputs and the command line: files replaced as one transaction (a file that cannot be
 // replaced, concurrent runs, interrupted runs), empty arguments, standard input, and nothing written on refusal.
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -197,7 +198,18 @@ TEST_CASE("a commit killed half-way is rolled back by the next transaction from 
     write_text(folder / "results.json", "new results\n");
     write_text(folder / "pareto.csv", "new pareto\n");  // a new file, already renamed in
     write_text(staging / "files" / "curves.csv", "new curves\n");
-    write_text(staging / "journal", "results.json\npareto.csv\ncurves.csv\n");
+    // The journal names each file with the inode of the file the commit renamed in and of the old one
+    // (issue 14: so that a roll-back touches only what the commit itself did).
+    const auto inode = [](const fs::path& p) {
+        struct stat s {};
+        REQUIRE(::lstat(p.c_str(), &s) == 0);
+        return static_cast<unsigned long long>(s.st_ino);
+    };
+    write_text(staging / "journal",
+               fmt::format("equibal journal 2\nR {} {} results.json\nR {} 0 pareto.csv\nR {} {} curves.csv\n",
+                           inode(folder / "results.json"), inode(staging / "previous" / "results.json"),
+                           inode(folder / "pareto.csv"), inode(staging / "files" / "curves.csv"),
+                           inode(staging / "previous" / "curves.csv")));
 
     equibal::io::write_files(folder, {{"other.txt", "other\n"}});
     CHECK(read_text(folder / "results.json") == "old results\n");

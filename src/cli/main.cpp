@@ -11,14 +11,16 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli/command_line.hpp"
+#include "cli/estimate.hpp"
 #include "cli/run.hpp"
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
 #include "io/messages.hpp"
+#include "io/output_transaction.hpp"
 #include "io/results.hpp"
 #include "render/animation.hpp"
 #include "render/figures.hpp"
@@ -34,41 +36,10 @@ using namespace equibal;
 constexpr int kExitInputError = 2;
 constexpr int kExitFailure = 1;
 
-struct SolveOptions {
-    std::string file;  // empty: the paper's case
-    std::string out;   // empty: output/<name>/
-    std::optional<double> nu;
-    std::optional<int> states;
-};
-
-struct SweepOptions {
-    std::string file;
-    std::string out;
-    std::optional<int> states;
-    int nu_steps = 11;
-};
-
-struct PlotOptions {
-    std::string file;
-    std::string out;
-    std::string size = std::string(render::kDefaultPreset.name);
-    std::string formats = "pdf,svg,png";
-    int dpi = render::kDefaultDpi;
-    double pose_deg = 60.0;
-};
-
-struct AnimateOptions {
-    std::string file;
-    std::string out;
-    std::optional<double> nu;
-    std::optional<int> states;
-    int frames = 72;
-    std::string resolution = "1280x720";
-    double fps = 24.0;
-    int gif_width = 640;
-    std::string gl = "auto";
-    bool quiet = false;
-};
+using cli::AnimateOptions;
+using cli::PlotOptions;
+using cli::SolveOptions;
+using cli::SweepOptions;
 
 // ---------------------------------------------------------------------------------------------------------
 // Input and output locations
@@ -142,6 +113,7 @@ int run_solve(const SolveOptions& options) {
     io::apply_overrides(problem, options.nu, options.states);
     const fs::path folder = output_folder(options.out, problem);
     io::check_output_folder(folder);
+    cli::check_estimate(cli::estimate_solve(problem.settings.states), options.max_output, "--states");
     fmt::print("equibal {}: balancing {} from {} (nu = {}, {} states)\n", EQUIBAL_VERSION,
                io::escaped(problem.mechanism.name), source_label(options.file), problem.settings.nu,
                problem.settings.states);
@@ -162,8 +134,6 @@ int run_solve(const SolveOptions& options) {
 // ---------------------------------------------------------------------------------------------------------
 // plot
 
-constexpr int kMinDpi = 36, kMaxDpi = 2400;  // beyond 2400 dpi a 174 mm figure is a 16000-pixel PNG
-
 std::string creator() { return std::string("equibal ") + EQUIBAL_VERSION; }
 
 std::vector<io::OutputFile> output_files(std::vector<render::RenderedFile> rendered) {
@@ -174,26 +144,22 @@ std::vector<io::OutputFile> output_files(std::vector<render::RenderedFile> rende
 }
 
 int run_plot(const PlotOptions& options) {
-    // Every option is checked before anything is computed: bad input writes nothing.
-    const render::SizePreset* preset = render::find_preset(options.size);
-    if (preset == nullptr) {
-        std::string names;
-        for (const render::SizePreset& p : render::kSizePresets) names += std::string(names.empty() ? "" : ", ") + std::string(p.name);
-        throw io::InputError(fmt::format("--size: unknown preset \"{}\" (one of {})", options.size, names));
-    }
-    render::Formats formats;
-    if (std::string problem; !render::parse_formats(options.formats, formats, problem))
-        throw io::InputError(fmt::format("--format: {} (a comma-separated list of pdf, svg, png)", problem));
-    if (options.dpi < kMinDpi || options.dpi > kMaxDpi)
-        throw io::InputError(fmt::format("--dpi: {} is outside [{}, {}]", options.dpi, kMinDpi, kMaxDpi));
-    if (!(options.pose_deg >= 0.0 && options.pose_deg <= 360.0))
-        throw io::InputError(fmt::format("--pose: {} is outside [0, 360] degrees", options.pose_deg));
+    // Every option was checked by the parser (cli/command_line.cpp) before anything is computed.
+    const render::SizePreset* preset = options.preset;
+    const render::Formats formats = options.formats;
     render::require_fonts();
 
     const Problem problem = load_problem(options.file);
     const fs::path folder = output_folder(options.out, problem);
     io::check_output_folder(folder);
-    fmt::print("equibal {}: figures of {} from {} ({} preset, {} dpi)\n", EQUIBAL_VERSION, problem.mechanism.name,
+    {
+        cli::Estimate estimate = cli::estimate_figures(problem.settings.states, options.dpi, formats.pdf, formats.svg,
+                                                       formats.png) +
+                                 cli::estimate_solve(problem.settings.states, false);
+        estimate.bytes += 174.0 * problem.settings.states;  // curves.csv
+        cli::check_estimate(estimate, options.max_output, "--dpi, --format or the file's states");
+    }
+    fmt::print("equibal {}: figures of {} from {} ({} preset, {} dpi)\n", EQUIBAL_VERSION, io::escaped(problem.mechanism.name),
                source_label(options.file), preset->name, options.dpi);
     std::fflush(stdout);
 
@@ -212,23 +178,6 @@ int run_plot(const PlotOptions& options) {
 
 // ---------------------------------------------------------------------------------------------------------
 // animate
-
-constexpr int kMaxFrames = 3600;
-constexpr int kMinSide = 64, kMaxWidth = 7680, kMaxHeight = 4320;
-
-// "1280x720" -> {1280, 720}: both even (H.264 in 4:2:0) and within [64, 7680] x [64, 4320].
-std::pair<int, int> parse_resolution(const std::string& text) {
-    int width = 0, height = 0;
-    char separator = 0, rest = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &separator, &height, &rest) != 3 || separator != 'x')
-        throw io::InputError(fmt::format("--resolution: \"{}\" is not WIDTHxHEIGHT (e.g. 1280x720)", text));
-    if (width < kMinSide || width > kMaxWidth || height < kMinSide || height > kMaxHeight)
-        throw io::InputError(fmt::format("--resolution: {}x{} is outside [{}, {}] x [{}, {}]", width, height, kMinSide,
-                                         kMaxWidth, kMinSide, kMaxHeight));
-    if (width % 2 != 0 || height % 2 != 0)
-        throw io::InputError(fmt::format("--resolution: {}x{} has an odd side (H.264 in 4:2:0 needs even sides)", width, height));
-    return {width, height};
-}
 
 // Progress on stderr: a bar redrawn in place on a terminal, a line at each quarter otherwise.
 class ProgressReport {
@@ -266,30 +215,27 @@ private:
 };
 
 int run_animate(const AnimateOptions& options) {
-    // Every option is checked before anything is computed: bad input writes nothing.
-    if (options.frames < 2 || options.frames > kMaxFrames)
-        throw io::InputError(fmt::format("--frames: {} is outside [2, {}]", options.frames, kMaxFrames));
-    const auto [width, height] = parse_resolution(options.resolution);
-    if (!(options.fps >= 1.0 && options.fps <= 120.0))
-        throw io::InputError(fmt::format("--fps: {} is outside [1, 120]", options.fps));
-    if (options.gif_width < 16 || options.gif_width > width)
-        throw io::InputError(fmt::format("--gif-width: {} is outside [16, {}] (the frames' width)", options.gif_width, width));
-    render::gl::Backend backend = render::gl::Backend::automatic;
-    try {
-        backend = render::gl::parse_backend(options.gl);
-    } catch (const std::invalid_argument& e) {
-        throw io::InputError(fmt::format("--gl: {}", e.what()));
-    }
+    // Every option was checked by the parser (cli/command_line.cpp) before anything is computed.
+    const int width = options.width, height = options.height;
+    const render::gl::Backend backend = options.backend;
     render::require_fonts();
 
     Problem problem = load_problem(options.file);
     io::apply_overrides(problem, options.nu, options.states);
     const fs::path folder = output_folder(options.out, problem);
-    io::check_output_folder(folder);
+    io::check_output_folder(folder, {render::kFramesFolder});
+    cli::check_estimate(cli::estimate_animation(options.frames, width, height, options.gif_width, true) +
+                            cli::estimate_solve(problem.settings.states, false),
+                        options.max_output, "--frames, --resolution, --gif-width", options.quiet);
     fmt::print("equibal {}: animating {} from {} ({} frames of {}x{} at {} fps, GIF {} px wide)\n", EQUIBAL_VERSION,
-               problem.mechanism.name, source_label(options.file), options.frames, width, height, options.fps,
-               options.gif_width);
+               io::escaped(problem.mechanism.name), source_label(options.file), options.frames, width, height,
+               options.fps, options.gif_width);
     std::fflush(stdout);
+    // The transaction's staging folder holds each frame's PNG as soon as it is encoded, so that the frames
+    // are not all held in memory (issue 14); it exists before the work, so a folder that cannot take it
+    // fails now.
+    io::OutputTransaction transaction(folder);
+    transaction.scratch_folder();
 
     const PreparedProblem prepared = prepare(problem);
     const Solution solution = describe(prepared, balance(prepared, problem.settings.nu));
@@ -312,6 +258,11 @@ int run_animate(const AnimateOptions& options) {
     render::EncoderSettings encoder_settings;
     encoder_settings.fps = options.fps;
     encoder_settings.gif_width = options.gif_width;
+    int frame_count = 0;
+    encoder_settings.png_sink = [&](int k, std::string png) {
+        transaction.add(render::frame_file_name(k), png);
+        ++frame_count;
+    };
     const auto start = std::chrono::steady_clock::now();
     render::AnimationFiles animation;
     {
@@ -321,25 +272,17 @@ int run_animate(const AnimateOptions& options) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     renderer.reset();
 
-    // The frames under frames/ and the videos beside them: one transaction, all of them or none.
-    const std::size_t frame_count = animation.frames.size();
-    std::vector<io::OutputFile> files;
-    for (std::size_t k = 0; k < frame_count; ++k)
-        files.push_back({render::frame_file_name(static_cast<int>(k)), std::move(animation.frames[k])});
-    files.push_back({render::kMp4FileName, std::move(animation.mp4)});
-    files.push_back({render::kGifFileName, std::move(animation.gif)});
-    io::write_files(folder, files);
-    // Frames of an earlier, longer run would pass for this one's: remove them.
-    std::error_code ignored;
-    for (int k = static_cast<int>(frame_count);; ++k) {
-        const fs::path stale = folder / render::frame_file_name(k);
-        if (!fs::exists(stale, ignored)) break;
-        fs::remove(stale, ignored);
-    }
+    // The frames under frames/ (staged as they came) and the videos beside them: one transaction, all of them
+    // or none. Frames of an earlier, longer run would pass for this one's: they go in the same locked commit,
+    // so that a concurrent run's frames are never mixed with ours.
+    transaction.add(render::kMp4FileName, animation.mp4);
+    transaction.add(render::kGifFileName, animation.gif);
+    transaction.remove_stale(render::kFramesFolder, render::is_frame_file_name);
+    transaction.commit();
     fmt::print("\nrendered and encoded {} frames in {:.2f} s\n", frame_count, seconds);
     fmt::print("wrote {} ... {}, {}, {} to {}\n", render::frame_file_name(0),
-               render::frame_file_name(static_cast<int>(frame_count) - 1), render::kMp4FileName, render::kGifFileName,
-               folder.string());
+               render::frame_file_name(frame_count - 1), render::kMp4FileName, render::kGifFileName,
+               io::escaped_path(folder.string()));
     return 0;
 }
 
@@ -361,6 +304,8 @@ int run_sweep(const SweepOptions& options) {
     io::check_nu_steps(options.nu_steps);
     const fs::path folder = output_folder(options.out, problem);
     io::check_output_folder(folder);
+    cli::check_estimate(cli::estimate_sweep(problem.settings.states, options.nu_steps), options.max_output,
+                        "--nu-steps, --states");
     fmt::print("equibal {}: force-moment trade-off of {} from {} ({} values of nu, {} states)\n", EQUIBAL_VERSION,
                io::escaped(problem.mechanism.name), source_label(options.file), options.nu_steps,
                problem.settings.states);
@@ -392,128 +337,18 @@ std::string one_line(std::string text) {
 
 void print_error(const std::string& message) { fmt::print(stderr, "equibal: error: {}\n", one_line(message)); }
 
-// Lets an option left out stay "not given" (std::nullopt) rather than take a default.
-template <class T>
-void set_if_given(const CLI::Option* option, const T& value, std::optional<T>& target) {
-    if (option->count() > 0) target = value;
-}
-
-// An empty argument is a mistake (an unset shell variable), never "the default": `solve ""` is not the
-// paper's case and `--nu ""` is not nu = 0.
-const CLI::Validator kNotEmpty(
-    [](const std::string& value) {
-        return value.empty() ? std::string("must not be an empty argument") : std::string();
-    },
-    "", "NOT_EMPTY");
-
 int run(int argc, char** argv) {
-    CLI::App app{"equibal: dimensionally consistent dynamic balancing of slider-crank mechanisms"};
-    app.set_version_flag("--version", std::string("equibal ") + EQUIBAL_VERSION);
-    app.require_subcommand(1);
-
-    cli::RunOptions run_options;
-    double run_nu = 0.0;
-    int run_states = 0;
-    CLI::App* run_app = app.add_subcommand(
-        "run", "the main job: solve, sweep nu, plot, animate, and write report.html and report.pdf beside it all");
-    run_app
-        ->add_option("file", run_options.file, "mechanism file (TOML), - for standard input; default: the paper's case")
-        ->check(kNotEmpty);
-    run_app->add_option("-o,--out", run_options.out, "output folder; default: output/<name>/")->check(kNotEmpty);
-    const CLI::Option* run_nu_option =
-        run_app->add_option("--nu", run_nu, "weight of the shaking moment in Eq. 8, in [0, 1]")->check(kNotEmpty);
-    const CLI::Option* run_states_option =
-        run_app->add_option("--states", run_states, "crank angles over one turn, >= 3")->check(kNotEmpty);
-    run_app->add_option("--nu-steps", run_options.nu_steps, "number of values of nu in the sweep, >= 2")
-        ->capture_default_str()
-        ->check(kNotEmpty);
-    run_app->add_flag("-q,--quiet", run_options.quiet, "no progress; print only the reports' paths");
-    bool run_no_animation = false;
-    run_app->add_flag("--no-animation", run_no_animation, "no animation (where OpenGL cannot start)");
-    run_app->add_flag("--frames", run_options.frames,
-                      "also write every frame of the animation to frames/ (as equibal animate does)");
-
-    SolveOptions solve;
-    double nu = 0.0;
-    int states = 0;
-    CLI::App* solve_app = app.add_subcommand("solve", "balance one mechanism and write results.json and curves.csv");
-    solve_app->add_option("file", solve.file, "mechanism file (TOML), - for standard input; default: the paper's case")
-        ->check(kNotEmpty);
-    solve_app->add_option("-o,--out", solve.out, "output folder; default: output/<name>/")->check(kNotEmpty);
-    const CLI::Option* nu_option =
-        solve_app->add_option("--nu", nu, "weight of the shaking moment in Eq. 8, in [0, 1]")->check(kNotEmpty);
-    const CLI::Option* states_option =
-        solve_app->add_option("--states", states, "crank angles over one turn, >= 3")->check(kNotEmpty);
-
-    SweepOptions sweep;
-    int sweep_states = 0;
-    CLI::App* sweep_app = app.add_subcommand("sweep", "optimum for nu = 0 ... 1: write pareto.csv and pareto.{pdf,svg,png}");
-    sweep_app->add_option("file", sweep.file, "mechanism file (TOML), - for standard input; default: the paper's case")
-        ->check(kNotEmpty);
-    sweep_app->add_option("-o,--out", sweep.out, "output folder; default: output/<name>/")->check(kNotEmpty);
-    sweep_app->add_option("--nu-steps", sweep.nu_steps, "number of values of nu, >= 2")
-        ->capture_default_str()
-        ->check(kNotEmpty);
-    const CLI::Option* sweep_states_option =
-        sweep_app->add_option("--states", sweep_states, "crank angles over one turn, >= 3")->check(kNotEmpty);
-
-    PlotOptions plot;
-    CLI::App* plot_app = app.add_subcommand("plot", "balance one mechanism and write its figures (Fig. 3 and more), fig3.tex and curves.csv");
-    plot_app->add_option("file", plot.file, "mechanism file (TOML), - for standard input; default: the paper's case")
-        ->check(kNotEmpty);
-    plot_app->add_option("-o,--out", plot.out, "output folder; default: output/<name>/")->check(kNotEmpty);
-    plot_app->add_option("--size", plot.size, "size preset: springer, ieee, elsevier or slide")->capture_default_str();
-    plot_app->add_option("--format", plot.formats, "comma-separated file formats: pdf, svg, png")->capture_default_str();
-    plot_app->add_option("--dpi", plot.dpi, "PNG resolution [dots per inch]")->capture_default_str();
-    plot_app->add_option("--pose", plot.pose_deg, "crank angle at which mechanism.* and centre_of_mass.* draw the linkage [deg]")
-        ->capture_default_str();
-
-    AnimateOptions animate;
-    double animate_nu = 0.0;
-    int animate_states = 0;
-    CLI::App* animate_app = app.add_subcommand(
-        "animate", "balance one mechanism and animate both designs over a turn: frames/*.png, animation.mp4, animation.gif");
-    animate_app->add_option("file", animate.file, "mechanism file (TOML); default: the paper's case");
-    animate_app->add_option("-o,--out", animate.out, "output folder; default: output/<name>/");
-    const CLI::Option* animate_nu_option =
-        animate_app->add_option("--nu", animate_nu, "weight of the shaking moment in Eq. 8, in [0, 1]");
-    const CLI::Option* animate_states_option =
-        animate_app->add_option("--states", animate_states, "crank angles over one turn, >= 3");
-    animate_app->add_option("--frames", animate.frames, "frames over one turn")->capture_default_str();
-    animate_app->add_option("--resolution", animate.resolution, "frame size WIDTHxHEIGHT [px]")->capture_default_str();
-    animate_app->add_option("--fps", animate.fps, "frames per second of the MP4 and the GIF")->capture_default_str();
-    animate_app->add_option("--gif-width", animate.gif_width, "width of the GIF [px]")->capture_default_str();
-    animate_app->add_option("--gl", animate.gl, "OpenGL backend: auto (EGL, then OSMesa), egl or osmesa")->capture_default_str();
-    animate_app->add_flag("-q,--quiet", animate.quiet, "no progress on stderr");
-
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::Success& e) {  // --help, --version
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        print_error(fmt::format("{} (see equibal --help)", e.what()));
-        return kExitInputError;
+    const cli::CommandLine cl = cli::parse_command_line(argc, argv);
+    if (const std::string problem = render::source_date_problem(); !problem.empty()) io::warn(problem);
+    switch (cl.command) {
+        case cli::CommandLine::Command::none: return cl.exit_code;  // --help, --version
+        case cli::CommandLine::Command::run: return cli::run_command(cl.run);
+        case cli::CommandLine::Command::solve: return run_solve(cl.solve);
+        case cli::CommandLine::Command::sweep: return run_sweep(cl.sweep);
+        case cli::CommandLine::Command::plot: return run_plot(cl.plot);
+        case cli::CommandLine::Command::animate: return run_animate(cl.animate);
     }
-
-    if (run_app->parsed()) {
-        set_if_given(run_nu_option, run_nu, run_options.nu);
-        set_if_given(run_states_option, run_states, run_options.states);
-        run_options.animation = !run_no_animation;
-        return cli::run_command(run_options);
-    }
-    if (solve_app->parsed()) {
-        set_if_given(nu_option, nu, solve.nu);
-        set_if_given(states_option, states, solve.states);
-        return run_solve(solve);
-    }
-    if (plot_app->parsed()) return run_plot(plot);
-    if (animate_app->parsed()) {
-        set_if_given(animate_nu_option, animate_nu, animate.nu);
-        set_if_given(animate_states_option, animate_states, animate.states);
-        return run_animate(animate);
-    }
-    set_if_given(sweep_states_option, sweep_states, sweep.states);
-    return run_sweep(sweep);
+    return kExitFailure;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/estimate.hpp"
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
@@ -35,30 +36,6 @@ using std::string;
 using Clock = std::chrono::steady_clock;
 
 string creator() { return string("equibal ") + EQUIBAL_VERSION; }
-
-// The mechanism file's text, for the report's echo: read after io::read_problem accepted the file (so it
-// exists and is at most io::kMaxFileBytes).
-string read_text(const string& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in.good() && !in.eof()) throw io::InputError(io::escaped_path(file) + ": cannot be read");
-    return std::move(text).str();
-}
-
-// Standard input, read once (it cannot be read again), at most io::kMaxFileBytes.
-string read_standard_input() {
-    string text;
-    char buffer[1 << 14];
-    std::size_t got = 0;
-    while ((got = std::fread(buffer, 1, sizeof buffer, stdin)) > 0) {
-        text.append(buffer, got);
-        if (text.size() > io::kMaxFileBytes)
-            throw io::InputError(
-                fmt::format("standard input: longer than {} bytes, not a mechanism file", io::kMaxFileBytes));
-    }
-    return text;
-}
 
 string source_label(const string& file) {
     if (file.empty()) return "the paper's case (embedded)";
@@ -184,22 +161,23 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
 
     // read
     Problem problem;
-    string input_text;
+    string input_text, font_css;
     stage(progress, hook, "read", "", [&] {
         if (options.file.empty()) {
             problem = io::paper_problem();
             input_text = string(io::kPaperToml);
-        } else if (options.file == "-") {
-            input_text = read_standard_input();
-            problem = io::parse_problem(input_text, "standard input", "stdin");
         } else {
-            problem = io::read_problem(options.file);
-            input_text = read_text(options.file);
+            problem = io::read_problem(options.file, &input_text);  // read once: the echo is what was computed
         }
         io::apply_overrides(problem, options.nu, options.states);
         summary.folder = options.out.empty() ? io::default_output_folder(problem) : fs::path(options.out);
-        io::check_output_folder(summary.folder);
+        io::check_output_folder(summary.folder, options.frames && options.animation ? std::vector<string>{"frames"}
+                                                                                    : std::vector<string>{});
+        check_estimate(estimate_run(problem.settings.states, options.nu_steps, options.animation,
+                                    options.animation && options.frames),
+                       options.max_output, "--states, --nu-steps", options.quiet);
         render::require_fonts();  // before any work: the figures and reports need Latin Modern
+        font_css = render::latin_modern_font_faces();  // and report.html every face's file (the italic too)
         progress.end(source_label(options.file));
     });
     summary.name = problem.mechanism.name;
@@ -297,7 +275,7 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         });
         render::HtmlAssets assets;
         assets.figures = std::move(svgs);
-        assets.font_css = render::latin_modern_font_faces();
+        assets.font_css = std::move(font_css);
         if (options.animation) assets.animation = &wait_for_animation().media;
         string html = render::report_html(report, assets);
         summary.html_bytes = html.size();
@@ -326,16 +304,10 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     // write: every file of the run in one transaction (io::write_files), all of them or none, so a failure
     // anywhere leaves the earlier outputs as they were.
     stage(progress, hook, "write", "writing the files", [&] {
-        io::write_files(summary.folder, files);
-        if (frame_count > 0) {
-            // Frames of an earlier, longer animation would pass for this one's.
-            std::error_code ignored;
-            for (int k = static_cast<int>(frame_count);; ++k) {
-                const fs::path stale = summary.folder / render::frame_file_name(k);
-                if (!fs::exists(stale, ignored)) break;
-                fs::remove(stale, ignored);
-            }
-        }
+        // Frames of an earlier, longer animation would pass for this one's: removed in the same locked commit.
+        std::vector<io::StaleFiles> stale;
+        if (frame_count > 0) stale.push_back({render::kFramesFolder, render::is_frame_file_name});
+        io::write_files(summary.folder, files, stale);
         for (const io::OutputFile& f : files) {
             summary.files.push_back(f.name);
             summary.bytes += f.content.size();

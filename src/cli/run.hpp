@@ -5,6 +5,7 @@
 //   solve to the reports (the PDF's key frames and the HTML's video wait for it)
 // Each stage makes its files in memory; the last writes them all with one io::write_files call, so that a
 // failure in any stage writes nothing and leaves the earlier outputs of the folder as they were.
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -25,6 +26,7 @@ struct RunOptions {
     bool quiet = false;
     bool animation = true;  // --no-animation: the reports without the video and the key frames
     bool frames = false;    // --frames: also every frame as frames/frame_NNNN.png (equibal animate writes them too)
+    std::uint64_t max_output = 2'000'000'000;  // --max-output [bytes]: a larger estimate is refused up front
 };
 
 // The stages (the names the hook sees).

@@ -499,6 +499,9 @@ std::string read_bounded(int fd, const std::string& label) {
 bool is_plain_file_name(std::string_view name) {
     if (name.empty() || name == "." || name == ".." || name.size() > kMaxNameBytes) return false;
     if (!is_valid_utf8(name)) return false;
+    // No C1 control either (U+0080 ... U+009F, UTF-8 C2 80 ... C2 9F): U+009B is a terminal's CSI.
+    for (std::size_t i = 0; i + 1 < name.size(); ++i)
+        if (static_cast<unsigned char>(name[i]) == 0xc2 && static_cast<unsigned char>(name[i + 1]) < 0xa0) return false;
     return std::none_of(name.begin(), name.end(), [](char c) {
         const auto u = static_cast<unsigned char>(c);
         return c == '/' || c == '\\' || u < 0x20 || u == 0x7f;
@@ -526,12 +529,23 @@ Problem parse_problem(std::string_view toml_text, const std::string& source, con
     return problem;
 }
 
-Problem read_problem(const std::filesystem::path& path) {
+Problem read_problem(const std::filesystem::path& path) { return read_problem(path, nullptr); }
+
+Problem read_problem(const std::filesystem::path& path, std::string* text) {
+    // The bytes are read once and parsed from memory: a FIFO or a process substitution cannot be read twice.
+    const auto parse = [&](std::string bytes, const std::string& source, const std::string* fallback) {
+        Problem problem = fallback ? parse_problem(bytes, source, *fallback) : parse_problem(bytes, source);
+        if (text) *text = std::move(bytes);
+        return problem;
+    };
     const std::string source = path.string();
     if (source.empty())
         throw InputError("the mechanism file's name is empty (give a file, - for standard input, or none for the "
                          "paper's case)");
-    if (source == "-") return parse_problem(read_bounded(STDIN_FILENO, "standard input"), "standard input", "stdin");
+    if (source == "-") {
+        const std::string fallback = "stdin";
+        return parse(read_bounded(STDIN_FILENO, "standard input"), "standard input", &fallback);
+    }
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
     if (fd < 0) {
         const int error = errno;
@@ -545,7 +559,7 @@ Problem read_problem(const std::filesystem::path& path) {
     if (::fstat(fd, &status) == 0 && S_ISREG(status.st_mode) && status.st_size > static_cast<off_t>(kMaxFileBytes))
         throw InputError(fmt::format("{}: larger than {} bytes (1 MiB); a mechanism file is a few KB",
                                      escaped_path(source), kMaxFileBytes));
-    return parse_problem(read_bounded(fd, source), source);
+    return parse(read_bounded(fd, source), source, nullptr);
 }
 
 Problem paper_problem() { return parse_problem(kPaperToml, "paper.toml (embedded)"); }

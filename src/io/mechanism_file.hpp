@@ -63,6 +63,9 @@ Problem parse_problem(std::string_view toml_text, const std::string& source, con
 // standard input (named "stdin" without a `name` key). A missing, unreadable or empty-named file is an
 // InputError too, with the system's reason (no such file, permission denied, ...).
 Problem read_problem(const std::filesystem::path& path);
+// The same, giving in `text` the very bytes it parsed (read once: a FIFO, a process substitution or standard
+// input cannot be read again), for the report's echo of the input.
+Problem read_problem(const std::filesystem::path& path, std::string* text);
 
 // The paper's case (examples/paper.toml, embedded in the binary): the default when no file is given.
 Problem paper_problem();

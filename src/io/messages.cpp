@@ -1,5 +1,8 @@
 #include "messages.hpp"
 
+#include <cstdio>
+#include <mutex>
+
 #include <fmt/format.h>
 
 namespace equibal::io {
@@ -48,6 +51,12 @@ std::string escape(std::string_view text, std::size_t max_length, bool quotes) {
         const char c = shown[i];
         const auto u = static_cast<unsigned char>(c);
         const std::size_t length = utf8_sequence_length(shown.substr(i));
+        // C1 controls (U+0080 ... U+009F) are valid UTF-8 but terminal commands (U+009B is CSI): escaped.
+        if (length == 2 && u == 0xc2 && static_cast<unsigned char>(shown[i + 1]) < 0xa0) {
+            out += fmt::format("\\u{:04x}", static_cast<unsigned char>(shown[i + 1]));
+            i += 2;
+            continue;
+        }
         if (length > 1) {
             out += shown.substr(i, length);
             i += length;
@@ -72,5 +81,26 @@ std::string escaped(std::string_view text, std::size_t max_length) { return esca
 std::string one_line(std::string_view text, std::size_t max_length) { return escape(text, max_length, false); }
 
 std::string escaped_path(std::string_view path) { return escaped(path, 200); }
+
+namespace {
+
+std::mutex warning_mutex;
+std::function<void(const std::string&)> warning_sink;
+
+}  // namespace
+
+void warn(std::string_view message) {
+    const std::string line = one_line(message, 600);
+    const std::lock_guard lock(warning_mutex);
+    if (warning_sink)
+        warning_sink(line);
+    else
+        fmt::print(stderr, "equibal: warning: {}\n", line);
+}
+
+void set_warning_sink(std::function<void(const std::string&)> sink) {
+    const std::lock_guard lock(warning_mutex);
+    warning_sink = std::move(sink);
+}
 
 }  // namespace equibal::io

@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/file.h>
@@ -146,44 +150,242 @@ void write_file(const fs::path& path, std::string_view content) {
     if (::close(fd.release()) != 0) fail("write", path, errno);  // a delayed write error (NFS, quota) shows here
 }
 
-// Rolls back the commit of an abandoned staging folder from its journal: each file it had replaced is put
-// back (a rename of a hard link onto the same file changes nothing), each file it had added is removed.
-void roll_back_abandoned(const fs::path& folder, const fs::path& staging) {
-    std::FILE* journal = std::fopen((staging / "journal").c_str(), "r");
-    if (!journal) return;  // it never began to rename: nothing of the folder changed
-    const std::unique_ptr<std::FILE, decltype(&std::fclose)> closer(journal, &std::fclose);
-    char line[8192];
-    while (std::fgets(line, sizeof line, journal)) {
-        std::string name(line);
-        if (!name.empty() && name.back() == '\n') name.pop_back();
-        if (name.empty()) continue;
-        const fs::path target = folder / name, previous = staging / "previous" / name,
-                       staged = staging / "files" / name;
-        if (exists_no_follow(previous))
-            ::rename(previous.c_str(), target.c_str());
-        else if (!exists_no_follow(staged))
-            ::unlink(target.c_str());
+// The first line of every journal this version writes; a staging folder whose journal does not start with it
+// was not written by this program (or by an older one, whose journals named files only) and is left alone.
+constexpr std::string_view kJournalHeader = "equibal journal 2";
+
+// The staging folders this program makes: kStagingPrefix and 16 lowercase hex digits, nothing else.
+bool is_generated_staging_name(std::string_view name) {
+    if (!name.starts_with(kStagingPrefix) || name.size() != kStagingPrefix.size() + 16) return false;
+    const std::string_view hex = name.substr(kStagingPrefix.size());
+    return std::all_of(hex.begin(), hex.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
+// Whether `name` is what check_name() lets a transaction write: a relative path of plain components.
+bool is_plain_name(std::string_view name) {
+    try {
+        check_name(name);
+        return true;
+    } catch (const OutputError&) {
+        return false;
     }
 }
 
-// Under the folder's lock: staging folders whose owner is gone (no lock on them) and old temporaries go.
+// The folder holding `name` below the folder open as `root`, opened without following a symlink at any step
+// (so that a planted "frames -> /elsewhere" cannot make a roll-back or a removal reach out of the folder);
+// an invalid descriptor if any step is not a real folder.
+Descriptor open_parent_no_follow(int root, std::string_view name) {
+    Descriptor at(::fcntl(root, F_DUPFD_CLOEXEC, 0));
+    for (std::size_t begin = 0;;) {
+        const std::size_t slash = name.find('/', begin);
+        if (slash == std::string_view::npos || !at) return at;
+        const std::string part(name.substr(begin, slash - begin));
+        at = Descriptor(::openat(at.get(), part.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+        begin = slash + 1;
+    }
+}
+
+std::string leaf(std::string_view name) { return std::string(name.substr(name.rfind('/') + 1)); }
+
+// The inode of `name` below `root`, not following symlinks; 0 if there is none, or it is not a regular file.
+ino_t regular_inode(int root, std::string_view name) {
+    const Descriptor parent = open_parent_no_follow(root, name);
+    struct stat s {};
+    if (!parent || ::fstatat(parent.get(), leaf(name).c_str(), &s, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(s.st_mode))
+        return 0;
+    return s.st_ino;
+}
+
+// Removes the folder `name` inside the folder open as `at` and everything in it, never following a symlink
+// (one inside is removed itself, not what it points to). Best effort: what cannot be removed stays.
+void remove_tree_at(int at, const std::string& name) {
+    const int fd = ::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+        ::unlinkat(at, name.c_str(), 0);  // a file or a symlink: itself only
+        return;
+    }
+    DIR* dir = ::fdopendir(fd);
+    if (dir == nullptr) {
+        ::close(fd);
+        return;
+    }
+    std::vector<std::string> entries;
+    while (const dirent* e = ::readdir(dir)) {
+        const std::string_view entry = e->d_name;
+        if (entry != "." && entry != "..") entries.emplace_back(entry);
+    }
+    for (const std::string& entry : entries) {
+        struct stat s {};
+        if (::fstatat(::dirfd(dir), entry.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(s.st_mode))
+            remove_tree_at(::dirfd(dir), entry);
+        else
+            ::unlinkat(::dirfd(dir), entry.c_str(), 0);
+    }
+    ::closedir(dir);
+    ::unlinkat(at, name.c_str(), AT_REMOVEDIR);
+}
+
+void remove_tree(const fs::path& path) {
+    const Descriptor parent = open_folder(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+    if (parent) remove_tree_at(parent.get(), path.filename().string());
+}
+
+// One line of a journal: a file the commit wrote (R) or removed as stale (D), with the inode numbers that
+// let a roll-back tell the commit's own files from anything else: `written` is the staged file renamed into
+// place (0 for D), `previous` the old file linked into previous/ (0 where there was none).
+struct JournalEntry {
+    char kind = 0;
+    unsigned long long written = 0, previous = 0;
+    std::string name;
+};
+
+// Reads a journal; nullopt-like (false) with `why` set if it is not one this program wrote.
+bool read_journal(int staging, std::vector<JournalEntry>& entries, std::string& why) {
+    const int fd = ::openat(staging, "journal", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOENT) return true;  // it never began to rename: nothing of the folder changed
+        why = "its journal cannot be opened (a symlink?)";
+        return false;
+    }
+    std::FILE* file = ::fdopen(fd, "r");
+    if (file == nullptr) {
+        ::close(fd);
+        why = "its journal cannot be read";
+        return false;
+    }
+    const std::unique_ptr<std::FILE, decltype(&std::fclose)> closer(file, &std::fclose);
+    struct stat s {};
+    if (::fstat(fd, &s) != 0 || !S_ISREG(s.st_mode) || s.st_uid != ::geteuid()) {
+        why = "its journal is not a regular file of this user";
+        return false;
+    }
+    std::string text;
+    char buffer[8192];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, file)) > 0;) {
+        text.append(buffer, n);
+        if (text.size() > (64u << 20)) {
+            why = "its journal is too long";
+            return false;
+        }
+    }
+    std::size_t at = 0;
+    auto next_line = [&](std::string& line) {
+        if (at >= text.size()) return false;
+        const std::size_t end = text.find('\n', at);
+        if (end == std::string::npos) {  // a journal is complete (written, then renamed) or absent
+            why = "its journal's last line is cut";
+            return false;
+        }
+        line = text.substr(at, end - at);
+        at = end + 1;
+        return true;
+    };
+    std::string line;
+    if (!next_line(line) || line != kJournalHeader) {
+        if (why.empty()) why = "its journal is not one this version of equibal writes";
+        return false;
+    }
+    while (next_line(line)) {
+        JournalEntry e;
+        int consumed = 0;
+        if (std::sscanf(line.c_str(), "%c %llu %llu %n", &e.kind, &e.written, &e.previous, &consumed) != 3 ||
+            consumed <= 0 || (e.kind != 'R' && e.kind != 'D')) {
+            why = fmt::format("its journal has a line that is not an entry (\"{}\")", escaped(line));
+            return false;
+        }
+        e.name = line.substr(static_cast<std::size_t>(consumed));
+        if (!is_plain_name(e.name) || e.name.starts_with(".")) {
+            why = fmt::format("its journal names \"{}\", not a file this program writes in the folder", escaped(e.name));
+            return false;
+        }
+        entries.push_back(std::move(e));
+    }
+    return why.empty();
+}
+
+// Rolls back the commit of an abandoned staging folder (open as `staging`, inside the folder open as
+// `folder`) from its journal. Only what that commit provably did is undone: a file is put back or removed
+// only where the folder holds the very file (same inode) that the commit renamed in, and an old file is
+// restored only from previous/ with the inode the journal recorded. Every path stays inside the folder:
+// names are plain relative names checked as when they were written, and no symlink is followed.
+bool roll_back_abandoned(int folder, int staging, std::string& why) {
+    std::vector<JournalEntry> entries;
+    if (!read_journal(staging, entries, why)) return false;
+    const Descriptor previous(::openat(staging, "previous", O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+    for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
+        const JournalEntry& e = *it;
+        const ino_t target = regular_inode(folder, e.name);
+        const bool restorable = e.previous != 0 && previous && regular_inode(previous.get(), e.name) == e.previous;
+        const Descriptor target_parent = open_parent_no_follow(folder, e.name);
+        if (!target_parent) continue;  // the folder on the way is gone or is not a folder: nothing of ours there
+        const std::string base = leaf(e.name);
+        if (e.kind == 'R') {
+            if (target == 0 || target != e.written) continue;  // not (or no longer) the file this commit put there
+            if (restorable) {
+                const Descriptor from = open_parent_no_follow(previous.get(), e.name);
+                if (from) ::renameat(from.get(), base.c_str(), target_parent.get(), base.c_str());
+            } else if (e.previous == 0) {
+                ::unlinkat(target_parent.get(), base.c_str(), 0);  // a file this commit added
+            }
+        } else if (restorable) {  // 'D': a stale file this commit removed, back where it was
+            struct stat s {};
+            if (::fstatat(target_parent.get(), base.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0) continue;
+            const Descriptor from = open_parent_no_follow(previous.get(), e.name);
+            if (from) ::renameat(from.get(), base.c_str(), target_parent.get(), base.c_str());
+        }
+    }
+    return true;
+}
+
+// Under the folder's lock: staging folders whose owner is gone (no lock on them) are rolled back and removed,
+// and old temporaries go. What this program could not have written is left alone, with a warning: a
+// folder of the staging prefix with another name, a symlink, a folder of another user, a journal that is
+// not ours or names anything but plain file names of this folder.
 void recover_abandoned(const fs::path& folder) {
+    const Descriptor folder_fd = open_folder(folder);
+    if (!folder_fd) return;
     std::error_code ec;
-    std::vector<fs::path> abandoned, temporaries;
+    std::vector<std::string> abandoned, temporaries;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
         const std::string name = it->path().filename().string();
         if (name.starts_with(kStagingPrefix))
-            abandoned.push_back(it->path());
-        else if (is_old_temporary(name) && it->is_regular_file(ec))
-            temporaries.push_back(it->path());
+            abandoned.push_back(name);
+        else if (is_old_temporary(name) && it->is_regular_file(ec) && !it->is_symlink(ec))
+            temporaries.push_back(name);
     }
-    for (const fs::path& staging : abandoned) {
-        const Descriptor fd = open_folder(staging);
-        if (!fd || ::flock(fd.get(), LOCK_EX | LOCK_NB) != 0) continue;  // its owner is alive
-        roll_back_abandoned(folder, staging);
-        fs::remove_all(staging, ec);
+    auto leave = [&](const std::string& name, std::string_view why) {
+        // Once per process: recovery runs when staging begins and again at the commit.
+        static std::mutex mutex;
+        static std::set<std::string> warned;
+        const std::lock_guard lock(mutex);
+        if (!warned.insert((folder / name).string()).second) return;
+        warn(fmt::format("left {} alone: {}; equibal did not write it as it is (remove it once you have looked)",
+                         escaped_path((folder / name).string()), why));
+    };
+    for (const std::string& name : abandoned) {
+        if (!is_generated_staging_name(name)) {
+            leave(name, "not a name equibal gives its staging folders");
+            continue;
+        }
+        const Descriptor fd(::openat(folder_fd.get(), name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+        if (!fd) {
+            leave(name, "not a folder (a symlink or a file)");
+            continue;
+        }
+        struct stat s {};
+        if (::fstat(fd.get(), &s) != 0 || s.st_uid != ::geteuid()) {
+            leave(name, "a folder of another user");
+            continue;
+        }
+        if (::flock(fd.get(), LOCK_EX | LOCK_NB) != 0) continue;  // its owner is alive
+        std::string why;
+        if (!roll_back_abandoned(folder_fd.get(), fd.get(), why)) {
+            leave(name, why);
+            continue;
+        }
+        remove_tree_at(folder_fd.get(), name);
     }
-    for (const fs::path& t : temporaries) fs::remove(t, ec);
+    for (const std::string& t : temporaries) ::unlinkat(folder_fd.get(), t.c_str(), 0);
 }
 
 // The folder's lock: an exclusive flock on the output folder itself, held while the object lives.
@@ -227,8 +429,7 @@ OutputTransaction::OutputTransaction(fs::path folder) : folder_(std::move(folder
 
 OutputTransaction::~OutputTransaction() {
     if (!staging_) return;
-    std::error_code ignored;
-    if (!committed_) fs::remove_all(staging_->path, ignored);
+    if (!committed_) remove_tree(staging_->path);
     staging_->lock.reset();
     if (!committed_) remove_made_folders(staging_->made_folders);
 }
@@ -264,8 +465,7 @@ void OutputTransaction::ensure_staging() {
         if (!staging->lock || ::flock(staging->lock.get(), LOCK_EX | LOCK_NB) != 0 ||
             ::mkdir((staging->path / "files").c_str(), 0700) != 0) {
             const int error = errno;
-            std::error_code ignored;
-            fs::remove_all(staging->path, ignored);
+            remove_tree(staging->path);
             fail("create the staging folder", staging->path, error);
         }
         break;
@@ -334,22 +534,58 @@ fs::path OutputTransaction::scratch_folder() {
     return scratch;
 }
 
+void OutputTransaction::remove_stale(std::string_view subfolder, std::function<bool(std::string_view)> is_ours) {
+    check_name(subfolder);
+    if (committed_) throw std::logic_error("OutputTransaction::remove_stale after commit");
+    stale_.push_back({std::string(subfolder), std::move(is_ours)});
+}
+
+namespace {
+
+// The inode of a file just checked to be a regular file (for the journal).
+unsigned long long inode_of(const fs::path& path) {
+    struct stat s {};
+    if (::lstat(path.c_str(), &s) != 0) fail("read", path, errno);
+    return static_cast<unsigned long long>(s.st_ino);
+}
+
+}  // namespace
+
 void OutputTransaction::commit() {
     if (committed_) throw std::logic_error("OutputTransaction::commit twice");
-    if (names_.empty()) {
+    if (names_.empty() && stale_.empty()) {
         committed_ = true;
         return;
     }
+    ensure_staging();
     const DeferSignals defer;
     const Descriptor folder_lock = lock_folder(folder_);
     recover_abandoned(folder_);  // another run's half-done commit is undone before ours
 
+    // The stale files, listed under the lock: what is there now, not what was there when the run began, so
+    // that a concurrent run's files are either all replaced by ours or all left (issue 14).
+    std::vector<std::string> removed;
+    for (const Stale& stale : stale_) {
+        const fs::path sub = folder_ / stale.subfolder;
+        if (!is_folder_no_follow(sub)) continue;
+        std::error_code ec;
+        for (fs::directory_iterator it(sub, ec), end; !ec && it != end; it.increment(ec)) {
+            const std::string file = it->path().filename().string();
+            const std::string name = stale.subfolder + "/" + file;
+            if (!it->is_symlink(ec) && it->is_regular_file(ec) && stale.is_ours(file) &&
+                std::find(names_.begin(), names_.end(), name) == names_.end())
+                removed.push_back(name);
+        }
+    }
+    std::sort(removed.begin(), removed.end());
+
     const fs::path files = staging_->path / "files", previous = staging_->path / "previous";
     std::vector<fs::path> made_subfolders;
     std::vector<char> had_previous(names_.size(), 0);
-    std::size_t renamed = 0;
+    std::size_t renamed = 0, unlinked = 0;
     // Puts the folder back as it was: old files renamed back, new ones removed, subfolders we made removed.
     auto undo = [&] {
+        for (std::size_t k = unlinked; k-- > 0;) ::rename((previous / removed[k]).c_str(), (folder_ / removed[k]).c_str());
         for (std::size_t k = renamed; k-- > 0;) {
             const fs::path target = folder_ / names_[k];
             if (had_previous[k])
@@ -363,27 +599,41 @@ void OutputTransaction::commit() {
         if (::mkdir(previous.c_str(), 0700) != 0 && errno != EEXIST) fail("create", previous, errno);
         // Everything that can fail without changing the folder, first: the folders on the way, each old file
         // linked into the staging folder (which fails for a file that cannot be replaced).
+        std::string journal = std::string(kJournalHeader) + "\n";
         for (std::size_t k = 0; k < names_.size(); ++k) {
             const fs::path target = folder_ / names_[k];
             make_parents(folder_, names_[k], &made_subfolders);
             if (is_folder_no_follow(target))
                 throw OutputError(
                     fmt::format("cannot write {}: a folder of that name is in the way", escaped_path(target.string())));
-            if (!exists_no_follow(target)) continue;
-            make_parents(previous, names_[k], nullptr);
-            if (::linkat(AT_FDCWD, target.c_str(), AT_FDCWD, (previous / names_[k]).c_str(), 0) != 0)
-                fail("replace", target, errno);
-            had_previous[k] = 1;
+            unsigned long long old_inode = 0;
+            if (exists_no_follow(target)) {
+                make_parents(previous, names_[k], nullptr);
+                if (::linkat(AT_FDCWD, target.c_str(), AT_FDCWD, (previous / names_[k]).c_str(), 0) != 0)
+                    fail("replace", target, errno);
+                had_previous[k] = 1;
+                old_inode = inode_of(previous / names_[k]);
+            }
+            journal += fmt::format("R {} {} {}\n", inode_of(files / names_[k]), old_inode, names_[k]);
+        }
+        for (const std::string& name : removed) {
+            const fs::path target = folder_ / name;
+            make_parents(previous, name, nullptr);
+            if (::linkat(AT_FDCWD, target.c_str(), AT_FDCWD, (previous / name).c_str(), 0) != 0)
+                fail("remove", target, errno);
+            journal += fmt::format("D 0 {} {}\n", inode_of(previous / name), name);
         }
         // The journal lets the next run undo this commit if the process is killed during the renames.
-        std::string journal;
-        for (const std::string& name : names_) journal += name + "\n";
         write_file(staging_->path / "journal.new", journal);
         if (::rename((staging_->path / "journal.new").c_str(), (staging_->path / "journal").c_str()) != 0)
             fail("write", staging_->path / "journal", errno);
         for (; renamed < names_.size(); ++renamed) {
             const fs::path target = folder_ / names_[renamed];
             if (::rename((files / names_[renamed]).c_str(), target.c_str()) != 0) fail("replace", target, errno);
+        }
+        for (; unlinked < removed.size(); ++unlinked) {
+            const fs::path target = folder_ / removed[unlinked];
+            if (::unlink(target.c_str()) != 0) fail("remove", target, errno);
         }
     } catch (...) {
         undo();
@@ -393,8 +643,8 @@ void OutputTransaction::commit() {
     // The commit point: without its journal, a staging folder left by a process killed now is only removed.
     ::unlink((staging_->path / "journal").c_str());
     committed_ = true;
-    std::error_code ignored;
-    fs::remove_all(staging_->path, ignored);
+    removed_ = std::move(removed);
+    remove_tree(staging_->path);
 }
 
 }  // namespace equibal::io

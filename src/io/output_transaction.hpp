@@ -23,7 +23,15 @@
 // commit() runs. A run killed anyway leaves a staging folder that no process holds a lock on: the next
 // transaction in that folder rolls back its half-done commit, if any, from the journal and removes it (and the
 // temporaries .<name>.<16 hex>.tmp that equibal 0.1 left when interrupted).
+//
+// The folder's own files are data, not instructions (issue 14): anyone who can write into an output folder
+// can plant a staging folder there, so recovery accepts only what this program writes (a staging folder of
+// a generated name, a real folder of this user, a journal with this version's header whose entries are
+// plain relative names, each entry undone only where the folder holds the very file, by inode, that the
+// commit put there), never follows a symlink, and leaves anything else alone with a warning (io::warn).
+// Nothing outside the output folder is ever removed or replaced.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -48,8 +56,16 @@ public:
     // with the staging folder.
     std::filesystem::path scratch_folder();
 
+    // At commit, under the folder's lock, removes every regular file of `subfolder` (a plain name, e.g.
+    // "frames") whose file name `is_ours` accepts and that this transaction does not write: the frames of an
+    // earlier, longer animation. Inside the commit, so that concurrent runs never leave a mix, and rolled
+    // back like the rest.
+    void remove_stale(std::string_view subfolder, std::function<bool(std::string_view file_name)> is_ours);
+
     // Puts every staged file in place (OutputError, and nothing changed, if that is not possible).
     void commit();
+    // The stale files the commit removed (names relative to the folder).
+    const std::vector<std::string>& removed() const { return removed_; }
 
     const std::filesystem::path& folder() const { return folder_; }
     const std::vector<std::string>& names() const { return names_; }
@@ -60,6 +76,12 @@ private:
 
     std::filesystem::path folder_;
     std::vector<std::string> names_;
+    struct Stale {
+        std::string subfolder;
+        std::function<bool(std::string_view)> is_ours;
+    };
+    std::vector<Stale> stale_;
+    std::vector<std::string> removed_;
     std::unique_ptr<Staging> staging_;
     bool committed_ = false;
 };

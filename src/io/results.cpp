@@ -1,7 +1,12 @@
 #include "results.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <iterator>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -237,7 +242,7 @@ std::string pareto_csv(const std::vector<ParetoPoint>& front, const std::vector<
     return out;
 }
 
-void check_output_folder(const fs::path& folder) {
+void check_output_folder(const fs::path& folder, const std::vector<std::string>& subfolders) {
     std::error_code ec;
     const fs::file_status status = fs::status(folder, ec);
     if (fs::exists(status) && !fs::is_directory(status))
@@ -248,11 +253,47 @@ void check_output_folder(const fs::path& folder) {
         if (part.native().size() > 255)
             throw OutputError(fmt::format("cannot write results to {}: a folder name longer than 255 bytes",
                                           escaped_path(folder.string())));
+    // The folder, or the nearest existing folder above it that the run would create it in, must take a new
+    // file (issue 14: a read-only folder failed only after minutes of computing). An unnamed temporary file
+    // (O_TMPFILE) tests that without leaving anything; where the file system has none, access(2) says.
+    fs::path existing = folder;
+    while (!existing.empty() && !fs::exists(fs::symlink_status(existing, ec)) && existing.has_parent_path() &&
+           existing.parent_path() != existing)
+        existing = existing.parent_path();
+    if (existing.empty() || !fs::exists(fs::symlink_status(existing, ec))) existing = ".";
+    if (fs::is_directory(fs::status(existing, ec))) {
+        int error = 0;
+        const int fd = ::open(existing.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+        if (fd >= 0)
+            ::close(fd);
+        else if (errno != EOPNOTSUPP && errno != EISDIR && errno != EINVAL)
+            error = errno;
+        else if (::access(existing.c_str(), W_OK | X_OK) != 0)
+            error = errno;
+        if (error != 0)
+            throw OutputError(fmt::format("cannot write results to {}: {} cannot be written: {}",
+                                          escaped_path(folder.string()), escaped_path(existing.string()),
+                                          std::strerror(error)));
+    }
+    // Subfolders the run writes into (frames/) must be real folders of it, or absent: a symlink there is
+    // refused by the commit, so refuse it now.
+    for (const std::string& sub : subfolders) {
+        const fs::path path = folder / sub;
+        const fs::file_status s = fs::symlink_status(path, ec);
+        if (fs::is_symlink(s))
+            throw OutputError(fmt::format("cannot write {}: it is a symlink (the files go into a real folder there; "
+                                          "remove it or choose another --out)",
+                                          escaped_path(path.string())));
+        if (fs::exists(s) && !fs::is_directory(s))
+            throw OutputError(
+                fmt::format("cannot write {}: a file of that name is in the way", escaped_path(path.string())));
+    }
 }
 
-void write_files(const fs::path& folder, const std::vector<OutputFile>& files) {
+void write_files(const fs::path& folder, const std::vector<OutputFile>& files, const std::vector<StaleFiles>& stale) {
     OutputTransaction transaction(folder);
     for (const OutputFile& file : files) transaction.add(file.name, file.content);
+    for (const StaleFiles& s : stale) transaction.remove_stale(s.subfolder, s.is_ours);
     transaction.commit();
 }
 

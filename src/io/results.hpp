@@ -4,6 +4,7 @@
 // Everything here reads the description of the solved problem (core/solution.hpp), nothing of the solver.
 // Numbers are written so that they read back to the same double (shortest round-trip form).
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -54,10 +55,18 @@ struct OutputFile {
 // Replaces `files` in `folder` as one transaction (io/output_transaction.hpp): on a failure (OutputError)
 // every file there is as it was and nothing of the run is left; concurrent runs into one folder leave all
 // files of one run. The folder (and its parents) is created here, so call this only once the results exist.
-void write_files(const std::filesystem::path& folder, const std::vector<OutputFile>& files);
+// `stale`: subfolders whose files of an earlier run go in the same commit (OutputTransaction::remove_stale).
+struct StaleFiles {
+    std::string subfolder;
+    std::function<bool(std::string_view file_name)> is_ours;
+};
+void write_files(const std::filesystem::path& folder, const std::vector<OutputFile>& files,
+                 const std::vector<StaleFiles>& stale = {});
 
-// Fails early (OutputError) when `folder` exists and is not a folder, so a run does not compute for nothing.
-void check_output_folder(const std::filesystem::path& folder);
+// Fails early (OutputError) when `folder` exists and is not a folder, cannot take a new file (read-only, no
+// permission), or a subfolder the run writes into (`subfolders`, e.g. "frames") is a symlink or a file: so
+// that a run does not compute for nothing.
+void check_output_folder(const std::filesystem::path& folder, const std::vector<std::string>& subfolders = {});
 
 // output/<name>/, relative to the current directory.
 std::filesystem::path default_output_folder(const Problem& problem);

@@ -141,12 +141,19 @@ private:
 
 std::string frame_file_name(int frame) { return fmt::format("frames/frame_{:04d}.png", frame); }
 
+bool is_frame_file_name(std::string_view name) {
+    constexpr std::string_view prefix = "frame_", suffix = ".png";
+    if (!name.starts_with(prefix) || !name.ends_with(suffix)) return false;
+    const std::string_view digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    return digits.size() >= 4 && std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
 AnimationFiles render_animation(FrameRenderer& renderer, const EncoderSettings& settings,
                                 const ProgressCallback& progress) {
     const AnimationScene& scene = renderer.scene();
     const int width = scene.width(), height = scene.height(), total = scene.frames();
     AnimationFiles files;
-    if (settings.png_frames) files.frames.resize(static_cast<std::size_t>(total));
+    if (settings.png_frames && !settings.png_sink) files.frames.resize(static_cast<std::size_t>(total));
 
     // The encoders exist before any thread starts, so that a bad setting fails here, on this thread.
     std::unique_ptr<Mp4Encoder> mp4;
@@ -166,8 +173,11 @@ AnimationFiles render_animation(FrameRenderer& renderer, const EncoderSettings& 
     if (settings.png_frames)
         encoders.push_back(std::make_unique<EncoderThread>(
             [&](const FrameBuffer& f) {
-                files.frames[static_cast<std::size_t>(f.index)] =
-                    encode_png({f.pixels.data(), width, height}, settings.png_level);
+                std::string png = encode_png({f.pixels.data(), width, height}, settings.png_level);
+                if (settings.png_sink)
+                    settings.png_sink(f.index, std::move(png));
+                else
+                    files.frames[static_cast<std::size_t>(f.index)] = std::move(png);
             },
             [] {}, notify));
     if (mp4)
@@ -194,6 +204,17 @@ AnimationFiles render_animation(FrameRenderer& renderer, const EncoderSettings& 
 
     int rendered = 0;
     try {
+        // The GIF's palette from a sample, before the stream (no encoder thread has a frame yet).
+        if (gif && settings.gif_palette_sample > 0) {
+            const int sample = std::min(total, settings.gif_palette_sample);
+            std::unique_ptr<FrameBuffer> buffer = pool.take();
+            for (int i = 0; i < sample; ++i) {
+                const int k = static_cast<int>(static_cast<long long>(i) * total / sample);
+                renderer.render(k, buffer->pixels.data());
+                gif->add_palette_sample({buffer->pixels.data(), width, height});
+            }
+            pool.share(std::move(buffer));  // back to the pool
+        }
         for (int k = 0; k < total && !any_failed(); ++k) {
             std::unique_ptr<FrameBuffer> buffer = pool.take();
             buffer->index = k;

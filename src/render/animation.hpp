@@ -8,6 +8,7 @@
 // The result is bytes; the caller writes them (io::write_files), so a failure anywhere writes nothing.
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "animation_frame.hpp"
@@ -20,6 +21,13 @@ struct EncoderSettings {
     bool png_frames = true, mp4 = true, gif = true;
     int png_level = 1;    // zlib level of the PNG frames
     int buffers = 4;      // frames in flight between the renderer and the encoders (3.7 MB each at 720p)
+    // The GIF's palette from this many frames evenly spaced over the turn, rendered first (all frames if
+    // fewer), so that the GIF holds no frame (GifEncoder::add_palette_sample); 0: from every frame, held.
+    int gif_palette_sample = 16;
+    // Where each frame's PNG goes as soon as it is encoded (on the PNG encoder's thread, frame by frame in
+    // order): e.g. into the output transaction's staging folder, so that the frames are not all held in
+    // memory. Unset: they are returned in AnimationFiles::frames.
+    std::function<void(int frame, std::string png)> png_sink;
 };
 
 struct AnimationFiles {
@@ -42,6 +50,10 @@ AnimationFiles render_animation(FrameRenderer& renderer, const EncoderSettings& 
 
 // The frames' file names inside the output folder: "frames/frame_0000.png", ...
 std::string frame_file_name(int frame);
+// Whether a file name inside frames/ is one frame_file_name() gives ("frame_0042.png"): the files an earlier
+// animation left there that a shorter one must remove (in its commit, io::StaleFiles).
+bool is_frame_file_name(std::string_view file_name);
+inline constexpr const char* kFramesFolder = "frames";
 inline constexpr const char* kMp4FileName = "animation.mp4";
 inline constexpr const char* kGifFileName = "animation.gif";
 

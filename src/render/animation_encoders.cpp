@@ -504,6 +504,15 @@ struct GifEncoder::State {
     // The GIF's frame k starts at round(100 k / fps) centiseconds: whole delays that add up to the duration.
     std::int64_t centiseconds(std::int64_t k) const { return std::llround(100.0 * static_cast<double>(k) / fps); }
 
+    // Palette from a sample (add_palette_sample): then each frame is mapped and encoded as it comes.
+    bool sampled = false;
+    std::unique_ptr<FilterGraph> streaming;  // paletteuse, once the sample's palette exists
+    std::int64_t added = 0;                  // frames given to add()
+    std::int64_t added_samples = 0;
+    // The frame mapped last, waiting for the start of the next shown frame, which gives its delay.
+    FramePtr pending;
+    std::int64_t pending_start = -1, last_start = -1;
+
     FramePtr frame_of(const std::vector<std::uint32_t>& pixels, std::int64_t pts) const {
         FramePtr f(av_frame_alloc());
         if (!f) throw std::bad_alloc();
@@ -540,12 +549,53 @@ struct GifEncoder::State {
         check(written, "cannot write the GIF header");
     }
 
-    void encode_paletted(AVFrame* frame) {
-        const std::int64_t k = frame->pts;  // in 1/fps
-        frame->pts = centiseconds(k);
-        const std::int64_t duration = centiseconds(k + 1) - centiseconds(k);
-        encode(codec.get(), stream, muxer.format(), frame, packet.get(), [duration](AVPacket* p) { p->duration = duration; });
+    // A GIF delay is whole centiseconds, and browsers show a delay under 2 cs as 10 cs; above 50 fps some
+    // frames cannot have a delay of their own. So frame k is shown only if it starts at least 2 cs after
+    // the frame shown before it (every frame up to 50 fps); a frame not shown is dropped, and the delays
+    // still add up to frames / fps. (Before issue 14, two frames at the same centisecond above 100 fps made
+    // the muxer fail after every frame was rendered.) Each shown frame waits for the next one's start.
+    void encode_paletted(FramePtr frame) {
+        const std::int64_t start = centiseconds(frame->pts);  // pts in 1/fps
+        if (last_start >= 0 && start < last_start + 2) return;
+        last_start = start;
+        flush_pending(start);
+        frame->pts = start;
+        pending = std::move(frame);
+        pending_start = start;
     }
+    // Encodes the pending frame, shown until `end` [cs].
+    void flush_pending(std::int64_t end) {
+        if (!pending) return;
+        const std::int64_t duration = std::max<std::int64_t>(1, end - pending_start);
+        encode(codec.get(), stream, muxer.format(), pending.get(), packet.get(),
+               [duration](AVPacket* p) { p->duration = duration; });
+        pending.reset();
+    }
+    // The frames at the GIF's size: `small` (reused) from `frame`.
+    void reduce(FrameView frame, std::vector<std::uint32_t>& small) const;
+
+    // Ends palettegen's statistics and gives the graph that maps frames to its palette.
+    std::unique_ptr<FilterGraph> make_mapping() {
+        statistics->push(0, nullptr);
+        FramePtr palette(av_frame_alloc());
+        if (!palette) throw std::bad_alloc();
+        if (!statistics->pull(palette.get())) throw std::runtime_error("palettegen gave no palette");
+        statistics.reset();
+        // Ordered (Bayer) dithering: a fixed pattern, so that what does not move stays the same from frame to
+        // frame (error diffusion makes still areas shimmer and defeats the GIF's frame-difference packing), at
+        // a fraction of error diffusion's cost; diff_mode=rectangle maps only the part of a frame that changed.
+        auto mapping = std::make_unique<FilterGraph>(
+            std::vector<std::pair<std::string, std::string>>{
+                {"frames", buffer_arguments(gif_width, gif_height, time_base)},
+                {"palette", buffer_arguments(palette->width, palette->height, time_base)}},
+            "[frames][palette]paletteuse=dither=bayer:bayer_scale=3:diff_mode=rectangle[out]",
+            std::vector<AVPixelFormat>{AV_PIX_FMT_PAL8});
+        palette->pts = 0;
+        mapping->push(1, palette.get());
+        mapping->push(1, nullptr);
+        return mapping;
+    }
+    void start_streaming() { streaming = make_mapping(); }
 };
 
 GifEncoder::GifEncoder(int width, int height, double fps, int gif_width) : state_(std::make_unique<State>()) {
@@ -581,10 +631,9 @@ GifEncoder::GifEncoder(int width, int height, double fps, int gif_width) : state
 
 GifEncoder::~GifEncoder() = default;
 
-void GifEncoder::add(FrameView frame) {
-    State& s = *state_;
+void GifEncoder::State::reduce(FrameView frame, std::vector<std::uint32_t>& small) const {
+    const State& s = *this;
     if (frame.width != s.width || frame.height != s.height) throw std::invalid_argument("a frame of another size");
-    std::vector<std::uint32_t>& small = s.current;
     if (s.factor == 2) {
         // Halving, the default: the four bytes of a pixel summed two at a time in 16-bit lanes of one word
         // (at most 4 x 255 each, so no lane overflows), rounded, shifted back.
@@ -625,6 +674,36 @@ void GifEncoder::add(FrameView frame) {
         const int target_stride[1] = {s.gif_width * 4};
         sws_scale(s.to_gif.get(), source, stride, 0, frame.height, target, target_stride);
     }
+}
+
+void GifEncoder::add_palette_sample(FrameView frame) {
+    State& s = *state_;
+    if (s.added > 0) throw std::logic_error("GifEncoder: a palette sample after the first frame");
+    s.reduce(frame, s.current);
+    // palettegen's stats_mode=diff counts what changed from the sample before: the first in full.
+    FramePtr counted = s.frame_of(s.current, s.added_samples++);
+    s.statistics->push(0, counted.get());
+    s.sampled = true;
+}
+
+void GifEncoder::add(FrameView frame) {
+    State& s = *state_;
+    std::vector<std::uint32_t>& small = s.current;
+    s.reduce(frame, small);
+    if (s.sampled) {
+        // The palette exists (from the sample): map this frame and encode it now; nothing is held.
+        if (!s.streaming) s.start_streaming();
+        FramePtr f = s.frame_of(small, s.added++);
+        s.streaming->push(0, f.get());
+        for (;;) {
+            FramePtr out(av_frame_alloc());
+            if (!out) throw std::bad_alloc();
+            if (!s.streaming->pull(out.get())) break;
+            s.encode_paletted(std::move(out));
+        }
+        return;
+    }
+    ++s.added;
     // palettegen counts the colours now; the frame itself waits, small, for the palette.
     FramePtr counted = s.frame_of(small, static_cast<std::int64_t>(s.held.size()));
     s.statistics->push(0, counted.get());
@@ -635,22 +714,22 @@ void GifEncoder::add(FrameView frame) {
 
 std::string GifEncoder::finish() {
     State& s = *state_;
-    s.statistics->push(0, nullptr);
-    FramePtr palette(av_frame_alloc());
-    if (!palette) throw std::bad_alloc();
-    if (!s.statistics->pull(palette.get())) throw std::runtime_error("palettegen gave no palette");
-    s.statistics.reset();
-
-    // Ordered (Bayer) dithering: a fixed pattern, so that what does not move stays the same from frame to
-    // frame (error diffusion makes still areas shimmer and defeats the GIF's frame-difference packing), at
-    // a fraction of error diffusion's cost; diff_mode=rectangle maps only the part of a frame that changed.
-    FilterGraph mapping({{"frames", buffer_arguments(s.gif_width, s.gif_height, s.time_base)},
-                         {"palette", buffer_arguments(palette->width, palette->height, s.time_base)}},
-                        "[frames][palette]paletteuse=dither=bayer:bayer_scale=3:diff_mode=rectangle[out]",
-                        {AV_PIX_FMT_PAL8});
-    palette->pts = 0;
-    mapping.push(1, palette.get());
-    mapping.push(1, nullptr);
+    if (s.sampled) {
+        if (!s.streaming) s.start_streaming();  // no frame came
+        s.streaming->push(0, nullptr);
+        for (;;) {
+            FramePtr out(av_frame_alloc());
+            if (!out) throw std::bad_alloc();
+            if (!s.streaming->pull(out.get())) break;
+            s.encode_paletted(std::move(out));
+        }
+        s.flush_pending(s.centiseconds(s.added));
+        encode(s.codec.get(), s.stream, s.muxer.format(), nullptr, s.packet.get(), [](AVPacket*) {});
+        check(av_write_trailer(s.muxer.format()), "cannot finish the GIF");
+        return s.muxer.take();
+    }
+    const std::unique_ptr<FilterGraph> mapping_graph = s.make_mapping();
+    FilterGraph& mapping = *mapping_graph;
 
     // Mapping the frames to the palette and encoding them run on two threads: they take about the same
     // time, and when this runs every other encoder is done, so the second core is free.
@@ -702,7 +781,7 @@ std::string GifEncoder::finish() {
                 next = std::move(mapped.front());
                 mapped.pop_front();
             }
-            s.encode_paletted(next.get());
+            s.encode_paletted(std::move(next));
         }
     } catch (...) {
         {
@@ -714,6 +793,7 @@ std::string GifEncoder::finish() {
     }
     mapper.join();
     if (mapping_error) std::rethrow_exception(mapping_error);
+    s.flush_pending(s.centiseconds(static_cast<std::int64_t>(s.held.size())));
     encode(s.codec.get(), s.stream, s.muxer.format(), nullptr, s.packet.get(), [](AVPacket*) {});
     check(av_write_trailer(s.muxer.format()), "cannot finish the GIF");
     return s.muxer.take();

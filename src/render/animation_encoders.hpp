@@ -46,7 +46,8 @@ private:
 // from libavfilter's palettegen (stats_mode=diff: colours of what moves, about half the cost of full
 // statistics) applied with paletteuse. palettegen gives its palette only at the end of the stream, so
 // paletteuse keeps the scaled frames until then (72 frames at 640 x 360: about 66 MB, not 265 MB at 720p).
-// Frame delays are whole centiseconds (the GIF's unit) that add up to frames / fps.
+// Frame delays are whole centiseconds (the GIF's unit) that add up to frames / fps; above 50 fps, frames that
+// would start less than 2 cs after the one shown before are left out (browsers show shorter delays as 10 cs).
 class GifEncoder {
 public:
     GifEncoder(int width, int height, double fps, int gif_width);
@@ -54,6 +55,11 @@ public:
     GifEncoder(const GifEncoder&) = delete;
     GifEncoder& operator=(const GifEncoder&) = delete;
 
+    // Optional, before the first add(): frames (a sample of the animation, e.g. evenly spaced over the turn)
+    // that alone make the palette. Then add() maps and encodes each frame as it comes and nothing is held,
+    // so the memory does not grow with the number of frames (issue 14: 3600 frames at 7680 px wide held
+    // gigabytes). Without a sample, the palette is made from every frame, which are held until finish().
+    void add_palette_sample(FrameView frame);
     void add(FrameView frame);
     std::string finish();
 

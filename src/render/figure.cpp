@@ -47,16 +47,18 @@ void draw_on(cairo_surface_t* surface, const Figure& figure, double scale, bool 
     check(cr.get(), figure);
 }
 
-// SOURCE_DATE_EPOCH (reproducible-builds.org) as a PDF date in UTC, or "" when it is not set or not a number.
+// SOURCE_DATE_EPOCH (reproducible-builds.org) as a PDF date in UTC, or "" when it is not set or not usable
+// (source_date_problem says why): decimal digits only, at most 253402300799 (9999-12-31T23:59:59Z), the
+// last second a four-digit year can show. Beyond it gmtime gave "(2192048-1-0T5:30:'7Z)" (issue 14).
+constexpr long long kLastFourDigitYearSecond = 253402300799;
+
 std::string source_date() {
+    if (!source_date_problem().empty()) return "";
     const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
     if (epoch == nullptr || *epoch == '\0') return "";
-    char* end = nullptr;
-    const long long seconds = std::strtoll(epoch, &end, 10);
-    if (*end != '\0' || seconds < 0) return "";
-    const std::time_t t = static_cast<std::time_t>(seconds);
+    const std::time_t t = static_cast<std::time_t>(std::strtoll(epoch, nullptr, 10));
     std::tm utc{};
-    gmtime_r(&t, &utc);
+    if (gmtime_r(&t, &utc) == nullptr) return "";
     char buffer[32];
     std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
     return buffer;
@@ -127,6 +129,17 @@ std::string number_svg_surfaces(const std::string& svg, const std::string& prefi
 }  // namespace
 
 std::string source_date_for_pdf() { return source_date(); }
+
+std::string source_date_problem() {
+    const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+    if (epoch == nullptr || *epoch == '\0') return "";
+    const std::string_view text(epoch);
+    const bool digits = text.size() <= 18 && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits || std::strtoll(epoch, nullptr, 10) > kLastFourDigitYearSecond)
+        return "SOURCE_DATE_EPOCH is not a number of seconds in [0, 253402300799] (up to 9999-12-31): the PDFs carry "
+               "no date";
+    return "";
+}
 
 void set_background(cairo_t* cr) {
     cairo_save(cr);

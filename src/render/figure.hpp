@@ -64,6 +64,9 @@ std::vector<RenderedFile> render_all(const std::vector<Figure>& figures, const F
 // SOURCE_DATE_EPOCH as a PDF date ("2026-12-16T10:00:00Z"), or "" when it is not set: PDFs carry a
 // creation date only then, so that the same input gives the same bytes (the PDF report uses it too).
 std::string source_date_for_pdf();
+// Why SOURCE_DATE_EPOCH is set but not used (not digits, past the year 9999), or "" (unset, or usable): the
+// command line warns with it once.
+std::string source_date_problem();
 
 // Paints the page white (kBackgroundColour), as the PNG writer does before drawing.
 void set_background(cairo_t* cr);

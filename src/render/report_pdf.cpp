@@ -593,12 +593,33 @@ TableLayout layout_table(cairo_t* cr, const Table& t, double available) {
     return l;
 }
 
-// Draws the table with its top-left corner at (x, y); the caption and the notes take `text_width`.
-void draw_table(cairo_t* cr, const TableLayout& l, double x, double y, double text_width) {
+// What a part of a table drawn on one page shows: rows [first, last), the caption above the first part (a
+// "continued" line above the others), the header on every part, the notes below the last.
+struct TablePart {
+    std::size_t first = 0, last = 0;
+    string continued;  // empty: the first part, with the caption
+};
+
+// The height of a part (as draw_table_part draws it).
+double part_height(const TableLayout& l, const TablePart& p, double continued_height) {
+    double h = (p.continued.empty() ? l.caption_height : continued_height) + l.header_height;
+    for (std::size_t r = p.first; r < p.last; ++r) h += l.row_heights[r];
+    if (p.last == l.row_heights.size()) h += l.notes_height;
+    return h + 4.0;
+}
+
+// Draws a part of the table with its top-left corner at (x, y); the caption and the notes take `text_width`.
+void draw_table_part(cairo_t* cr, const TableLayout& l, const TablePart& part, double continued_height, double x,
+                     double y, double text_width) {
     const Table& t = *l.table;
     const double caption_width = std::max(l.width, text_width);
-    draw_text(cr, t.caption.pango(), x, y, paragraph_style(kCaptionSize, caption_width));
-    y += l.caption_height;
+    if (part.continued.empty()) {
+        draw_text(cr, t.caption.pango(), x, y, paragraph_style(kCaptionSize, caption_width));
+        y += l.caption_height;
+    } else {
+        draw_text(cr, "<i>" + escape_pango(part.continued) + "</i>", x, y, paragraph_style(kCaptionSize, caption_width));
+        y += continued_height;
+    }
     hline(cr, x, x + l.width, y, 0.8);
     auto draw_row = [&](const std::vector<Rich>& cells, double top, bool header) {
         double cx = x;
@@ -612,10 +633,14 @@ void draw_table(cairo_t* cr, const TableLayout& l, double x, double y, double te
     draw_row(t.header, y + 0.5, true);
     y += l.header_height;
     hline(cr, x, x + l.width, y, 0.5);
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    for (std::size_t r = part.first; r < part.last; ++r) {
         if (t.rows[r].emphasis) fill_rect(cr, x, y + 0.3, l.width, l.row_heights[r] - 0.6, kMarkColour);
         draw_row(t.rows[r].cells, y, false);
         y += l.row_heights[r];
+    }
+    if (part.last < t.rows.size()) {
+        hline(cr, x, x + l.width, y, 0.5);  // continued on the next page: a light rule, no notes yet
+        return;
     }
     hline(cr, x, x + l.width, y, 0.8);
     y += l.notes_height > 0 ? 3.0 : 0.0;
@@ -624,6 +649,11 @@ void draw_table(cairo_t* cr, const TableLayout& l, double x, double y, double te
                   paragraph_style(kNoteSize, caption_width, HAlign::Left, {0.2, 0.2, 0.2}));
         y += l.note_heights[i];
     }
+}
+
+// The whole table in one piece.
+void draw_table(cairo_t* cr, const TableLayout& l, double x, double y, double text_width) {
+    draw_table_part(cr, l, {0, l.row_heights.size(), {}}, 0.0, x, y, text_width);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -755,12 +785,50 @@ public:
         return id;
     }
 
+    // A table on this page if it fits, else on the next; one longer than a page continues over pages (issue
+    // 14: the rows that did not fit were dropped), its header repeated, "continued" above each later part.
     void table(const Table& t, int parent) {
         const TableLayout l = layout_table(cr_.get(), t, kTextWidth);
-        need(l.height());
+        const double page = kBottomLimit - kTopMargin;
+        if (l.height() <= page) {
+            need(l.height());
+            outline(table_label(t), parent);
+            draw_table(cr_.get(), l, kMargin, y_, kTextWidth);
+            y_ += l.height() + 6.0;
+            return;
+        }
+        const string continued = table_label(t) + " (continued)";
+        const double continued_height =
+            measure_text(cr_.get(), "<i>" + escape_pango(continued) + "</i>", paragraph_style(kCaptionSize, kTextWidth))
+                .height +
+            4.0;
+        // Start on this page only if the caption, the header and a few rows fit here.
+        TablePart part{0, 0, {}};
+        const std::size_t rows = l.row_heights.size();
+        auto fill = [&](TablePart& p) {
+            p.last = p.first;
+            while (p.last < rows) {
+                TablePart more = p;
+                ++more.last;
+                if (y_ + part_height(l, more, continued_height) > kBottomLimit && p.last > p.first) break;
+                p = more;
+            }
+        };
+        fill(part);
+        if (part.last - part.first < std::min<std::size_t>(rows, 3) && y_ > kTopMargin + 1.0) {
+            new_page();
+            fill(part);
+        }
         outline(table_label(t), parent);
-        draw_table(cr_.get(), l, kMargin, y_, kTextWidth);
-        y_ += l.height() + 6.0;
+        for (;;) {
+            draw_table_part(cr_.get(), l, part, continued_height, kMargin, y_, kTextWidth);
+            y_ += part_height(l, part, continued_height);
+            if (part.last >= rows) break;
+            new_page();
+            part = {part.last, part.last, continued};
+            fill(part);
+        }
+        y_ += 6.0;
     }
 
     const Figure& figure_named(const string& name) const {
@@ -836,15 +904,34 @@ private:
         s.v = VAlign::Baseline;
         s.colour = kMutedColour;
         s.format = TextFormat::Markup;
-        draw_text(
-            cr_.get(),
-            "Dynamic balancing of " + escape_pango(report_.name) + "  \u00B7  equibal " + escape_pango(report_.version),
-            kMargin, kFooterBaseline, s);
+        draw_text(cr_.get(), footer_text(s), kMargin, kFooterBaseline, s);
         s.h = HAlign::Right;
         draw_text(cr_.get(), std::to_string(page_), kMargin + kTextWidth, kFooterBaseline, s);
     }
 
+    // "Dynamic balancing of <name>  ·  equibal <version>", the name cut (at a character, with an ellipsis)
+    // so that the line keeps clear of the page number: a 255-byte name ran off the page (issue 14).
+    string footer_text(const TextStyle& s) {
+        if (!footer_.empty()) return footer_;
+        const auto line = [&](std::string_view name, bool cut) {
+            return "Dynamic balancing of " + escape_pango(string(name)) + (cut ? "\u2026" : "") + "  \u00B7  equibal " +
+                   escape_pango(report_.version);
+        };
+        const double room = kTextWidth - 40.0;  // the page number's place at the right
+        std::string_view name = report_.name;
+        bool cut = false;
+        while (!name.empty() && measure_text(cr_.get(), line(name, cut), s).width > room) {
+            std::size_t end = name.size() - 1;
+            while (end > 0 && (static_cast<unsigned char>(name[end]) & 0xC0) == 0x80) --end;  // a whole character
+            name = name.substr(0, end);
+            cut = true;
+        }
+        footer_ = line(name, cut);
+        return footer_;
+    }
+
     const Report& report_;
+    string footer_;
     SurfacePtr surface_;
     CairoPtr cr_;
     const std::vector<Figure>* figures_ = nullptr;

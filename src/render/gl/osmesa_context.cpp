@@ -7,7 +7,14 @@
 #include <GL/osmesa.h>
 
 #include <array>
+#include <cerrno>
+#include <csignal>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "dynamic_library.hpp"
 
@@ -69,10 +76,50 @@ private:
     Handle context_{nullptr, Destroyer{nullptr}};
 };
 
+// libOSMesa dies of SIGSEGV inside OSMesaCreateContextAttribs when Gallium has no driver to load (e.g.
+// GALLIUM_DRIVER=nonexistent, issue 14): a crash no error code reports. So the context is first made in a
+// child process, where a crash cannot take the program down; only if the child made one (exit 0) does
+// this process make its own. The child only creates a context and leaves with _exit (no destructors, no
+// atexit handlers of the parent's state); a child that hangs is killed after kProbeSeconds.
+void probe_in_child(const std::string& library_name) {
+    constexpr int kProbeSeconds = 60;
+    std::fflush(nullptr);  // nothing buffered is written twice
+    const pid_t child = ::fork();
+    if (child < 0) return;  // no process to spare: try in-process, as before
+    if (child == 0) {
+        int code = 1;
+        try {
+            const OsmesaContext context(library_name);
+            code = 0;
+        } catch (...) {
+        }
+        ::_exit(code);
+    }
+    int status = 0;
+    for (int waited = 0;; ++waited) {
+        const pid_t done = ::waitpid(child, &status, WNOHANG);
+        if (done == child) break;
+        if (done < 0 && errno != EINTR) return;
+        if (waited >= kProbeSeconds * 100) {
+            ::kill(child, SIGKILL);
+            ::waitpid(child, &status, 0);
+            throw ContextError("OSMesa: making a context did not finish within " + std::to_string(kProbeSeconds) +
+                               " s (in a test process)");
+        }
+        ::usleep(10'000);
+    }
+    if (WIFSIGNALED(status))
+        throw ContextError(std::string("OSMesa: the library crashed (") + ::strsignal(WTERMSIG(status)) +
+                           ") making a context, in a test process; Mesa's software driver is llvmpipe, from "
+                           "libgl1-mesa-dri (is GALLIUM_DRIVER set to a driver that does not exist?)");
+    // A child that failed gracefully: the same failure in-process gives its message.
+}
+
 }  // namespace
 
 std::unique_ptr<Context> open_osmesa_context(const std::string& library) {
     try {
+        probe_in_child(library);
         return std::make_unique<OsmesaContext>(library);
     } catch (const ContextError&) {
         throw;

@@ -1,0 +1,239 @@
+// Issue 14 end to end: every value that can only fail late is checked before the work (a folder that cannot
+// be written, a frames symlink, a request above --max-output), `run` reads its input once (a FIFO), a GIF
+// above 100 fps is made, a GL library that crashes is one line and exit 1, report.pdf's tables continue
+// over pages, and the cosmetic cases (a long name in the footer, SOURCE_DATE_EPOCH out of range, a C1
+// control in a name, a flat resolution's GIF).
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <fmt/format.h>
+#include <catch2/catch.hpp>
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+int count_lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+
+struct Run {
+    int exit_code;
+    std::string out, err;
+    double seconds;
+};
+
+class Box {
+public:
+    Box() {
+        std::random_device device;
+        root_ = fs::temp_directory_path() / fmt::format("equibal-test-limits-{:08x}{:08x}", device(), device());
+        fs::create_directories(root_ / "work");
+    }
+    ~Box() {
+        std::error_code ignored;
+        std::system(fmt::format("chattr -R -i '{}' 2>/dev/null", root_.string()).c_str());
+        fs::remove_all(root_, ignored);
+    }
+    Box(const Box&) = delete;
+    Box& operator=(const Box&) = delete;
+    fs::path path(const std::string& relative) const { return root_ / "work" / relative; }
+    // A shell command in the working folder, with $EQUIBAL the program; its stdout and stderr.
+    Run shell(const std::string& command) const {
+        const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
+        const auto start = std::chrono::steady_clock::now();
+        const int status =
+            std::system(fmt::format("cd '{}' && export EQUIBAL='{}' && ( {} ) < /dev/null > '{}' 2> '{}'",
+                                    path("").string(), EQUIBAL_EXECUTABLE, command, out.string(), err.string())
+                            .c_str());
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        // The shell reports a child killed by a signal as 128 + the signal.
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status, read_text(out), read_text(err), seconds};
+    }
+    // equibal with `arguments`, `environment` (assignments, or a wrapper such as "timeout 3") before it.
+    Run run(const std::string& arguments, const std::string& environment = "") const {
+        return shell(fmt::format("{} \"$EQUIBAL\" {}", environment, arguments));
+    }
+
+private:
+    fs::path root_;
+};
+
+void check_refused_up_front(const Run& run, const std::string& what) {
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, StartsWith("equibal: error: ") && Contains(what));
+    CHECK(count_lines(run.err) == 1);
+    CHECK(run.seconds < 1.5);  // "under a second", with margin for a loaded machine
+}
+
+std::string paper_named(const std::string& name, const std::string& extra = "") {
+    std::string text = read_text(fs::path(EQUIBAL_SOURCE_DIR) / "examples" / "paper.toml");
+    text.replace(text.find("name = \"paper\""), 14, "name = \"" + name + "\"");
+    return text + extra;
+}
+
+}  // namespace
+
+TEST_CASE("requests above --max-output are refused before any work, and long ones print an estimate",
+          "[cli][limits]") {
+    const Box box;
+    // Issue 14: 84 minutes and tens of gigabytes, nothing said up front.
+    const Run huge = box.run("animate --resolution 7680x4320 --frames 3600 --gif-width 7680 --out a");
+    check_refused_up_front(huge, "--max-output");
+    CHECK_THAT(huge.err, Contains("--frames") && Contains("2.0 GB"));
+    CHECK_FALSE(fs::exists(box.path("a")));
+    const Run states = box.run("solve --states 100000 --max-output 100MB --out s");
+    check_refused_up_front(states, "--max-output");
+    CHECK_THAT(states.err, Contains("--states") && Contains("100 MB"));
+    // Below the limit but long: the estimate on stderr before the work (stopped after 3 s: the test does not
+    // wait for the work itself).
+    const Run long_solve = box.run("solve --states 100000 --nu 0.5 --out s2 --max-output 1GB", "timeout 3");
+    CHECK_THAT(long_solve.err, StartsWith("equibal: estimate: 100000 states: about") && Contains("written"));
+}
+
+TEST_CASE("a folder that cannot be written and a frames symlink are refused before any work", "[cli][limits]") {
+    const Box box;
+    fs::create_directories(box.path("elsewhere"));
+    fs::create_directories(box.path("out"));
+    fs::create_directory_symlink("../elsewhere", box.path("out/frames"));
+    check_refused_up_front(box.run("animate --out out"), "symlink");
+    check_refused_up_front(box.run("run --frames --out out"), "symlink");
+    CHECK(fs::is_empty(box.path("elsewhere")));
+
+    fs::create_directories(box.path("locked"));
+    if (std::system(fmt::format("chattr +i '{}' 2>/dev/null", box.path("locked").string()).c_str()) != 0) {
+        WARN("chattr +i is not available here: the read-only folder case is skipped");
+        return;
+    }
+    check_refused_up_front(box.run("animate --out locked"), "cannot be written");
+    check_refused_up_front(box.run("run --out locked"), "cannot be written");
+    check_refused_up_front(box.run("plot --out locked/sub"), "cannot be written");
+}
+
+TEST_CASE("run reads a FIFO once and echoes the bytes it computed", "[cli][limits][run]") {
+    const Box box;
+    write_text(box.path("one.toml"), paper_named("first", "# marker-one\n"));
+    write_text(box.path("two.toml"), paper_named("second", "# marker-two\n"));
+    REQUIRE(::mkfifo(box.path("fifo").c_str(), 0600) == 0);
+    // Issue 14: `run FIFO` hung (it read the file twice); fed two files it computed one and echoed the other.
+    // The second writer waits for a reader that, now, never comes: the last command lets it go.
+    const Run run = box.shell(
+        "timeout 60 \"$EQUIBAL\" run --no-animation --states 19 --nu-steps 3 --out r fifo & pid=$!; "
+        "cat one.toml > fifo; (cat two.toml > fifo &); wait $pid; code=$?; timeout 5 cat fifo > /dev/null; exit $code");
+    REQUIRE(run.exit_code == 0);
+    const std::string html = read_text(box.path("r/report.html"));
+    CHECK_THAT(html, Contains("marker-one"));
+    CHECK(html.find("marker-two") == std::string::npos);
+    CHECK_THAT(read_text(box.path("r/results.json")), Contains("\"name\": \"first\""));
+}
+
+TEST_CASE("a GIF above 100 fps is made (frames under 2 cs apart are left out), its delays adding up",
+          "[cli][limits][animation]") {
+    const Box box;
+    const Run run = box.run("animate -q --fps 101 --frames 30 --resolution 320x180 --gif-width 160 --out g");
+    REQUIRE(run.exit_code == 0);
+    const std::string out =
+        box.shell("ffprobe -v error -count_frames -show_entries stream=nb_read_frames,duration -of default=nw=1 "
+                  "g/animation.gif")
+            .out;
+    // 30 frames at 101 fps last 0.297 s: 30 cs in 2-cs steps, 15 frames shown.
+    CHECK_THAT(out, Contains("duration=0.300000") && Contains("nb_read_frames=15"));
+    CHECK(fs::exists(box.path("g/frames/frame_0029.png")));
+}
+
+TEST_CASE("an OpenGL library that crashes making a context is one line and exit 1 under every --gl",
+          "[cli][limits][gl]") {
+    const Box box;
+    for (const char* gl : {"osmesa", "auto", "egl"}) {
+        INFO("--gl " << gl);
+        // Issue 14: SIGSEGV inside libOSMesa's OSMesaCreateContextAttribs (exit 139).
+        const Run run = box.run(fmt::format("animate --gl {} --frames 4 --resolution 320x180 --gif-width 160 --out g", gl),
+                                "GALLIUM_DRIVER=nonexistent");
+        CHECK(run.exit_code == 1);
+        CHECK_THAT(run.err, StartsWith("equibal: error: --gl "));
+        CHECK(count_lines(run.err) == 1);
+        CHECK_FALSE(fs::exists(box.path("g")));
+    }
+}
+
+TEST_CASE("report.pdf's Table 4 has every row over pages, and its footer keeps a long name on the page",
+          "[cli][limits][report]") {
+    const Box box;
+    const std::string name = std::string(200, 'n') + std::string(27, 'm') + "\xc3\xa9";  // 229 bytes
+    write_text(box.path("long.toml"), paper_named(name));
+    for (int steps : {61, 101}) {
+        INFO(steps << " values of nu");
+        const Run run = box.run(fmt::format("run -q --no-animation --states 19 --nu-steps {} --out r{} long.toml", steps, steps));
+        REQUIRE(run.exit_code == 0);
+        const std::string pdf_text = box.shell(fmt::format("pdftotext -raw r{}/report.pdf -", steps)).out;
+        const std::size_t begin = pdf_text.find("Table 4. "), end = pdf_text.find("The last three columns", begin);
+        REQUIRE(begin != std::string::npos);
+        REQUIRE(end != std::string::npos);
+        // Each row starts with its nu, 0 ... 1 in steps of 1 / (steps - 1), and ends with the three reductions.
+        const std::regex row("\n(0|1|0\\.[0-9]+) [^\n]*%[^\n]*%[^\n]*%");
+        const std::string table = pdf_text.substr(begin, end - begin);
+        const auto rows = std::distance(std::sregex_iterator(table.begin(), table.end(), row), std::sregex_iterator());
+        CHECK(rows == steps);  // before issue 14: 48 of 61
+        CHECK_THAT(table, Contains("(continued)"));
+        // The footer: the name cut with an ellipsis, the page number still there.
+        CHECK_THAT(pdf_text, Contains("Dynamic balancing of nnnnnnnnnn"));
+    }
+    const std::string bbox = box.shell("pdftotext -bbox r61/report.pdf - 2>/dev/null").out;
+    // Every word's right edge within the A4 page's width (595.28 pt) less its margin.
+    const std::regex word("xMax=\"([0-9.]+)\"");
+    double rightmost = 0.0;
+    for (auto it = std::sregex_iterator(bbox.begin(), bbox.end(), word); it != std::sregex_iterator(); ++it)
+        rightmost = std::max(rightmost, std::stod((*it)[1].str()));
+    CHECK(rightmost > 400.0);
+    CHECK(rightmost < 560.0);
+}
+
+TEST_CASE("SOURCE_DATE_EPOCH out of range is a warning and no date; a C1 control in a name is refused",
+          "[cli][limits]") {
+    const Box box;
+    for (const char* epoch : {"99999999999999999999", "253402300800", "12abc"}) {
+        INFO("SOURCE_DATE_EPOCH=" << epoch);
+        const Run run = box.run("plot --format pdf --out p", fmt::format("SOURCE_DATE_EPOCH={}", epoch));
+        REQUIRE(run.exit_code == 0);
+        CHECK_THAT(run.err, Contains("equibal: warning: SOURCE_DATE_EPOCH"));
+        CHECK(read_text(box.path("p/fig3.pdf")).find("/CreationDate") == std::string::npos);
+    }
+    const Run dated = box.run("plot --format pdf --out q", "SOURCE_DATE_EPOCH=253402300799");
+    REQUIRE(dated.exit_code == 0);
+    CHECK(dated.err.find("warning") == std::string::npos);
+    CHECK_THAT(read_text(box.path("q/fig3.pdf")), Contains("/CreationDate (99991231235959"));
+
+    // U+009B is CSI to a terminal: refused in a name, and escaped where a message quotes it.
+    write_text(box.path("c1.toml"), paper_named("a\xc2\x9b" "2J"));
+    const Run c1 = box.run("solve c1.toml --out c");
+    CHECK(c1.exit_code == 2);
+    CHECK_THAT(c1.err, Contains("name") && Contains("\\u009b"));
+    CHECK(c1.err.find("\xc2\x9b") == std::string::npos);
+}
+
+TEST_CASE("a flat resolution gets a GIF at least 64 px high", "[cli][limits][animation]") {
+    const Box box;
+    const Run run = box.run("animate -q --frames 2 --resolution 7680x64 --out w");
+    REQUIRE(run.exit_code == 0);
+    const std::string size = box.shell("ffprobe -v error -show_entries stream=width,height -of csv=p=0 w/animation.gif").out;
+    CHECK(size == "7680,64\n");  // before issue 14: 640,5
+}
