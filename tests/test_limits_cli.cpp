@@ -237,3 +237,19 @@ TEST_CASE("a flat resolution gets a GIF at least 64 px high", "[cli][limits][ani
     const std::string size = box.shell("ffprobe -v error -show_entries stream=width,height -of csv=p=0 w/animation.gif").out;
     CHECK(size == "7680,64\n");  // before issue 14: 640,5
 }
+
+TEST_CASE("a missing italic face of Latin Modern stops run before the work", "[cli][limits][report]") {
+    const Box box;
+    // fontconfig told to reject every Latin Modern Roman italic file: it then answers the italic with the
+    // regular face, which report.html's fonts refuse. Before issue 14 that came after all the computing.
+    write_text(box.path("noitalic.conf"),
+               "<?xml version=\"1.0\"?>\n<!DOCTYPE fontconfig SYSTEM \"fonts.dtd\">\n<fontconfig>\n"
+               "  <include ignore_missing=\"yes\">/etc/fonts/fonts.conf</include>\n"
+               "  <selectfont><rejectfont><glob>*lmroman*italic*</glob></rejectfont></selectfont>\n</fontconfig>\n");
+    const Run run = box.run("run --out r", fmt::format("FONTCONFIG_FILE='{}'", box.path("noitalic.conf").string()));
+    CHECK(run.exit_code != 0);
+    CHECK_THAT(run.err, Contains("equibal: error: font \"Latin Modern Roman\" (italic"));
+    CHECK(run.err.find("balancing the mechanism") == std::string::npos);  // the solve never began
+    CHECK(run.seconds < 1.5);
+    CHECK_FALSE(fs::exists(box.path("r")));
+}
