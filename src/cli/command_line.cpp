@@ -30,7 +30,6 @@ struct Deferred {
 
 class Builder {
 public:
-    explicit Builder(CLI::App& app) : app_(app) {}
 
     // An option whose text is converted by `convert(name, text)` once parsing is done.
     void value(CLI::App* command, const std::string& flags, const std::string& help,
@@ -56,7 +55,6 @@ private:
         return name.empty() ? std::string("file") : name;
     }
 
-    CLI::App& app_;
     std::vector<std::unique_ptr<Deferred>> deferred_;
 };
 
@@ -103,7 +101,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     CLI::App app{"equibal: dimensionally consistent dynamic balancing of slider-crank mechanisms"};
     app.set_version_flag("--version", std::string("equibal ") + EQUIBAL_VERSION);
     app.require_subcommand(1);
-    Builder b(app);
+    Builder b;
 
     RunOptions& run = cl.run;
     CLI::App* run_app = app.add_subcommand(

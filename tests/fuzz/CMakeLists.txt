@@ -25,3 +25,19 @@ target_link_options(equibal-fuzz-mechanism PRIVATE ${EQUIBAL_FUZZ_FLAGS})
 add_test(NAME fuzz_mechanism_file_seed_corpus
          COMMAND equibal-fuzz-mechanism -runs=0 -dict=${CMAKE_CURRENT_SOURCE_DIR}/toml.dict
                  ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+
+# The libFuzzer target of the command line (issue 14): the strict option parser, instrumented; the render
+# and animation libraries it asks for presets, formats and GL backends are linked as built.
+add_executable(equibal-fuzz-options
+  fuzz_options.cpp
+  ${CMAKE_SOURCE_DIR}/src/cli/options.cpp
+  ${CMAKE_SOURCE_DIR}/src/cli/command_line.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/messages.cpp)
+target_include_directories(equibal-fuzz-options PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(equibal-fuzz-options PRIVATE equibal_render equibal_animation CLI11::CLI11 fmt::fmt)
+target_compile_definitions(equibal-fuzz-options PRIVATE EQUIBAL_VERSION="${PROJECT_VERSION}")
+target_compile_features(equibal-fuzz-options PRIVATE cxx_std_20)
+target_compile_options(equibal-fuzz-options PRIVATE ${EQUIBAL_FUZZ_FLAGS} -g -O1 -Wall -Wextra -Wpedantic)
+target_link_options(equibal-fuzz-options PRIVATE ${EQUIBAL_FUZZ_FLAGS})
+add_test(NAME fuzz_options_seed_corpus
+         COMMAND equibal-fuzz-options -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus_options)
