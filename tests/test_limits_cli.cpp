@@ -188,8 +188,9 @@ TEST_CASE("report.pdf's Table 4 has every row over pages, and its footer keeps a
         const std::size_t begin = pdf_text.find("Table 4. "), end = pdf_text.find("The last three columns", begin);
         REQUIRE(begin != std::string::npos);
         REQUIRE(end != std::string::npos);
-        // Each row starts with its nu, 0 ... 1 in steps of 1 / (steps - 1), and ends with the three reductions.
-        const std::regex row("\n(0|1|0\\.[0-9]+) [^\n]*%[^\n]*%[^\n]*%");
+        // Each row starts with its nu, 0 ... 1 in steps of 1 / (steps - 1), then the objective (a number or
+        // "≈ 0"); the header, the "continued" lines and the footers do not.
+        const std::regex row("\n(0|1|0\\.[0-9]+) (\u2248 0|[0-9][0-9.e+-]*) ");
         const std::string table = pdf_text.substr(begin, end - begin);
         const auto rows = std::distance(std::sregex_iterator(table.begin(), table.end(), row), std::sregex_iterator());
         CHECK(rows == steps);  // before issue 14: 48 of 61
