@@ -67,6 +67,7 @@ struct Input {
     const char* label;
 };
 const Input kInputs[] = {{"paper", std::nullopt, "the paper"},
+                         {"paper", 1.0, "the paper, nu = 1"},
                          {"offset.toml", std::nullopt, "offset, nu = 0.5"},
                          {"offset.toml", 1.0, "offset, nu = 1"},
                          {"offset.toml", 0.0, "offset, nu = 0"},
@@ -466,7 +467,13 @@ TEST_CASE("report sentences: the joint loads name the peaks that rise and those 
         if (rises.empty()) {
             CHECK_THAT(text, Catch::Matchers::Contains("No joint's peak load rises"));
         } else {
-            CHECK_THAT(text, Catch::Matchers::Contains("The peak load rises at " + rises.front().second + " ("));
+            // The first named is a largest rise (ties keep the joints' order).
+            const std::size_t at = text.find("The peak load rises at ");
+            REQUIRE(at != std::string::npos);
+            const std::string first = text.substr(at + 23, text.find(' ', at + 23) - at - 23);
+            bool largest = false;
+            for (const auto& r : rises) largest = largest || (r.second == first && r.first >= rises.front().first - 1e-9);
+            CHECK(largest);
             for (const auto& r : rises) CHECK_THAT(text, Catch::Matchers::Contains(r.second + " ("));
         }
         if (falls.size() > 1) {
@@ -476,6 +483,11 @@ TEST_CASE("report sentences: the joint loads name the peaks that rise and those 
             CHECK_THAT(text, Catch::Matchers::Contains("It falls at " + falls.front().second + " ("));
         }
     }
+    // The paper at nu = 1: the peaks at C and P rise (the coupler's mass moves towards C), O and B keep theirs.
+    const std::string moment = loads_paragraph(report_of(solved("paper", 1.0)));
+    CHECK_THAT(moment, Catch::Matchers::Contains("The peak load rises at C (coupler on slider, +18.72"));
+    CHECK_THAT(moment, Catch::Matchers::Contains("The peaks at O and B are unchanged."));
+    CHECK_THAT(moment, Catch::Matchers::Contains("Bearings are rated for the balanced peaks"));
     // The paper: O falls most (−65.93 %), B least (−7.76 %).
     const std::string paper = loads_paragraph(report_of(solved("paper")));
     CHECK_THAT(paper, Catch::Matchers::Contains("It falls most at O (ground on crank, \u221265.93"));

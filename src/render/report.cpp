@@ -918,7 +918,8 @@ std::vector<std::size_t> joints_with(const Solution& s, Trend t, bool rms = fals
         const Change& c = rms ? s.summary.joints[k].rms_change : s.summary.joints[k].peak_change;
         return std::isnan(c.percent) ? std::numeric_limits<double>::infinity() : std::abs(c.percent);
     };
-    std::stable_sort(out.begin(), out.end(), [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
+    if (t != Trend::Unchanged)  // unchanged ones stay in the joints' order
+        std::stable_sort(out.begin(), out.end(), [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
     return out;
 }
 
