@@ -1,11 +1,14 @@
 // The encoders, read back by an independent decoder: PNG pixels exactly, the MP4's frames, duration and
 // BT.709 tags, the GIF's frames, delays and loop.
+#include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,8 @@
 #include <png.h>
 
 #include "render/animation_encoders.hpp"
+#include "report_support.hpp"
+#include "support.hpp"
 #include "video_probe.hpp"
 
 using namespace equibal::render;
@@ -162,4 +167,45 @@ TEST_CASE("the GIF loops, has every frame at the GIF width, and its delays add u
         CHECK(total / (160 * 90 * 3) < 1.0);
         CHECK(worst < 24);
     }
+}
+
+TEST_CASE("the MP4 is faststart: its index (moov) before its data (mdat), as ffprobe reads the atoms",
+          "[animation][encoders]") {
+    const int width = 160, height = 96;
+    Mp4Encoder encoder(width, height, 24.0);
+    for (int k = 0; k < 12; ++k) {
+        const auto pixels = synthetic_frame(width, height, k);
+        encoder.add({pixels.data(), width, height});
+    }
+    const std::string bytes = encoder.finish();
+    // The top-level boxes, read here: size (32-bit big-endian) and type.
+    std::vector<std::string> boxes;
+    for (std::size_t at = 0; at + 8 <= bytes.size();) {
+        const auto byte = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + i])); };
+        const std::uint32_t size = byte(0) << 24 | byte(1) << 16 | byte(2) << 8 | byte(3);
+        boxes.push_back(bytes.substr(at + 4, 4));
+        if (size < 8) break;
+        at += size;
+    }
+    const auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+    REQUIRE(moov != boxes.end());
+    REQUIRE(mdat != boxes.end());
+    CHECK(moov < mdat);
+    CHECK(boxes.front() == "ftyp");
+    // ffprobe's own trace names the top-level atoms in the order it meets them.
+    if (!equibal::test::on_path("ffprobe")) EQUIBAL_SKIP("ffprobe is not installed (bash .ci/install installs ffmpeg)");
+    const fs::path path = temporary_file(".mp4", bytes);
+    const std::string trace = path.string() + ".trace";
+    const std::string command = "ffprobe -v trace '" + path.string() + "' > /dev/null 2> '" + trace + "'";
+    REQUIRE(std::system(command.c_str()) == 0);
+    std::ifstream in(trace);
+    const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t moov_at = log.find("type:'moov' parent:'root'"), mdat_at = log.find("type:'mdat' parent:'root'");
+    REQUIRE(moov_at != std::string::npos);
+    REQUIRE(mdat_at != std::string::npos);
+    CHECK(moov_at < mdat_at);
+    // And it still decodes, every frame.
+    CHECK(equibal::test::decode_video(path).frames.size() == 12u);
+    fs::remove(path);
+    fs::remove(trace);
 }

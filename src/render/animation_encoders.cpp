@@ -1,6 +1,7 @@
 #include "animation_encoders.hpp"
 
 #include <algorithm>
+#include <new>
 #include <cmath>
 #include <condition_variable>
 #include <csetjmp>
@@ -140,6 +141,11 @@ public:
         }
         format_->pb = io_.get();
         format_->flags |= AVFMT_FLAG_CUSTOM_IO;
+        // The MP4 muxer's "faststart" moves the index (moov) before the data once both are written: it
+        // reads the file back through io_open. Give it a reader over these same bytes.
+        format_->opaque = this;
+        format_->io_open = &MemoryMuxer::open_reader;
+        format_->io_close2 = &MemoryMuxer::close_reader;
     }
 
     AVFormatContext* format() { return format_.get(); }
@@ -160,6 +166,60 @@ private:
         self->position_ += n;
         return size;
     }
+    // A reader of the bytes written so far, with its own position, for the muxer's second pass.
+    struct Reader {
+        const std::string* bytes;
+        std::size_t position = 0;
+    };
+    static int read(void* opaque, std::uint8_t* data, int size) {
+        auto* r = static_cast<Reader*>(opaque);
+        if (r->position >= r->bytes->size()) return AVERROR_EOF;
+        const std::size_t n = std::min(static_cast<std::size_t>(size), r->bytes->size() - r->position);
+        std::memcpy(data, r->bytes->data() + r->position, n);
+        r->position += n;
+        return static_cast<int>(n);
+    }
+    static std::int64_t seek_reader(void* opaque, std::int64_t offset, int whence) {
+        auto* r = static_cast<Reader*>(opaque);
+        const auto size = static_cast<std::int64_t>(r->bytes->size());
+        std::int64_t target = 0;
+        switch (whence & ~AVSEEK_FORCE) {
+            case AVSEEK_SIZE: return size;
+            case SEEK_SET: target = offset; break;
+            case SEEK_CUR: target = static_cast<std::int64_t>(r->position) + offset; break;
+            case SEEK_END: target = size + offset; break;
+            default: return AVERROR(EINVAL);
+        }
+        if (target < 0) return AVERROR(EINVAL);
+        r->position = static_cast<std::size_t>(target);
+        return target;
+    }
+    static int open_reader(AVFormatContext* s, AVIOContext** pb, const char*, int flags, AVDictionary**) {
+        if ((flags & AVIO_FLAG_WRITE) != 0) return AVERROR(ENOSYS);  // only the read-back is ours to give
+        auto* self = static_cast<MemoryMuxer*>(s->opaque);
+        avio_flush(self->io_.get());
+        constexpr int kBufferSize = 1 << 16;
+        auto* buffer = static_cast<unsigned char*>(av_malloc(kBufferSize));
+        if (buffer == nullptr) return AVERROR(ENOMEM);
+        auto* reader = new (std::nothrow) Reader{&self->bytes_};
+        *pb = reader == nullptr ? nullptr
+                                : avio_alloc_context(buffer, kBufferSize, 0, reader, &MemoryMuxer::read, nullptr,
+                                                     &MemoryMuxer::seek_reader);
+        if (*pb == nullptr) {
+            delete reader;
+            av_free(buffer);
+            return AVERROR(ENOMEM);
+        }
+        return 0;
+    }
+    static int close_reader(AVFormatContext*, AVIOContext* pb) {
+        if (pb == nullptr) return 0;
+        delete static_cast<Reader*>(pb->opaque);
+        av_freep(&pb->buffer);
+        avio_context_free(&pb);
+        return 0;
+    }
+
     static std::int64_t seek(void* opaque, std::int64_t offset, int whence) {
         auto* self = static_cast<MemoryMuxer*>(opaque);
         const auto size = static_cast<std::int64_t>(self->bytes_.size());
@@ -328,7 +388,13 @@ Mp4Encoder::Mp4Encoder(int width, int height, double fps) : state_(std::make_uni
     check(avcodec_parameters_from_context(s.stream->codecpar, c), "cannot set the stream's parameters");
     s.stream->time_base = c->time_base;
     s.stream->avg_frame_rate = rate;
-    check(avformat_write_header(s.muxer.format(), nullptr), "cannot write the MP4 header");
+    // moov before mdat, so that a browser streaming the file, or slide software, can play it before it
+    // has all of it.
+    AVDictionary* muxer_options = nullptr;
+    av_dict_set(&muxer_options, "movflags", "+faststart", 0);
+    const int header = avformat_write_header(s.muxer.format(), &muxer_options);
+    av_dict_free(&muxer_options);
+    check(header, "cannot write the MP4 header");
 
     s.yuv = allocate_frame(AV_PIX_FMT_YUV420P, width, height);
     s.yuv->color_primaries = AVCOL_PRI_BT709;
