@@ -63,6 +63,10 @@ TEST_CASE("a PNG frame decodes to the same pixels, top row first", "[animation][
     std::mt19937 random(7);
     for (int k = 0; k < 500; ++k) pixels[random() % pixels.size()] = 0xFF000000u | (random() & 0xFFFFFFu);
     const std::string bytes = encode_png({pixels.data(), width, height});
+    // An sRGB chunk (type "sRGB", one byte of intent) between the header and the data.
+    const std::size_t srgb = bytes.find("sRGB");
+    CHECK(srgb != std::string::npos);
+    CHECK(srgb < bytes.find("IDAT"));
 
     png_image image{};
     image.version = PNG_IMAGE_VERSION;

@@ -63,6 +63,7 @@ std::uint32_t big_endian(const std::string& bytes, std::size_t at) {
 struct PngInfo {
     std::uint32_t width = 0, height = 0, pixels_per_metre_x = 0, pixels_per_metre_y = 0;
     int unit = -1;
+    int srgb_intent = -1;  // the sRGB chunk's rendering intent, -1 without one
 };
 
 // Walks the PNG's chunks: IHDR's size and pHYs' resolution.
@@ -79,6 +80,7 @@ PngInfo png_info(const std::string& png) {
             info.pixels_per_metre_y = big_endian(png, at + 12);
             info.unit = static_cast<unsigned char>(png[at + 16]);
         }
+        if (type == "sRGB") info.srgb_intent = static_cast<unsigned char>(png[at + 8]);
         at += 12 + length;
     }
     return info;
@@ -138,7 +140,7 @@ TEST_CASE("figures: every figure of the issue, at its preset's physical size", "
     CHECK(find_preset("a4") == nullptr);
 }
 
-TEST_CASE("figures: a PNG is width x dpi pixels and says its dpi", "[figures][png]") {
+TEST_CASE("figures: a PNG is width x dpi pixels and says its dpi and that it is sRGB", "[figures][png]") {
     const std::vector<Figure> figures = solution_figures(paper_solution());
     const Figure& fig3 = figure_named(figures, "fig3");
     for (int dpi : {300, 150, 600}) {
@@ -148,6 +150,7 @@ TEST_CASE("figures: a PNG is width x dpi pixels and says its dpi", "[figures][pn
         CHECK(info.unit == 1);  // per metre
         CHECK(info.pixels_per_metre_x * 0.0254 == Approx(dpi).margin(0.013));  // whole pixels per metre
         CHECK(info.pixels_per_metre_y == info.pixels_per_metre_x);
+        CHECK(info.srgb_intent == 0);  // sRGB, perceptual
     }
 }
 

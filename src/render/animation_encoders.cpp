@@ -49,6 +49,7 @@ bool write_png_rows(png_structp png, png_infop info, FrameView frame, png_bytep 
     if (setjmp(png_jmpbuf(png))) return false;
     png_set_IHDR(png, info, static_cast<png_uint_32>(frame.width), static_cast<png_uint_32>(frame.height), 8,
                  PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);  // the frames' colours are sRGB
     png_set_compression_level(png, level);
     // No row filter: on flat colour and line art deflate alone packs as well as the "up" filter (99 kB
     // against 114 kB for a 1280 x 720 frame) in two thirds of the time, and libpng's adaptive choice

@@ -93,6 +93,8 @@ bool write_png(PngSink* sink, const std::vector<png_bytep>& rows, int width, int
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     const auto per_metre = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
     png_set_pHYs(png, info, per_metre, per_metre, PNG_RESOLUTION_METER);
+    // The colours are sRGB (Cairo's): say so, with the matching gAMA and cHRM for readers without sRGB.
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     png_set_rows(png, info, const_cast<png_bytepp>(rows.data()));
     png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
     png_destroy_write_struct(&png, &info);
