@@ -302,3 +302,18 @@ TEST_CASE("svg: approval of a small fixed plot", "[plot][svg][approval]") {
     CHECK(svg.find("<?xml") == 0);
     CHECK(svg_bytes(figure, SvgMode::Inline).find("<svg") == 0);
 }
+
+TEST_CASE("style: text in a design's colour reads on white (WCAG 4.5:1)", "[plot][style]") {
+    // WCAG's own examples: black 21:1, white 1:1, #777777 about 4.48:1.
+    CHECK(contrast_on_white({0, 0, 0}) == Approx(21.0));
+    CHECK(contrast_on_white({1, 1, 1}) == Approx(1.0));
+    CHECK(contrast_on_white({0x77 / 255.0, 0x77 / 255.0, 0x77 / 255.0}) == Approx(4.48).margin(0.01));
+    CHECK(contrast_on_white(kInitialColour) < 4.5);  // the vermilion as it is
+    // Darkened just enough: one step less would not read.
+    const Colour vermilion = text_colour(kInitialColour);
+    CHECK(contrast_on_white(vermilion) >= 4.5);
+    CHECK(contrast_on_white({vermilion.r / 0.95, vermilion.g / 0.95, vermilion.b / 0.95}) < 4.5);
+    // Already dark enough: unchanged.
+    const Colour blue = text_colour(kBalancedColour);
+    CHECK((blue.r == kBalancedColour.r && blue.g == kBalancedColour.g && blue.b == kBalancedColour.b));
+}

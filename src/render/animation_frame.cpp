@@ -40,9 +40,9 @@ int decimals_for(double magnitude) {
     return 2;
 }
 
-// A peak as the reports print it: four significant digits, or "≈ 0" when it is rounding (summary.hpp).
+// A peak as the reports print it, with its relation: "= 134.6", or "≈ 0" when it is rounding (summary.hpp).
 string peak_text(const SeriesSummary& series, double peak) {
-    return series.rounding(peak) ? string("\u2248 0") : significant_text(peak, 4);
+    return series.rounding(peak) ? string("\u2248 0") : "= " + significant_text(peak, 4);
 }
 
 // 1, 2 or 5 times a power of ten, the nearest at or below `value`.
@@ -143,7 +143,7 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
         const double centre = pt(box.x + 0.5 * box.width);
         TextStyle title;
         title.size = 11.0;
-        title.colour = scene_.colour(panel);
+        title.colour = text_colour(scene_.colour(panel));  // the design's colour, dark enough for text
         title.h = HAlign::Centre;
         title.v = VAlign::Baseline;
         const string name = panel == kInitialPanel ? "Initial design <i>z</i>_{0}"
@@ -158,8 +158,8 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
         note.h = HAlign::Centre;
         note.v = VAlign::Top;
         draw_text(cr,
-                  "peak |<i>F</i>_{sh}| = " + peak_text(s.summary.force, peak_force) + string(kThinSpace) + "N, peak |" + kTau +
-                      "_{sh}| = " + peak_text(s.summary.torque, peak_torque) + string(kThinSpace) + kNm,
+                  "peak |<i>F</i>_{sh}| " + peak_text(s.summary.force, peak_force) + string(kThinSpace) + "N, peak |" + kTau +
+                      "_{sh}| " + peak_text(s.summary.torque, peak_torque) + string(kThinSpace) + kNm,
                   centre, pt(scene_.title_band().bottom()) - 4, note);
     }
     // A hairline between the panels.

@@ -1015,7 +1015,9 @@ Table optimizer_table(const Solution& s) {
         row_of({Rich("Evaluations (objective and gradient)"), Rich().number(std::to_string(o.evaluations))}));
     t.rows.push_back(row_of({Rich("Time"), Rich().number(fmt::format("{:.3f}", o.seconds * 1e3) + "\u2009ms")}));
     t.rows.push_back(row_of({Rich("Objective at the optimum"), significant(o.objective, 9)}));
-    t.rows.push_back(row_of({Rich("Projected gradient norm"), significant(o.projected_gradient_norm, 3)}));
+    // As the certificate below writes its numbers (three digits, e-notation), so that the two read alike.
+    t.rows.push_back(
+        row_of({Rich("Projected gradient norm"), Rich().number(minus_sign(fmt::format("{:.3g}", o.projected_gradient_norm)))}));
     t.rows.push_back(row_of({Rich("Global optimum"), Rich(o.global)}));
     t.rows.push_back(row_of(
         {Rich("Flat directions"), Rich(o.flat_directions == 0 ? string("none: the optimum is unique")

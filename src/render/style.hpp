@@ -6,6 +6,7 @@
 // Units: lengths in PostScript points (1 pt = 1/72 in), the unit of Cairo's PDF and SVG surfaces; colours
 // as sRGB components in [0, 1].
 #include <array>
+#include <cmath>
 #include <string_view>
 
 namespace equibal::render {
@@ -30,6 +31,19 @@ inline constexpr Colour kReddishPurple{204 / 255.0, 121 / 255.0, 167 / 255.0};
 
 // The two designs every figure compares: the initial guess z0 (vermillion, dashed) and the optimum
 // (blue, solid). The paper's Fig. 3 draws the initial dashed and the balanced solid; we keep that.
+// WCAG 2's contrast ratio of a colour against white (1 to 21); text needs 4.5.
+inline double contrast_on_white(const Colour& c) {
+    auto linear = [](double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); };
+    const double luminance = 0.2126 * linear(c.r) + 0.7152 * linear(c.g) + 0.0722 * linear(c.b);
+    return 1.05 / (luminance + 0.05);
+}
+// `c`, darkened in steps of 5 % until text in it reads on white (4.5:1): the vermilion, 3.9:1 as it is,
+// becomes 5.1:1; the blue (5.2:1) stays.
+inline Colour text_colour(Colour c) {
+    while (contrast_on_white(c) < 4.5) c = {0.95 * c.r, 0.95 * c.g, 0.95 * c.b};
+    return c;
+}
+
 inline constexpr Colour kInitialColour = okabe_ito::kVermillion;
 inline constexpr Colour kBalancedColour = okabe_ito::kBlue;
 // Further series (e.g. Pi1..Pi3, which do not depend on the design), in this order.
