@@ -23,20 +23,16 @@
 #include "io/output_transaction.hpp"
 #include "io/results.hpp"
 #include "render/animation.hpp"
+#include "report_support.hpp"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+// The shared helpers (report_support.hpp) under the names this file uses.
+std::string read_text(const fs::path& path) { return equibal::test::read_bytes(path); }
+void write_text(const fs::path& path, const std::string& text) { equibal::test::write_bytes(path, text); }
 
 unsigned long long inode(const fs::path& path) {
     struct stat s {};

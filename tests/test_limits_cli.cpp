@@ -19,20 +19,17 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include "report_support.hpp"
+
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+// The shared helpers (report_support.hpp) under the names this file uses.
+std::string read_text(const fs::path& path) { return equibal::test::read_bytes(path); }
+void write_text(const fs::path& path, const std::string& text) { equibal::test::write_bytes(path, text); }
 
 int count_lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
 

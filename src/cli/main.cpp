@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -79,11 +78,7 @@ void print_design_table(const Solution& s) {
 }
 
 // A change as every output prints it (render/numbers.hpp), in ASCII: "-65.93 %", "+61.15 %", "unchanged".
-std::string change_text(const Change& c) {
-    if (c.trend == Trend::Unchanged) return "unchanged";
-    if (std::isnan(c.percent)) return "from zero";
-    return render::ascii(render::signed_percent(c.percent));
-}
+std::string change_text(const Change& c) { return render::ascii(render::change_cell_text(c)); }
 
 // The peaks of the summary; a value that is rounding as "~0".
 void print_peaks(const Solution& s) {

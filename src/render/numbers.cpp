@@ -64,6 +64,12 @@ std::string signed_percent(double percent) {
     return std::string(zero ? "" : percent < 0 ? kMinus : "+") + digits + std::string(kThinSpace) + "%";
 }
 
+std::string change_cell_text(const Change& change) {
+    if (change.trend == Trend::Unchanged) return "unchanged";
+    if (std::isnan(change.percent)) return "from zero";
+    return signed_percent(change.percent);
+}
+
 ChangeWords change_words(const Change& change) {
     switch (change.trend) {
         case Trend::Fall: return {"reduced", "by " + unsigned_percent(change.percent)};

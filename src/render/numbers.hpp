@@ -34,6 +34,9 @@ std::string unsigned_percent(double percent);
 // "−65.93 %", "+61.15 %", "0.00 %": signed, truncated to two decimals.
 std::string signed_percent(double percent);
 
+// A change as a table cell: "−65.93 %", "+61.15 %", "unchanged", or "from zero" (a rise from rounding).
+std::string change_cell_text(const Change& change);
+
 // A change in words, split in two so that a figure can set it on two lines: {"reduced", "by 65.93 %"},
 // {"increased", "by 61.15 %"}, {"increased", "from zero"} (a rise from rounding), {"unchanged", ""}.
 struct ChangeWords {

@@ -16,6 +16,9 @@ namespace {
 using std::string;
 using M = Math;
 
+// The paper's subscript of a link's centre of mass, x_C and y_C (Table 2's x_{C_1}): not the joint C.
+constexpr const char* kCentreOfMass = "C";
+
 // Symbols of the paper, as formulas.
 M Pi(int k) { return M::sym("Pi", std::to_string(k)); }
 M nu() { return M::mi("nu"); }
@@ -92,9 +95,7 @@ Rich bracket_unit(const string& unit) { return Rich().number("[" + unit_text(uni
 
 // A change as a signed percentage ("−65.93 %", "+61.15 %"), "unchanged", or "from zero" (summary.hpp).
 Rich change_cell(const Change& c) {
-    if (c.trend == Trend::Unchanged) return Rich("unchanged");
-    if (std::isnan(c.percent)) return Rich("from zero");
-    return Rich().number(signed_percent(c.percent));
+    return c.trend == Trend::Unchanged || std::isnan(c.percent) ? Rich(change_cell_text(c)) : Rich().number(change_cell_text(c));
 }
 
 // `value`, or "≈ 0" when it is rounding by the summary's one rule (summary.hpp): digits of rounding say
@@ -400,9 +401,10 @@ std::vector<Block> method_text(const Solution& s) {
     b.push_back(paragraph(
         Rich()
             .text("The shaking screw is linear in each link's inertial parameters ")
-            .math(M::row({M::mi("m"), M::sym("x", "C"), M::mo(","), M::mi("m"), M::sym("y", "C"), M::mo(","),
-                          M::mi("m"), M::mo("("), squared(M::mi("r")), M::mo("+"), squared(M::sym("x", "C")),
-                          M::mo("+"), squared(M::sym("y", "C")), M::mo(")")}))
+            .math(M::row({M::mi("m"), M::sym("x", kCentreOfMass), M::mo(","), M::mi("m"), M::sym("y", kCentreOfMass),
+                          M::mo(","), M::mi("m"), M::mo("("), squared(M::mi("r")), M::mo("+"),
+                          squared(M::sym("x", kCentreOfMass)), M::mo("+"), squared(M::sym("y", kCentreOfMass)),
+                          M::mo(")")}))
             .text(", so the sum collapses once to a small quadratic form; a variable whose row of that form is zero "
                   "has no effect and is reported as such instead of being given an arbitrary value.")));
     return b;
