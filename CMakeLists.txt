@@ -41,6 +41,9 @@ add_library(equibal_core
   src/core/equimomental.cpp
   src/core/kinematics.cpp
   src/core/davies.cpp
+  src/core/model.cpp
+  src/core/slider_crank.cpp
+  src/core/four_bar.cpp
   src/core/dynamics.cpp
   src/core/objective.cpp
   src/core/optimize.cpp

@@ -15,14 +15,14 @@ namespace {
 double best_random_objective(const Problem& problem, int samples) {
     const PreparedProblem prepared = prepare(problem);
     const ObjectiveForm form =
-        collapse_objective(prepared.model, problem.settings.nu, Scales::of(problem.mechanism));
+        collapse_objective(prepared.regressor, problem.settings.nu, Scales::of(prepared.linkage));
     std::mt19937 rng(12345);
     double best = std::numeric_limits<double>::infinity();
     for (int k = 0; k < samples; ++k) {
-        DesignVector z;
-        for (int i = 0; i < kDesignSize; ++i)
+        DesignVector z(problem.design.initial.size());
+        for (int i = 0; i < z.size(); ++i)
             z(i) = std::uniform_real_distribution<double>(problem.design.lower(i), problem.design.upper(i))(rng);
-        best = std::min(best, objective(form, problem.mechanism, z));
+        best = std::min(best, objective(form, prepared.linkage, z));
     }
     return best;
 }
@@ -48,7 +48,7 @@ TEST_CASE("a radius pressed on its upper bound makes the optimizer search the bo
     CHECK(r.z_balanced(3) == Approx(0.1).margin(1e-9));
     // Nothing in the box does better, and the result is within the bounds.
     CHECK(r.objective_balanced <= best_random_objective(problem, 5000) + 1e-12);
-    for (int i = 0; i < kDesignSize; ++i) {
+    for (int i = 0; i < r.z_balanced.size(); ++i) {
         CHECK(r.z_balanced(i) >= problem.design.lower(i));
         CHECK(r.z_balanced(i) <= problem.design.upper(i));
     }
@@ -91,7 +91,7 @@ TEST_CASE("an optimum that is one of a family says so, and a unique one does not
     const BalancingResult family = balance(moment_only);
     CHECK(family.optimizer.flat_directions >= 1);
     CHECK(starts_with(family.optimizer.global, "certified"));
-    const double r2 = family.z_balanced(3), x2 = family.z_balanced(4), l2 = moment_only.mechanism.coupler_length;
+    const double r2 = family.z_balanced(3), x2 = family.z_balanced(4), l2 = moment_only.mechanism.slider_crank().coupler_length;
     CHECK(r2 * r2 == Approx(x2 * (l2 - x2)).epsilon(1e-6));
 
     CHECK(balance(Problem{}).optimizer.flat_directions == 0);
@@ -100,9 +100,9 @@ TEST_CASE("an optimum that is one of a family says so, and a unique one does not
 TEST_CASE("a mechanism that can be balanced completely is certified at f = 0", "[optimize][global]") {
     // Equal link masses, no slider: the crank's centre at -l1 balances the coupler's mass put at B.
     Problem problem;
-    problem.mechanism.coupler_length = 0.26;
-    problem.mechanism.crank_mass = 1.0;
-    problem.mechanism.coupler_mass = 1.0;
+    problem.mechanism.slider_crank().coupler_length = 0.26;
+    problem.mechanism.slider_crank().crank_mass = 1.0;
+    problem.mechanism.slider_crank().coupler_mass = 1.0;
     problem.design.initial << 0.1, 0.1, 0.0, 0.1, 0.1, 0.0;
     problem.design.upper << 0.7, 0.25, 0.25, 0.6, 0.4, 0.4;
     const BalancingResult r = balance(problem);

@@ -76,15 +76,15 @@ std::string error_of(const std::string& text) {
 void require_same(const Problem& a, const Problem& b) {
     const equibal::Mechanism &m = a.mechanism, &n = b.mechanism;
     CHECK(m.name == n.name);
-    CHECK(m.crank_length == n.crank_length);
-    CHECK(m.coupler_length == n.coupler_length);
-    CHECK(m.crank_pivot == n.crank_pivot);
-    CHECK(m.slider_line_point == n.slider_line_point);
-    CHECK(m.slider_line_direction == n.slider_line_direction);
+    CHECK(m.slider_crank().crank_length == n.slider_crank().crank_length);
+    CHECK(m.slider_crank().coupler_length == n.slider_crank().coupler_length);
+    CHECK(m.slider_crank().crank_pivot == n.slider_crank().crank_pivot);
+    CHECK(m.slider_crank().slider_line_point == n.slider_crank().slider_line_point);
+    CHECK(m.slider_crank().slider_line_direction == n.slider_crank().slider_line_direction);
     CHECK(m.speed_rpm == n.speed_rpm);
-    CHECK(m.crank_mass == n.crank_mass);
-    CHECK(m.coupler_mass == n.coupler_mass);
-    CHECK(m.slider_mass == n.slider_mass);
+    CHECK(m.slider_crank().crank_mass == n.slider_crank().crank_mass);
+    CHECK(m.slider_crank().coupler_mass == n.slider_crank().coupler_mass);
+    CHECK(m.slider_crank().slider_mass == n.slider_crank().slider_mass);
     CHECK(m.triangle_orientation == n.triangle_orientation);
     CHECK(a.design.initial == b.design.initial);
     CHECK(a.design.lower == b.design.lower);
@@ -140,7 +140,7 @@ const equibal::Solution& paper_solution() {
     static const equibal::Solution solution = equibal::describe(paper_prepared(), paper_result());
     return solution;
 }
-const std::vector<std::string> kDesignNames(equibal::kDesignNames.begin(), equibal::kDesignNames.end());
+const std::vector<std::string> kDesignNames = {"r1", "xC1", "yC1", "r2", "xC2", "yC2"};
 
 }  // namespace
 
@@ -160,8 +160,8 @@ TEST_CASE("integers are accepted where numbers are expected", "[io]") {
     const std::string text = replaced_in(replaced("crank_length = 0.25", "crank_length = 1"), "coupler_length = 0.4",
                                          "coupler_length = 2");
     const Problem p = equibal::io::parse_problem(text, "case.toml");
-    CHECK(p.mechanism.crank_length == 1.0);
-    CHECK(p.mechanism.coupler_length == 2.0);
+    CHECK(p.mechanism.slider_crank().crank_length == 1.0);
+    CHECK(p.mechanism.slider_crank().coupler_length == 2.0);
 
     const Problem q = equibal::io::parse_problem(replaced("speed_rpm = 500.0", "speed_rpm = 1500"), "case.toml");
     CHECK(q.mechanism.speed_rpm == 1500.0);
@@ -186,10 +186,10 @@ upper = [1, 0.3, 0.3, 1, 1, 1]
 )";
     const Problem p = equibal::io::parse_problem(minimal, "some/folder/my_linkage.toml");
     CHECK(p.mechanism.name == "my_linkage");
-    CHECK(p.mechanism.crank_pivot == equibal::Vector2d(0.0, 0.0));
-    CHECK(p.mechanism.slider_line_point == equibal::Vector2d(0.0, 0.0));
-    CHECK(p.mechanism.slider_line_direction == equibal::Vector2d(1.0, 0.0));
-    CHECK(p.mechanism.slider_mass == 0.0);
+    CHECK(p.mechanism.slider_crank().crank_pivot == equibal::Vector2d(0.0, 0.0));
+    CHECK(p.mechanism.slider_crank().slider_line_point == equibal::Vector2d(0.0, 0.0));
+    CHECK(p.mechanism.slider_crank().slider_line_direction == equibal::Vector2d(1.0, 0.0));
+    CHECK(p.mechanism.slider_crank().slider_mass == 0.0);
     CHECK(p.mechanism.triangle_orientation == 0.0);
     CHECK(p.settings.nu == 0.5);
     CHECK(p.settings.states == 361);
@@ -206,11 +206,11 @@ TEST_CASE("the shipped examples parse to their documented values", "[io]") {
     const fs::path examples = fs::path(EQUIBAL_SOURCE_DIR) / "examples";
     const Problem offset = equibal::io::read_problem(examples / "offset.toml");
     CHECK(offset.mechanism.name == "offset");
-    CHECK(offset.mechanism.slider_line_point == equibal::Vector2d(0.0, 0.05));
-    CHECK(offset.mechanism.slider_mass == 0.5);
+    CHECK(offset.mechanism.slider_crank().slider_line_point == equibal::Vector2d(0.0, 0.05));
+    CHECK(offset.mechanism.slider_crank().slider_mass == 0.5);
     const Problem heavy = equibal::io::read_problem(examples / "heavy_slider.toml");
     CHECK(heavy.mechanism.name == "heavy_slider");
-    CHECK(heavy.mechanism.slider_mass > heavy.mechanism.crank_mass + heavy.mechanism.coupler_mass);
+    CHECK(heavy.mechanism.slider_crank().slider_mass > heavy.mechanism.slider_crank().crank_mass + heavy.mechanism.slider_crank().coupler_mass);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -299,7 +299,7 @@ TEST_CASE("a negative or zero mass is rejected, but the slider's may be zero", "
           "case.toml:10: mass.crank: must be a positive number, got -1");
     CHECK_THAT(error_of(replaced("coupler = 2.51946901", "coupler = 0")), Contains("mass.coupler: must be a positive number, got 0"));
     CHECK_THAT(error_of(replaced("slider = 0.0", "slider = -0.5")), Contains("mass.slider: must be a number >= 0, got -0.5"));
-    CHECK(equibal::io::parse_problem(replaced("slider = 0.0", "slider = 0"), "case.toml").mechanism.slider_mass == 0.0);
+    CHECK(equibal::io::parse_problem(replaced("slider = 0.0", "slider = 0"), "case.toml").mechanism.slider_crank().slider_mass == 0.0);
 }
 
 TEST_CASE("a negative or zero length is rejected", "[io][validation]") {
@@ -318,7 +318,7 @@ TEST_CASE("a coupler too short for the crank to turn fully is rejected", "[io][v
     const std::string too_short = replaced_in(offset, "coupler_length = 0.4", "coupler_length = 0.29");
     CHECK_THAT(error_of(too_short), Contains("(0.25 + 0.05 = 0.3)"));
     const std::string long_enough = replaced_in(offset, "coupler_length = 0.4", "coupler_length = 0.31");
-    CHECK(equibal::io::parse_problem(long_enough, "case.toml").mechanism.coupler_length == 0.31);
+    CHECK(equibal::io::parse_problem(long_enough, "case.toml").mechanism.slider_crank().coupler_length == 0.31);
 }
 
 TEST_CASE("a lower bound above its upper bound names the component", "[io][validation]") {
@@ -452,7 +452,7 @@ TEST_CASE("results_json holds the required keys and round-trips every number", "
     }
 
     // Exact round trips, not approximations.
-    for (std::size_t i = 0; i < equibal::kDesignSize; ++i) {
+    for (std::size_t i = 0; i < 6; ++i) {
         const auto k = static_cast<Eigen::Index>(i);
         CHECK(j["balanced"]["z"][i].get<double>() == r.z_balanced(k));
         CHECK(j["initial"]["z"][i].get<double>() == r.z_initial(k));

@@ -34,21 +34,22 @@ TEST_CASE("every state satisfies Eq. 3: |BC| = l2, C on the slide line, B on the
     for (const Mechanism& m : {Mechanism{}, equibal::test::offset_mechanism()}) {
         INFO(m.name);
         const KinematicSweep k = equibal::sweep(m, 361);
+        const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 361);
         REQUIRE(k.size() == 361);
-        const Vector2d u = m.slider_line_direction.normalized();
+        const Vector2d u = m.slider_crank().slider_line_direction.normalized();
         for (int j = 0; j < k.size(); ++j) {
             const Vector2d B = L::B(k.q[j]), C = L::C(k.q[j]);
             const double phi = k.q[j](4);
             CHECK(phi == Approx(kTwoPi * j / 360.0).margin(1e-14));
             CHECK(k.crank_angle[j] == phi);
-            CHECK((C - B).norm() == Approx(m.coupler_length).epsilon(1e-12));
-            CHECK(std::abs(equibal::cross(C - m.slider_line_point, u)) < 1e-12);
-            CHECK_THAT(Vector2d(B - m.crank_pivot),
-                       AllClose(Vector2d(m.crank_length * Vector2d(std::cos(phi), std::sin(phi))), 1e-12));
+            CHECK((C - B).norm() == Approx(m.slider_crank().coupler_length).epsilon(1e-12));
+            CHECK(std::abs(equibal::cross(C - m.slider_crank().slider_line_point, u)) < 1e-12);
+            CHECK_THAT(Vector2d(B - m.slider_crank().crank_pivot),
+                       AllClose(Vector2d(m.slider_crank().crank_length * Vector2d(std::cos(phi), std::sin(phi))), 1e-12));
             // The same through the core's own residual.
             L::Residual Phi;
             L::Jacobian J;
-            SliderCrankLinkage(m).evaluate(k.q[j], Phi, J);
+            SliderCrankLinkage(m.slider_crank()).evaluate(k.q[j], Phi, J);
             CHECK(Phi.lpNorm<Eigen::Infinity>() < 1e-12);
             // The slider is ahead of B along the slide: the branch the sweep is meant to follow.
             CHECK(u.dot(C - B) > 0.0);
@@ -59,8 +60,9 @@ TEST_CASE("every state satisfies Eq. 3: |BC| = l2, C on the slide line, B on the
 TEST_CASE("positions match the closed form: x_C = l1 cos phi + sqrt(l2^2 - l1^2 sin^2 phi) in the paper's case",
           "[kinematics][paper]") {
     const Mechanism paper;
-    const double l1 = paper.crank_length, l2 = paper.coupler_length;
+    const double l1 = paper.slider_crank().crank_length, l2 = paper.slider_crank().coupler_length;
     const KinematicSweep k = equibal::sweep(paper, 721);
+    const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(paper, 721);
     for (int j = 0; j < k.size(); ++j) {
         const double phi = k.crank_angle[j];
         const double s = std::sin(phi);
@@ -75,6 +77,7 @@ TEST_CASE("positions match the closed form: x_C = l1 cos phi + sqrt(l2^2 - l1^2 
     // The offset linkage: the intersection of the circle of radius l2 about B with the slide line.
     const Mechanism offset = equibal::test::offset_mechanism();
     const KinematicSweep ko = equibal::sweep(offset, 361);
+    const equibal::test::Kinematics ko_linkage = equibal::test::kinematics_of(offset, 361);
     for (int j = 0; j < ko.size(); ++j) {
         const auto pose = equibal::test::closed_form_pose(offset, ko.crank_angle[j]);
         CHECK_THAT(L::B(ko.q[j]), AllClose(pose.B, 1e-12));
@@ -88,15 +91,16 @@ TEST_CASE("coarse sweeps stay on the assembly branch the crank turns on, slider 
     // files accept states >= 3.
     Mechanism short_coupler;  // l2 not far above l1: hard for a predictor over a coarse step
     short_coupler.name = "short coupler";
-    short_coupler.coupler_length = 0.26;
+    short_coupler.slider_crank().coupler_length = 0.26;
     Mechanism nearly_folded;  // l2 = l1 + e + 1e-4: valid (io accepts l2 > l1 + e), nearly locking
     nearly_folded.name = "nearly folded";
-    nearly_folded.coupler_length = 0.2505;
-    nearly_folded.slider_line_point = {0.0, 0.0004};
+    nearly_folded.slider_crank().coupler_length = 0.2505;
+    nearly_folded.slider_crank().slider_line_point = {0.0, 0.0004};
     for (const Mechanism& m : {Mechanism{}, short_coupler, nearly_folded, equibal::test::offset_mechanism()}) {
         for (int states = 3; states <= 80; ++states) {
             INFO(m.name << ", " << states << " states");
             const KinematicSweep k = equibal::sweep(m, states);
+            const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, states);
             for (int j = 0; j < k.size(); ++j) {
                 INFO("state " << j << " at " << k.crank_angle[j] * 180.0 / std::numbers::pi << " deg");
                 const auto pose = equibal::test::closed_form_pose(m, k.crank_angle[j]);
@@ -112,6 +116,7 @@ TEST_CASE("dq and ddq match finite differences: of a fine sweep, and of the clos
             INFO(m.name);
             // 0.01 deg steps: the central differences' error h^2/6 q''' is near 1e-9 of the curves.
             const KinematicSweep k = equibal::sweep(m, 36001);
+            const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 36001);
             const double w = m.omega();
             REQUIRE(k.omega == Approx(m.speed_rpm * kTwoPi / 60.0).epsilon(1e-15));
             const double v_scale = curve_scale(k.dq), a_scale = curve_scale(k.ddq);
@@ -135,6 +140,7 @@ TEST_CASE("dq and ddq match finite differences: of a fine sweep, and of the clos
         for (const Mechanism& m : {Mechanism{}, equibal::test::offset_mechanism()}) {
             INFO(m.name);
             const KinematicSweep k = equibal::sweep(m, 97);
+            const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 97);
             const double w = m.omega();
             const double v_scale = curve_scale(k.dq), a_scale = curve_scale(k.ddq);
             auto position = [&](double phi) {
@@ -162,6 +168,7 @@ TEST_CASE("the first and the last state (0 and 360 deg) are the same configurati
         for (int states : {3, 37, 361, 1000}) {
             INFO("states " << states);
             const KinematicSweep k = equibal::sweep(m, states);
+            const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, states);
             REQUIRE(k.size() == states);
             CHECK(k.crank_angle.front() == 0.0);
             CHECK(k.crank_angle.back() == Approx(kTwoPi).epsilon(1e-15));
@@ -176,7 +183,7 @@ TEST_CASE("Phi_q and dPhi_q/dt dq match finite differences of Phi", "[kinematics
     std::mt19937 rng(21);
     auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
     for (const Mechanism& m : {Mechanism{}, equibal::test::offset_mechanism()}) {
-        const SliderCrankLinkage linkage(m);
+        const SliderCrankLinkage linkage(m.slider_crank());
         for (int trial = 0; trial < 20; ++trial) {
             // Any q, on the constraints or not: Phi is a polynomial in it.
             L::Coordinates q, dq;

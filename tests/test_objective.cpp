@@ -24,22 +24,22 @@ using L = equibal::SliderCrankLinkage;
 namespace {
 
 // Table 2's optimum as printed.
-const DesignVector kPaperOptimum = (DesignVector() << 0.590216198564465, -0.25, -0.000000000458085,
+const DesignVector kPaperOptimum = (DesignVector(6) << 0.590216198564465, -0.25, -0.000000000458085,
                                     0.189067535151063, 0.134781419546191, -0.000000000512467).finished();
 
-std::vector<Screw> direct_shaking(const Mechanism& m, const KinematicSweep& k, const DesignVector& z) {
+std::vector<Screw> direct_shaking(const equibal::test::Kinematics& k, const DesignVector& z) {
     std::vector<Screw> s;
-    for (int j = 0; j < k.size(); ++j) s.push_back(equibal::loads_direct(m, equibal::state_at(m, k, j), z).shaking);
+    for (int j = 0; j < k.data.size(); ++j) s.push_back(equibal::loads_direct(k.model, k.data, j, z).shaking);
     return s;
 }
 
 // Eq. 8 written out: sum over states of (1 - nu) Pi4^2 + nu Pi5^2, Pi4 = |F| / (m x w^2), Pi5 = tau / (m x^2 w^2),
 // m the total mass, x = |OC|.
 double eq8(const Mechanism& m, const KinematicSweep& k, const std::vector<Screw>& shaking, double nu) {
-    const double mass = m.crank_mass + m.coupler_mass + m.slider_mass, w = m.speed_rpm * std::numbers::pi / 30.0;
+    const double mass = m.slider_crank().crank_mass + m.slider_crank().coupler_mass + m.slider_crank().slider_mass, w = m.speed_rpm * std::numbers::pi / 30.0;
     double f = 0.0;
     for (int j = 0; j < k.size(); ++j) {
-        const double x = (L::C(k.q[j]) - m.crank_pivot).norm();
+        const double x = (L::C(k.q[j]) - m.slider_crank().crank_pivot).norm();
         const double Pi4 = shaking[j].tail<2>().norm() / (mass * x * w * w);
         const double Pi5 = shaking[j](0) / (mass * x * x * w * w);
         f += (1.0 - nu) * Pi4 * Pi4 + nu * Pi5 * Pi5;
@@ -53,20 +53,21 @@ TEST_CASE("the collapsed quadratic form equals Eq. 8 summed over the direct path
     for (const Mechanism& m : {Mechanism{}, equibal::test::offset_mechanism()}) {
         INFO(m.name);
         const KinematicSweep k = equibal::sweep(m, 121);
-        const equibal::ShakingModel model = equibal::shaking_model(m, k);
-        const equibal::Scales scales = equibal::Scales::of(m);
+        const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 121);
+        const equibal::ShakingModel model = equibal::shaking_model(k_linkage.model, k_linkage.data);
+        const equibal::Scales scales = equibal::Scales::of(k_linkage.model);
         std::mt19937 rng(41);
         for (double nu : {0.0, 0.3, 1.0}) {
             INFO("nu " << nu);
             const equibal::ObjectiveForm form = equibal::collapse_objective(model, nu, scales);
             for (int trial = 0; trial < 8; ++trial) {
                 const DesignVector z = equibal::test::random_design(rng);
-                const std::vector<Screw> shaking = direct_shaking(m, k, z);
+                const std::vector<Screw> shaking = direct_shaking(k_linkage, z);
                 const double by_hand = eq8(m, k, shaking, nu);
                 REQUIRE(by_hand > 0.0);
-                CHECK(equibal::objective(form, m, z) == Approx(by_hand).epsilon(1e-10));
-                CHECK(form(equibal::inertial_parameters(m, z)) == Approx(by_hand).epsilon(1e-10));
-                CHECK(equibal::objective_from_shaking(shaking, model.slider_distance, nu, scales) ==
+                CHECK(equibal::objective(form, k_linkage.model, z) == Approx(by_hand).epsilon(1e-10));
+                CHECK(form(equibal::inertial_parameters(k_linkage.model, z)) == Approx(by_hand).epsilon(1e-10));
+                CHECK(equibal::objective_from_shaking(shaking, model.characteristic_length, nu, scales) ==
                       Approx(by_hand).epsilon(1e-12));
             }
         }
@@ -83,20 +84,21 @@ TEST_CASE("state weights follow Eq. 6-7, so Eq. 8 is linear in nu: f_nu = (1 - n
         }
     }
     const Mechanism m = equibal::test::offset_mechanism();
-    CHECK(equibal::Scales::of(m).mass == Approx(m.crank_mass + m.coupler_mass + m.slider_mass).epsilon(1e-15));
-    CHECK(equibal::Scales::of(m).omega == Approx(730.0 * 2.0 * std::numbers::pi / 60.0).epsilon(1e-15));
+    CHECK(equibal::Scales::of(equibal::linkage_model(m)).mass == Approx(m.slider_crank().crank_mass + m.slider_crank().coupler_mass + m.slider_crank().slider_mass).epsilon(1e-15));
+    CHECK(equibal::Scales::of(equibal::linkage_model(m)).omega == Approx(730.0 * 2.0 * std::numbers::pi / 60.0).epsilon(1e-15));
     // Linear in nu, through the collapsed forms.
     const KinematicSweep k = equibal::sweep(m, 61);
-    const equibal::ShakingModel model = equibal::shaking_model(m, k);
-    const equibal::Scales scales = equibal::Scales::of(m);
+    const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 61);
+    const equibal::ShakingModel model = equibal::shaking_model(k_linkage.model, k_linkage.data);
+    const equibal::Scales scales = equibal::Scales::of(k_linkage.model);
     const auto f0 = equibal::collapse_objective(model, 0.0, scales), f1 = equibal::collapse_objective(model, 1.0, scales);
     std::mt19937 rng(42);
     for (double nu : {0.1, 0.5, 0.8}) {
         const auto f = equibal::collapse_objective(model, nu, scales);
         for (int trial = 0; trial < 5; ++trial) {
             const DesignVector z = equibal::test::random_design(rng);
-            CHECK(equibal::objective(f, m, z) ==
-                  Approx((1 - nu) * equibal::objective(f0, m, z) + nu * equibal::objective(f1, m, z)).epsilon(1e-12));
+            CHECK(equibal::objective(f, k_linkage.model, z) ==
+                  Approx((1 - nu) * equibal::objective(f0, k_linkage.model, z) + nu * equibal::objective(f1, k_linkage.model, z)).epsilon(1e-12));
         }
     }
 }
@@ -105,11 +107,12 @@ TEST_CASE("the objective's gradient and d pi / d z match central finite differen
     for (const Mechanism& m : {Mechanism{}, equibal::test::offset_mechanism()}) {
         INFO(m.name);
         const KinematicSweep k = equibal::sweep(m, 121);
-        const equibal::ShakingModel model = equibal::shaking_model(m, k);
+        const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 121);
+        const equibal::ShakingModel model = equibal::shaking_model(k_linkage.model, k_linkage.data);
         const DesignSpace space;
         std::mt19937 rng(43);
         for (double nu : {0.0, 0.5, 1.0}) {
-            const auto form = equibal::collapse_objective(model, nu, equibal::Scales::of(m));
+            const auto form = equibal::collapse_objective(model, nu, equibal::Scales::of(k_linkage.model));
             for (int trial = 0; trial < 10; ++trial) {
                 // Interior points: a tenth of the box away from every bound.
                 DesignSpace inner = space;
@@ -117,15 +120,15 @@ TEST_CASE("the objective's gradient and d pi / d z match central finite differen
                 inner.upper = space.upper - 0.1 * (space.upper - space.lower);
                 const DesignVector z = equibal::test::random_design(rng, inner);
                 DesignVector gradient;
-                const double f = equibal::objective(form, m, z, &gradient);
-                CHECK(f == equibal::objective(form, m, z));
-                DesignVector fd;
+                const double f = equibal::objective(form, k_linkage.model, z, &gradient);
+                CHECK(f == equibal::objective(form, k_linkage.model, z));
+                DesignVector fd(6);
                 for (int i = 0; i < 6; ++i) {
                     const double h = 1e-5 * (space.upper(i) - space.lower(i));
                     DesignVector zp = z, zm = z;
                     zp(i) += h;
                     zm(i) -= h;
-                    fd(i) = (equibal::objective(form, m, zp) - equibal::objective(form, m, zm)) / (2 * h);
+                    fd(i) = (equibal::objective(form, k_linkage.model, zp) - equibal::objective(form, k_linkage.model, zm)) / (2 * h);
                 }
                 INFO("gradient " << gradient.transpose() << "\nfinite differences " << fd.transpose());
                 CHECK_THAT(gradient, AllClose(fd, 1e-6 * fd.lpNorm<Eigen::Infinity>(), 1e-6));
@@ -134,24 +137,25 @@ TEST_CASE("the objective's gradient and d pi / d z match central finite differen
     }
     {  // d pi / d z, and pi itself
         const Mechanism mo = equibal::test::offset_mechanism();
+        const equibal::LinkageModel lmo = equibal::linkage_model(mo);
         std::mt19937 rng(44);
         for (int trial = 0; trial < 20; ++trial) {
             const DesignVector z = equibal::test::random_design(rng);
-            const Eigen::Matrix<double, 6, 6> J = equibal::inertial_parameters_jacobian(mo, z);
+            const Eigen::MatrixXd J = equibal::inertial_parameters_jacobian(lmo, z);
             Eigen::Matrix<double, 6, 6> fd;
             const double h = 1e-6;
             for (int i = 0; i < 6; ++i) {
                 DesignVector zp = z, zm = z;
                 zp(i) += h;
                 zm(i) -= h;
-                fd.col(i) = (equibal::inertial_parameters(mo, zp) - equibal::inertial_parameters(mo, zm)) / (2 * h);
+                fd.col(i) = (equibal::inertial_parameters(lmo, zp) - equibal::inertial_parameters(lmo, zm)) / (2 * h);
             }
             CHECK_THAT(J, AllClose(fd, 1e-8));
             // pi = (m1 xC1, m1 yC1, m1 (r1^2 + xC1^2 + yC1^2), the same for the coupler with m2).
-            equibal::InertialParameters expected;
-            expected << mo.crank_mass * z(1), mo.crank_mass * z(2), mo.crank_mass * (z(0) * z(0) + z(1) * z(1) + z(2) * z(2)),
-                mo.coupler_mass * z(4), mo.coupler_mass * z(5), mo.coupler_mass * (z(3) * z(3) + z(4) * z(4) + z(5) * z(5));
-            CHECK_THAT(equibal::inertial_parameters(mo, z), AllClose(expected, 0.0, 1e-15));
+            equibal::InertialParameters expected(6);
+            expected << mo.slider_crank().crank_mass * z(1), mo.slider_crank().crank_mass * z(2), mo.slider_crank().crank_mass * (z(0) * z(0) + z(1) * z(1) + z(2) * z(2)),
+                mo.slider_crank().coupler_mass * z(4), mo.slider_crank().coupler_mass * z(5), mo.slider_crank().coupler_mass * (z(3) * z(3) + z(4) * z(4) + z(5) * z(5));
+            CHECK_THAT(equibal::inertial_parameters(lmo, z), AllClose(expected, 0.0, 1e-15));
         }
     }
 }
@@ -160,14 +164,15 @@ TEST_CASE("dimensionless() computes Pi1..Pi5 by their definitions", "[objective]
     for (const Mechanism& m : {Mechanism{}, equibal::test::offset_mechanism()}) {
         INFO(m.name);
         const KinematicSweep k = equibal::sweep(m, 73);
-        const double mass = m.crank_mass + m.coupler_mass + m.slider_mass, w = m.omega();
-        const Vector2d u = m.slider_line_direction.normalized();
+        const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 73);
+        const double mass = m.slider_crank().crank_mass + m.slider_crank().coupler_mass + m.slider_crank().slider_mass, w = m.omega();
+        const Vector2d u = m.slider_crank().slider_line_direction.normalized();
         std::mt19937 rng(45);
         const DesignVector z = equibal::test::random_design(rng);
         for (int j = 0; j < k.size(); ++j) {
-            const Screw shaking = equibal::loads_direct(m, equibal::state_at(m, k, j), z).shaking;
-            const equibal::DimensionlessState d = equibal::dimensionless(m, k, j, shaking);
-            const double x = (L::C(k.q[j]) - m.crank_pivot).norm();
+            const Screw shaking = equibal::loads_direct(k_linkage.model, k_linkage.data, j, z).shaking;
+            const equibal::DimensionlessState d = equibal::dimensionless(k_linkage.model, k_linkage.data, j, shaking);
+            const double x = (L::C(k.q[j]) - m.slider_crank().crank_pivot).norm();
             const equibal::test::NewtonEuler ne = equibal::test::newton_euler(m, k, j, z);
             CHECK(d.Pi1 == Approx(u.dot(L::C(k.dq[j])) / (x * w)).margin(1e-14));
             CHECK(d.Pi2 == Approx(u.dot(L::C(k.ddq[j])) / (x * w * w)).margin(1e-14));
@@ -180,8 +185,9 @@ TEST_CASE("dimensionless() computes Pi1..Pi5 by their definitions", "[objective]
 
 TEST_CASE("the paper's Pi1..Pi3 follow the closed-form slider and coupler motion", "[objective][paper]") {
     const Mechanism m;
-    const double l1 = m.crank_length, l2 = m.coupler_length;
+    const double l1 = m.slider_crank().crank_length, l2 = m.slider_crank().coupler_length;
     const KinematicSweep k = equibal::sweep(m, 73);
+    const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(m, 73);
     const Screw zero = Screw::Zero();
     // x_C(phi) and the coupler's angle beta(phi), with C - B = l2 (cos beta, sin beta).
     auto xC = [&](double phi) { return l1 * std::cos(phi) + std::sqrt(l2 * l2 - l1 * l1 * std::sin(phi) * std::sin(phi)); };
@@ -193,7 +199,7 @@ TEST_CASE("the paper's Pi1..Pi3 follow the closed-form slider and coupler motion
         const double dx = -l1 * s - l1 * l1 * s * c / std::sqrt(l2 * l2 - l1 * l1 * s * s);  // dx_C / dphi
         const double ddx = (xC(phi + h) - 2 * x + xC(phi - h)) / (h * h);
         const double ddbeta = (beta(phi + h) - 2 * beta(phi) + beta(phi - h)) / (h * h);
-        const equibal::DimensionlessState d = equibal::dimensionless(m, k, j, zero);
+        const equibal::DimensionlessState d = equibal::dimensionless(k_linkage.model, k_linkage.data, j, zero);
         // Pi1 = v / (x w) = x' / x; Pi2 = a / (x w^2) = x'' / x; Pi3 = alpha / w^2 = beta''.
         CHECK(d.Pi1 == Approx(dx / x).margin(1e-12));
         CHECK(d.Pi2 == Approx(ddx / x).margin(1e-6));
@@ -206,15 +212,16 @@ TEST_CASE("the paper's Pi1..Pi3 follow the closed-form slider and coupler motion
 TEST_CASE("the paper's objective: 78.031 at z0 and 3.34996 at Table 2's optimum", "[objective][paper]") {
     const equibal::Problem problem;
     const KinematicSweep k = equibal::sweep(problem.mechanism, problem.settings.states);
+    const equibal::test::Kinematics k_linkage = equibal::test::kinematics_of(problem.mechanism, problem.settings.states);
     REQUIRE(k.size() == 361);
-    const equibal::ShakingModel model = equibal::shaking_model(problem.mechanism, k);
-    const auto form = equibal::collapse_objective(model, 0.5, equibal::Scales::of(problem.mechanism));
+    const equibal::ShakingModel model = equibal::shaking_model(k_linkage.model, k_linkage.data);
+    const auto form = equibal::collapse_objective(model, 0.5, equibal::Scales::of(k_linkage.model));
     CHECK(problem.settings.nu == 0.5);
-    CHECK(equibal::objective(form, problem.mechanism, problem.design.initial) == Approx(78.031).margin(5e-4));
-    CHECK(equibal::objective(form, problem.mechanism, kPaperOptimum) == Approx(3.34996).margin(5e-6));
+    CHECK(equibal::objective(form, k_linkage.model, problem.design.initial) == Approx(78.031).margin(5e-4));
+    CHECK(equibal::objective(form, k_linkage.model, kPaperOptimum) == Approx(3.34996).margin(5e-6));
     // The direct path gives the same numbers.
-    CHECK(eq8(problem.mechanism, k, direct_shaking(problem.mechanism, k, problem.design.initial), 0.5) ==
+    CHECK(eq8(problem.mechanism, k, direct_shaking(k_linkage, problem.design.initial), 0.5) ==
           Approx(78.031).margin(5e-4));
-    CHECK(eq8(problem.mechanism, k, direct_shaking(problem.mechanism, k, kPaperOptimum), 0.5) ==
+    CHECK(eq8(problem.mechanism, k, direct_shaking(k_linkage, kPaperOptimum), 0.5) ==
           Approx(3.34996).margin(5e-6));
 }

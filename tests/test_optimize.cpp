@@ -37,16 +37,16 @@ Problem heavy_offset_problem() {
     Problem p;
     Mechanism& m = p.mechanism;
     m.name = "heavy offset";
-    m.crank_length = 0.1;
-    m.coupler_length = 0.35;
+    m.slider_crank().crank_length = 0.1;
+    m.slider_crank().coupler_length = 0.35;
     m.speed_rpm = 1500.0;
-    m.crank_mass = 1.2;
-    m.coupler_mass = 1.8;
-    m.slider_mass = 4.0;
-    m.crank_pivot = {0.02, 0.01};
+    m.slider_crank().crank_mass = 1.2;
+    m.slider_crank().coupler_mass = 1.8;
+    m.slider_crank().slider_mass = 4.0;
+    m.slider_crank().crank_pivot = {0.02, 0.01};
     const double tilt = 10.0 * std::numbers::pi / 180.0;
-    m.slider_line_direction = {std::cos(tilt), std::sin(tilt)};
-    m.slider_line_point = m.crank_pivot + 0.03 * equibal::rotate90(m.slide_unit());
+    m.slider_crank().slider_line_direction = {std::cos(tilt), std::sin(tilt)};
+    m.slider_crank().slider_line_point = m.slider_crank().crank_pivot + 0.03 * equibal::rotate90(m.slider_crank().slide_unit());
     p.design.initial << 0.04, 0.05, 0.0, 0.1, 0.175, 0.0;
     p.design.lower << 0.0, -0.1, -0.1, 0.0, -0.35, -0.35;
     p.design.upper << 0.3, 0.1, 0.1, 0.5, 0.35, 0.35;
@@ -58,11 +58,11 @@ bool contains(const std::vector<int>& v, int i) { return std::find(v.begin(), v.
 // First-order optimality in the box, from the gradient: a free variable strictly inside has a zero derivative,
 // one on its lower bound a non-negative one, one on its upper bound a non-positive one. Each derivative is
 // measured as the change of f over the variable's whole range, against f at the start.
-void check_kkt(const equibal::ObjectiveForm& form, const Mechanism& m, const DesignSpace& space, const DesignVector& z,
-               const std::vector<int>& no_effect, double f_scale, double tolerance) {
+void check_kkt(const equibal::ObjectiveForm& form, const equibal::LinkageModel& m, const DesignSpace& space,
+               const DesignVector& z, const std::vector<int>& no_effect, double f_scale, double tolerance) {
     DesignVector gradient;
     equibal::objective(form, m, z, &gradient);
-    for (int i = 0; i < equibal::kDesignSize; ++i) {
+    for (int i = 0; i < z.size(); ++i) {
         INFO("z(" << i << ") = " << z(i) << ", df/dz = " << gradient(i));
         const double span = space.upper(i) - space.lower(i);
         const double g = gradient(i) * span / f_scale;
@@ -127,7 +127,7 @@ TEST_CASE("the reported reductions and peaks follow from the curves", "[optimize
     // The balanced curves are those of the direct path at z*.
     const Mechanism& m = paper().problem.mechanism;
     for (int j = 0; j < 361; j += 15) {
-        const equibal::Loads direct = equibal::loads_direct(m, equibal::state_at(m, paper().kinematics, j), r.z_balanced);
+        const equibal::Loads direct = equibal::loads_direct(paper().linkage, paper().kinematics, j, r.z_balanced);
         CHECK(r.balanced.torque[j] == Approx(direct.shaking(0)).margin(1e-10 * r.initial.peak.torque));
         CHECK(r.balanced.force_x[j] == Approx(direct.shaking(1)).margin(1e-10 * r.initial.peak.force_x));
         CHECK(r.balanced.force_y[j] == Approx(direct.shaking(2)).margin(1e-10 * r.initial.peak.force_y));
@@ -138,11 +138,11 @@ TEST_CASE("the reported reductions and peaks follow from the curves", "[optimize
 TEST_CASE("the paper's optimum is a KKT point of Eq. 8 in the box", "[optimize][paper]") {
     const BalancingResult& r = paper_result();
     const Problem& problem = paper().problem;
-    const auto form = equibal::collapse_objective(paper().model, 0.5, equibal::Scales::of(problem.mechanism));
-    check_kkt(form, problem.mechanism, problem.design, r.z_balanced, r.no_effect, r.objective_initial, 1e-8);
+    const auto form = equibal::collapse_objective(paper().regressor, 0.5, equibal::Scales::of(paper().linkage));
+    check_kkt(form, paper().linkage, problem.design, r.z_balanced, r.no_effect, r.objective_initial, 1e-8);
     // xC1 rests on its lower bound, pushed there by the objective.
     DesignVector gradient;
-    equibal::objective(form, problem.mechanism, r.z_balanced, &gradient);
+    equibal::objective(form, paper().linkage, r.z_balanced, &gradient);
     CHECK(gradient(1) > 0.0);
     // The optimizer's own report of the projected gradient agrees with what is seen here.
     std::vector<int> free;
@@ -155,7 +155,7 @@ TEST_CASE("the paper's optimum is a KKT point of Eq. 8 in the box", "[optimize][
     // projected_gradient_norm drops the components that push against an active bound.
     {
         DesignSpace space;
-        DesignVector zb = space.initial, g;
+        DesignVector zb = space.initial, g(6);
         g << 1.0, 2.0, -3.0, 4.0, -5.0, 6.0;
         const std::vector<int> all = {0, 1, 2, 3, 4, 5};
         CHECK(equibal::projected_gradient_norm(g, zb, space, all) == Approx(g.norm()).epsilon(1e-15));
@@ -171,12 +171,12 @@ TEST_CASE("the paper's optimum is a KKT point of Eq. 8 in the box", "[optimize][
 TEST_CASE("no random feasible design beats the paper's optimum", "[optimize][paper]") {
     const BalancingResult& r = paper_result();
     const Problem& problem = paper().problem;
-    const auto form = equibal::collapse_objective(paper().model, 0.5, equibal::Scales::of(problem.mechanism));
+    const auto form = equibal::collapse_objective(paper().regressor, 0.5, equibal::Scales::of(paper().linkage));
     std::mt19937 rng(51);
     double best = std::numeric_limits<double>::infinity();
     for (int sample = 0; sample < 2000; ++sample) {
         const DesignVector z = equibal::test::random_design(rng, problem.design);
-        best = std::min(best, equibal::objective(form, problem.mechanism, z));
+        best = std::min(best, equibal::objective(form, paper().linkage, z));
     }
     INFO("best sample " << best << ", optimum " << r.objective_balanced);
     CHECK(best >= r.objective_balanced * (1.0 - 1e-12));
@@ -188,7 +188,7 @@ TEST_CASE("no random feasible design beats the paper's optimum", "[optimize][pap
             z(i) = std::clamp(z(i) + std::uniform_real_distribution<double>(-1e-3, 1e-3)(rng) * span,
                               problem.design.lower(i), problem.design.upper(i));
         }
-        CHECK(equibal::objective(form, problem.mechanism, z) >= r.objective_balanced * (1.0 - 1e-12));
+        CHECK(equibal::objective(form, paper().linkage, z) >= r.objective_balanced * (1.0 - 1e-12));
     }
 }
 
@@ -203,15 +203,15 @@ TEST_CASE("with nu = 0 neither radius has an effect and both keep their initial 
     DesignVector other = r.z_balanced;
     other(0) = 0.7;
     other(3) = 0.01;
+    const equibal::LinkageModel& lm = paper().linkage;
     for (int j = 0; j < 361; j += 20) {
-        const auto state = equibal::state_at(m, paper().kinematics, j);
-        const equibal::Screw a = equibal::loads_direct(m, state, r.z_balanced).shaking;
-        const equibal::Screw b = equibal::loads_direct(m, state, other).shaking;
+        const equibal::Screw a = equibal::loads_direct(lm, paper().kinematics, j, r.z_balanced).shaking;
+        const equibal::Screw b = equibal::loads_direct(lm, paper().kinematics, j, other).shaking;
         CHECK_THAT(equibal::Vector2d(b.tail<2>()), equibal::test::AllClose(equibal::Vector2d(a.tail<2>()), 1e-9));
     }
     // The force-only optimum is a KKT point of its own objective.
-    const auto form = equibal::collapse_objective(paper().model, 0.0, equibal::Scales::of(m));
-    check_kkt(form, m, paper().problem.design, r.z_balanced, r.no_effect, r.objective_initial, 1e-8);
+    const auto form = equibal::collapse_objective(paper().regressor, 0.0, equibal::Scales::of(lm));
+    check_kkt(form, lm, paper().problem.design, r.z_balanced, r.no_effect, r.objective_initial, 1e-8);
     CHECK(r.objective_balanced <= r.objective_initial);
     // With nu = 0.5 the coupler's radius matters.
     CHECK(!contains(paper_result().no_effect, 3));
@@ -219,12 +219,12 @@ TEST_CASE("with nu = 0 neither radius has an effect and both keep their initial 
     // variables_without_effect reads the zero columns of the collapsed form. In the paper's case (O at the
     // origin, constant speed) the crank's centripetal inertia passes through O, so with nu = 1 (moment only)
     // none of the crank's variables matters; with nu = 0 (force only) no radius does.
-    const auto scales = equibal::Scales::of(m);
-    CHECK(equibal::variables_without_effect(equibal::collapse_objective(paper().model, 0.5, scales), m) ==
+    const auto scales = equibal::Scales::of(lm);
+    CHECK(equibal::variables_without_effect(equibal::collapse_objective(paper().regressor, 0.5, scales), lm) ==
           std::vector<int>{0});
-    CHECK(equibal::variables_without_effect(equibal::collapse_objective(paper().model, 1.0, scales), m) ==
+    CHECK(equibal::variables_without_effect(equibal::collapse_objective(paper().regressor, 1.0, scales), lm) ==
           std::vector<int>{0, 1, 2});
-    const auto none = equibal::variables_without_effect(equibal::collapse_objective(paper().model, 0.0, scales), m);
+    const auto none = equibal::variables_without_effect(equibal::collapse_objective(paper().regressor, 0.0, scales), lm);
     CHECK(none == std::vector<int>{0, 3});
 }
 
@@ -240,10 +240,11 @@ TEST_CASE("the triangle's orientation does not change the optimum", "[optimize]"
     for (double g : {0.0, 0.5, 1.1, 2.9}) {
         Mechanism m = turned.mechanism;
         m.triangle_orientation = g;
+        const equibal::LinkageModel lm = equibal::linkage_model(m);
         std::vector<equibal::Screw> shaking;
         for (int j = 0; j < k.size(); ++j)
-            shaking.push_back(equibal::loads_direct(m, equibal::state_at(m, k, j), reference.z_balanced).shaking);
-        CHECK(equibal::objective_from_shaking(shaking, paper().model.slider_distance, 0.5, equibal::Scales::of(m)) ==
+            shaking.push_back(equibal::loads_direct(lm, k, j, reference.z_balanced).shaking);
+        CHECK(equibal::objective_from_shaking(shaking, paper().kinematics.characteristic_length, 0.5, equibal::Scales::of(lm)) ==
               Approx(reference.objective_balanced).epsilon(1e-10));
     }
 }
@@ -267,9 +268,9 @@ TEST_CASE("the Pareto front trades force against moment monotonically as nu goes
     CHECK(at_optimum.rms_force_coefficient <= front[3].rms_force_coefficient + 1e-9);
     // Each point's objective is Eq. 8 at its own nu and z.
     for (const auto& p : front) {
-        const auto form = equibal::collapse_objective(paper().model, p.nu, equibal::Scales::of(paper().problem.mechanism));
+        const auto form = equibal::collapse_objective(paper().regressor, p.nu, equibal::Scales::of(paper().linkage));
         // (a perfect moment balance at nu = 1 leaves f = 0, where the collapsed form only resolves rounding)
-        CHECK(p.objective == Approx(equibal::objective(form, paper().problem.mechanism, DesignVector(p.z.data())))
+        CHECK(p.objective == Approx(equibal::objective(form, paper().linkage, Eigen::Map<const Eigen::VectorXd>(p.z.data(), static_cast<Eigen::Index>(p.z.size()))))
                                  .epsilon(1e-10)
                                  .margin(1e-12 * paper_result().objective_initial));
         CHECK(p.objective >= 0.0);
@@ -285,12 +286,12 @@ TEST_CASE("a heavy slider on an offset, tilted line still balances within the bo
     CHECK(r.objective_balanced < 0.9 * r.objective_initial);
     CHECK((r.z_balanced.array() >= problem.design.lower.array()).all());
     CHECK((r.z_balanced.array() <= problem.design.upper.array()).all());
-    const auto form = equibal::collapse_objective(prepared.model, problem.settings.nu, equibal::Scales::of(problem.mechanism));
-    CHECK(r.objective_balanced == Approx(equibal::objective(form, problem.mechanism, r.z_balanced)).epsilon(1e-12));
-    check_kkt(form, problem.mechanism, problem.design, r.z_balanced, r.no_effect, r.objective_initial, 1e-8);
+    const auto form = equibal::collapse_objective(prepared.regressor, problem.settings.nu, equibal::Scales::of(prepared.linkage));
+    CHECK(r.objective_balanced == Approx(equibal::objective(form, prepared.linkage, r.z_balanced)).epsilon(1e-12));
+    check_kkt(form, prepared.linkage, problem.design, r.z_balanced, r.no_effect, r.objective_initial, 1e-8);
     // No random feasible point does better.
     std::mt19937 rng(52);
     for (int sample = 0; sample < 1000; ++sample)
-        CHECK(equibal::objective(form, problem.mechanism, equibal::test::random_design(rng, problem.design)) >=
+        CHECK(equibal::objective(form, prepared.linkage, equibal::test::random_design(rng, problem.design)) >=
               r.objective_balanced * (1.0 - 1e-12));
 }

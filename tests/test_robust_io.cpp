@@ -80,7 +80,7 @@ struct TempDir {
 // no slider mass. F = -(m1 a1 + m2 a2), its peak over the states as the solver samples them.
 double closed_form_peak_force_x(const Problem& p, double e) {
     const auto& m = p.mechanism;
-    const double l1 = m.crank_length, l2 = m.coupler_length, w = m.omega();
+    const double l1 = m.slider_crank().crank_length, l2 = m.slider_crank().coupler_length, w = m.omega();
     const double xC1 = p.design.initial(1), xC2 = p.design.initial(4);
     double peak = 0.0;
     for (int j = 0; j < p.settings.states; ++j) {
@@ -91,7 +91,7 @@ double closed_form_peak_force_x(const Problem& p, double e) {
         const double aC = -l1 * w * w * c - (dh * dh + h * ddh) / s - (h * dh) * (h * dh) / (s * s * s);
         const double aB = -l1 * w * w * c;
         const double a1 = -xC1 * w * w * c, a2 = aB + (xC2 / l2) * (aC - aB);
-        peak = std::max(peak, std::abs(m.crank_mass * a1 + m.coupler_mass * a2));
+        peak = std::max(peak, std::abs(m.slider_crank().crank_mass * a1 + m.slider_crank().coupler_mass * a2));
     }
     return peak;
 }
@@ -136,7 +136,7 @@ TEST_CASE("a pivot far away is refused naming it, and any length of slide direct
         INFO(direction);
         const Problem p =
             equibal::io::parse_problem(paper_file(fmt::format("slider_line_direction = {}\n", direction)), "case.toml");
-        CHECK(p.mechanism.slide_unit().isApprox(equibal::Vector2d(1.0, 0.0), 0.0));
+        CHECK(p.mechanism.slider_crank().slide_unit().isApprox(equibal::Vector2d(1.0, 0.0), 0.0));
         const equibal::BalancingResult r = equibal::balance(p);
         CHECK(r.objective_balanced == Approx(reference.objective_balanced).epsilon(1e-12));
     }

@@ -18,10 +18,10 @@ bool starts_with(const std::string& text, const std::string& prefix) { return te
 Problem scaled_paper(double k) {
     Problem p;
     Mechanism& m = p.mechanism;
-    m.crank_length *= k;
-    m.coupler_length *= k;
-    m.crank_pivot *= k;
-    m.slider_line_point *= k;
+    m.slider_crank().crank_length *= k;
+    m.slider_crank().coupler_length *= k;
+    m.slider_crank().crank_pivot *= k;
+    m.slider_crank().slider_line_point *= k;
     p.design.initial *= k;
     p.design.lower *= k;
     p.design.upper *= k;
@@ -31,7 +31,7 @@ Problem scaled_paper(double k) {
 // The paper's case with every bound `times` coupler lengths away from 0 (radii from 0).
 Problem wide_paper(double times) {
     Problem p;
-    const double reach = times * p.mechanism.coupler_length;
+    const double reach = times * p.mechanism.slider_crank().coupler_length;
     p.design.lower << 0.0, -reach, -reach, 0.0, -reach, -reach;
     p.design.upper << reach, reach, reach, reach, reach, reach;
     return p;
@@ -47,7 +47,7 @@ TEST_CASE("every length scaled by k = 1e-6 ... 1e6 gives the same scaled optimum
         const BalancingResult r = balance(scaled_paper(k));
         CHECK(r.objective_initial == Approx(reference.objective_initial).epsilon(1e-9));
         CHECK(r.objective_balanced == Approx(reference.objective_balanced).epsilon(1e-9));
-        for (int i = 0; i < kDesignSize; ++i) {
+        for (int i = 0; i < r.z_balanced.size(); ++i) {
             INFO("z(" << i << ")");
             CHECK(r.z_balanced(i) / k == Approx(reference.z_balanced(i)).margin(1e-9).epsilon(1e-8));
         }
@@ -62,7 +62,7 @@ TEST_CASE("bounds up to 1e9 coupler lengths find the complete balance outside Ta
     // coupler's mass at B (r2 = xC2 = yC2 = 0) turns with the crank as one rigid body at constant speed, so
     // the shaking moment vanishes, and the crank's centre at xC1 = -m2 l1 / m1 keeps the centre of mass at O.
     const Mechanism m;
-    const double xC1 = -m.coupler_mass * m.crank_length / m.crank_mass, l2 = m.coupler_length;
+    const double xC1 = -m.slider_crank().coupler_mass * m.slider_crank().crank_length / m.slider_crank().crank_mass, l2 = m.slider_crank().coupler_length;
     REQUIRE(xC1 < Problem{}.design.lower(1));  // outside Table 2's box
     for (const double times : {10.0, 1e3, 1e6, 1e8, 1e9}) {
         INFO("bounds at " << times << " coupler lengths");
@@ -79,15 +79,15 @@ TEST_CASE("the result is never worse than z0, however poor the local runs are", 
     // Starts that go nowhere: a single evaluation each, so every run stops at once.
     const PreparedProblem prepared = prepare(Problem{});
     const Problem& problem = prepared.problem;
-    const ObjectiveForm form = collapse_objective(prepared.model, problem.settings.nu, Scales::of(problem.mechanism));
-    const double f0 = objective(form, problem.mechanism, problem.design.initial);
+    const ObjectiveForm form = collapse_objective(prepared.regressor, problem.settings.nu, Scales::of(prepared.linkage));
+    const double f0 = objective(form, prepared.linkage, problem.design.initial);
     for (const double times : {1.0, 1e3, 1e6}) {
         const Problem wide = wide_paper(times);
         const ObjectiveForm wide_form =
-            collapse_objective(prepared.model, wide.settings.nu, Scales::of(wide.mechanism));
+            collapse_objective(prepared.regressor, wide.settings.nu, Scales::of(prepared.linkage));
         OptimizeOptions options;
         options.extra_starts = 40;  // Halton starts all over a box of 1e6 coupler lengths
-        const Optimum o = optimize(wide_form, wide.mechanism, wide.design, options);
+        const Optimum o = optimize(wide_form, prepared.linkage, wide.design, options);
         CHECK(o.objective <= f0);
         CHECK(std::isfinite(o.objective));
     }
@@ -120,8 +120,8 @@ TEST_CASE("mass and speed scaling leave the optimum unchanged", "[robust][optimi
     for (const double k : {1e-12, 1e-3, 1e3, 1e12}) {
         INFO("k = " << k);
         Problem masses;
-        masses.mechanism.crank_mass *= k;
-        masses.mechanism.coupler_mass *= k;
+        masses.mechanism.slider_crank().crank_mass *= k;
+        masses.mechanism.slider_crank().coupler_mass *= k;
         Problem speed;
         speed.mechanism.speed_rpm *= k;
         for (const Problem& p : {masses, speed}) {

@@ -39,6 +39,7 @@ struct Solved {
     json results;                             // results.json, parsed back
     std::vector<std::vector<double>> csv;     // curves.csv rows, parsed back
     std::vector<std::string> csv_header;
+    KinematicSweep sweep;  // the slider-crank's q, dq, ddq for the Newton-Euler reference
 };
 
 Problem offset_problem() {
@@ -58,7 +59,7 @@ std::vector<std::string> split(const std::string& line) {
 const Solved& solved() {
     static const Solved s = [] {
         const Problem problem = offset_problem();
-        Solved out{problem, equibal::prepare(problem), {}, {}, {}, {}, {}};
+        Solved out{problem, equibal::prepare(problem), {}, {}, {}, {}, {}, equibal::sweep(problem.mechanism, kStates)};
         out.result = equibal::balance(out.prepared, out.problem.settings.nu);
         out.solution = equibal::describe(out.prepared, out.result);
         out.results = json::parse(equibal::io::results_json(out.solution));
@@ -77,8 +78,8 @@ const Solved& solved() {
 }
 
 DesignVector design_vector(const std::vector<double>& z) {
-    REQUIRE(z.size() == static_cast<std::size_t>(equibal::kDesignSize));
-    return DesignVector(z.data());
+    REQUIRE(z.size() == 6);
+    return Eigen::Map<const Eigen::VectorXd>(z.data(), 6);
 }
 
 // The largest |value| of a reference series: the scale its errors are measured against.
@@ -105,12 +106,12 @@ void check_series(const std::string& label, const std::vector<double>& written, 
 std::map<std::string, std::vector<double>> references(const Mechanism& m, const KinematicSweep& k, const DesignVector& z) {
     std::map<std::string, std::vector<double>> r;
     const double M = m.total_mass(), w = m.omega();
-    const Vector2d u = m.slide_unit();
+    const Vector2d u = m.slider_crank().slide_unit();
     for (int j = 0; j < k.size(); ++j) {
         const equibal::test::NewtonEuler ne = equibal::test::newton_euler(m, k, j, z);
         const equibal::test::JointLoadsNE loads = equibal::test::joint_loads_newton_euler(m, k, j, z);
         const auto pose = equibal::test::closed_form_pose(m, k.crank_angle[j]);
-        const double x = (pose.C - m.crank_pivot).norm();  // the length of Eq. 6-7
+        const double x = (pose.C - m.slider_crank().crank_pivot).norm();  // the length of Eq. 6-7
         r["torque"].push_back(ne.shaking(0));
         r["force_x"].push_back(ne.shaking(1));
         r["force_y"].push_back(ne.shaking(2));
@@ -135,7 +136,7 @@ std::map<std::string, std::vector<double>> references(const Mechanism& m, const 
         r["C.x"].push_back(pose.C.x());
         r["C.y"].push_back(pose.C.y());
         const Vector2d centre =
-            (m.crank_mass * ne.crank.G + m.coupler_mass * ne.coupler.G + m.slider_mass * ne.C) / M;
+            (m.slider_crank().crank_mass * ne.crank.G + m.slider_crank().coupler_mass * ne.coupler.G + m.slider_crank().slider_mass * ne.C) / M;
         r["centre_of_mass.x"].push_back(centre.x());
         r["centre_of_mass.y"].push_back(centre.y());
     }
@@ -162,7 +163,7 @@ TEST_CASE("results.json: every per-state series of both designs equals Newton-Eu
     for (const char* design : {"initial", "balanced"}) {
         INFO(design);
         const DesignVector z = design_vector(s.results[design]["z"].get<std::vector<double>>());
-        const auto ref = references(m, s.prepared.kinematics, z);
+        const auto ref = references(m, s.sweep, z);
         const json& c = curves[design];
         for (const char* key : {"torque", "force_x", "force_y", "motor_torque", "force_coefficient", "torque_coefficient"})
             check_series(key, c[key].get<std::vector<double>>(), ref.at(key));
@@ -179,7 +180,7 @@ TEST_CASE("results.json: every per-state series of both designs equals Newton-Eu
         check_series("M.torque", c["joints"]["M"]["torque"].get<std::vector<double>>(), ref.at("M.torque"));
     }
     // Pi1..Pi3 depend on the kinematics only.
-    const auto ref = references(m, s.prepared.kinematics, s.result.z_initial);
+    const auto ref = references(m, s.sweep, s.result.z_initial);
     for (const char* key : {"Pi1", "Pi2", "Pi3"})
         check_series(key, curves["dimensionless"][key].get<std::vector<double>>(), ref.at(key));
 }
@@ -225,8 +226,8 @@ TEST_CASE("curves.csv: each column is the series its header names, against Newto
     const Mechanism& m = s.problem.mechanism;
     REQUIRE(s.csv.size() == kStates);
     const std::map<std::string, std::map<std::string, std::vector<double>>> ref = {
-        {"initial", references(m, s.prepared.kinematics, s.result.z_initial)},
-        {"balanced", references(m, s.prepared.kinematics, s.result.z_balanced)}};
+        {"initial", references(m, s.sweep, s.result.z_initial)},
+        {"balanced", references(m, s.sweep, s.result.z_balanced)}};
     REQUIRE(s.csv_header.front() == "crank_angle_deg");
     for (std::size_t col = 0; col < s.csv_header.size(); ++col) {
         std::vector<double> column;
@@ -247,18 +248,18 @@ TEST_CASE("results.json geometry: joints on the closed form, the slide, the link
     const Solved& s = solved();
     const Mechanism& m = s.problem.mechanism;
     const json& g = s.results["geometry"];
-    const auto ref = references(m, s.prepared.kinematics, s.result.z_initial);
+    const auto ref = references(m, s.sweep, s.result.z_initial);
     for (int j = 0; j < kStates; ++j) {
-        CHECK(g["joints"]["O"][j][0].get<double>() == m.crank_pivot.x());
-        CHECK(g["joints"]["O"][j][1].get<double>() == m.crank_pivot.y());
+        CHECK(g["joints"]["O"][j][0].get<double>() == m.slider_crank().crank_pivot.x());
+        CHECK(g["joints"]["O"][j][1].get<double>() == m.slider_crank().crank_pivot.y());
     }
     check_series("B.x", component(g["joints"]["B"], 0), ref.at("B.x"), 1e-12);
     check_series("B.y", component(g["joints"]["B"], 1), ref.at("B.y"), 1e-12);
     check_series("C.x", component(g["joints"]["C"], 0), ref.at("C.x"), 1e-12);
     check_series("C.y", component(g["joints"]["C"], 1), ref.at("C.y"), 1e-12);
 
-    const Vector2d u = m.slide_unit();
-    CHECK(g["slide"]["point"] == json::array({m.slider_line_point.x(), m.slider_line_point.y()}));
+    const Vector2d u = m.slider_crank().slide_unit();
+    CHECK(g["slide"]["point"] == json::array({m.slider_crank().slider_line_point.x(), m.slider_crank().slider_line_point.y()}));
     CHECK(g["slide"]["direction"][0].get<double>() == Approx(u.x()).margin(1e-15));
     CHECK(g["slide"]["direction"][1].get<double>() == Approx(u.y()).margin(1e-15));
     CHECK(g["links"] == json::parse(R"([{"name": "crank", "joints": ["O", "B"]},
@@ -270,7 +271,7 @@ TEST_CASE("results.json geometry: point masses reproduce each link's mass, centr
           "[solution][geometry]") {
     const Solved& s = solved();
     const Mechanism& m = s.problem.mechanism;
-    const KinematicSweep& k = s.prepared.kinematics;
+    const KinematicSweep& k = s.sweep;
     for (const char* design : {"initial", "balanced"}) {
         INFO(design);
         const DesignVector z = design_vector(s.results[design]["z"].get<std::vector<double>>());
@@ -284,10 +285,10 @@ TEST_CASE("results.json geometry: point masses reproduce each link's mass, centr
         REQUIRE(by_link["crank"].size() == 3);
         REQUIRE(by_link["coupler"].size() == 3);
         REQUIRE(by_link["slider"].size() == 1);
-        CHECK((*by_link["slider"][0])["mass"].get<double>() == m.slider_mass);
+        CHECK((*by_link["slider"][0])["mass"].get<double>() == m.slider_crank().slider_mass);
 
         const std::map<std::string, std::pair<double, double>> link_mass_radius = {
-            {"crank", {m.crank_mass, z(0)}}, {"coupler", {m.coupler_mass, z(3)}}};
+            {"crank", {m.slider_crank().crank_mass, z(0)}}, {"coupler", {m.slider_crank().coupler_mass, z(3)}}};
         for (int j = 0; j < kStates; j += 9) {
             INFO("state " << j);
             const equibal::test::NewtonEuler ne = equibal::test::newton_euler(m, k, j, z);
@@ -327,7 +328,7 @@ TEST_CASE("results.json geometry: the centre of mass is the mass-weighted centre
     for (const char* design : {"initial", "balanced"}) {
         INFO(design);
         const DesignVector z = design_vector(s.results[design]["z"].get<std::vector<double>>());
-        const auto ref = references(m, s.prepared.kinematics, z);
+        const auto ref = references(m, s.sweep, z);
         const json& com = s.results["geometry"][design]["centre_of_mass"];
         const std::vector<double> x = component(com, 0), y = component(com, 1);
         check_series("centre_of_mass.x", x, ref.at("centre_of_mass.x"), 1e-12);
@@ -362,7 +363,7 @@ TEST_CASE("the description names its links, points and joints, with which body a
     CHECK(acts("P") == "ground on slider (prismatic)");
     CHECK(acts("M") == "ground on crank (motor)");
     CHECK(s.links[s.link_index("coupler")].joints == std::vector<std::string>{"B", "C"});
-    CHECK(s.links[s.link_index("coupler")].length == solved().problem.mechanism.coupler_length);
+    CHECK(s.links[s.link_index("coupler")].length == solved().problem.mechanism.slider_crank().coupler_length);
     CHECK(s.point("O").fixed);
     CHECK_FALSE(s.point("C").fixed);
     CHECK_THROWS_AS(s.joint_index("Q"), std::out_of_range);

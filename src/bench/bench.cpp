@@ -17,11 +17,11 @@ const PreparedProblem& paper() {
 // Eq. 8 over 361 states and its exact gradient, as the optimiser calls it (collapsed quadratic form).
 void BM_Objective_Paper(benchmark::State& state) {
     const Problem& problem = paper().problem;
-    const ObjectiveForm form = collapse_objective(paper().model, problem.settings.nu, Scales::of(problem.mechanism));
+    const ObjectiveForm form = collapse_objective(paper().regressor, problem.settings.nu, Scales::of(paper().linkage));
     DesignVector z = problem.design.initial, gradient;
     for (auto _ : state) {
         benchmark::DoNotOptimize(z);
-        benchmark::DoNotOptimize(objective(form, problem.mechanism, z, &gradient));
+        benchmark::DoNotOptimize(objective(form, paper().linkage, z, &gradient));
         benchmark::DoNotOptimize(gradient);
     }
 }
@@ -30,27 +30,26 @@ BENCHMARK(BM_Objective_Paper);
 // The same objective the long way: point masses, Eq. 2 and Davies' solve at each of the 361 states.
 void BM_Objective_Direct_Paper(benchmark::State& state) {
     const PreparedProblem& p = paper();
-    const Mechanism& m = p.problem.mechanism;
     std::vector<Screw> shaking(p.kinematics.size());
     for (auto _ : state) {
         for (int j = 0; j < p.kinematics.size(); ++j)
-            shaking[j] = loads_direct(m, state_at(m, p.kinematics, j), p.problem.design.initial).shaking;
-        benchmark::DoNotOptimize(
-            objective_from_shaking(shaking, p.model.slider_distance, p.problem.settings.nu, Scales::of(m)));
+            shaking[j] = loads_direct(p.linkage, p.kinematics, j, p.problem.design.initial).shaking;
+        benchmark::DoNotOptimize(objective_from_shaking(shaking, p.kinematics.characteristic_length,
+                                                        p.problem.settings.nu, Scales::of(p.linkage)));
     }
 }
 BENCHMARK(BM_Objective_Direct_Paper)->Unit(benchmark::kMicrosecond);
 
 void BM_Kinematics_Paper(benchmark::State& state) {
-    const Mechanism m;
-    for (auto _ : state) benchmark::DoNotOptimize(sweep(m, 361));
+    const LinkageModel m = linkage_model(Mechanism{});
+    for (auto _ : state) benchmark::DoNotOptimize(kinematics(m, 361));
 }
 BENCHMARK(BM_Kinematics_Paper)->Unit(benchmark::kMicrosecond);
 
 // Each link's Eq. 2 regressor at 361 states, summed into the shaking regressor Y, y0.
 void BM_ShakingModel_Paper(benchmark::State& state) {
     const PreparedProblem& p = paper();
-    for (auto _ : state) benchmark::DoNotOptimize(shaking_model(p.problem.mechanism, p.kinematics));
+    for (auto _ : state) benchmark::DoNotOptimize(shaking_model(p.linkage, p.kinematics));
 }
 BENCHMARK(BM_ShakingModel_Paper)->Unit(benchmark::kMicrosecond);
 
@@ -58,14 +57,14 @@ BENCHMARK(BM_ShakingModel_Paper)->Unit(benchmark::kMicrosecond);
 void BM_Collapse_Paper(benchmark::State& state) {
     const PreparedProblem& p = paper();
     for (auto _ : state)
-        benchmark::DoNotOptimize(collapse_objective(p.model, p.problem.settings.nu, Scales::of(p.problem.mechanism)));
+        benchmark::DoNotOptimize(collapse_objective(p.regressor, p.problem.settings.nu, Scales::of(p.linkage)));
 }
 BENCHMARK(BM_Collapse_Paper)->Unit(benchmark::kMicrosecond);
 
 void BM_MultiStart_Paper(benchmark::State& state) {
     const Problem& problem = paper().problem;
-    const ObjectiveForm form = collapse_objective(paper().model, problem.settings.nu, Scales::of(problem.mechanism));
-    for (auto _ : state) benchmark::DoNotOptimize(optimize(form, problem.mechanism, problem.design));
+    const ObjectiveForm form = collapse_objective(paper().regressor, problem.settings.nu, Scales::of(paper().linkage));
+    for (auto _ : state) benchmark::DoNotOptimize(optimize(form, paper().linkage, problem.design));
 }
 BENCHMARK(BM_MultiStart_Paper)->Unit(benchmark::kMicrosecond);
 

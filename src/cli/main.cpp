@@ -327,7 +327,7 @@ int run_sweep(const SweepOptions& options) {
     std::vector<io::OutputFile> files = output_files(
         render::render_all({render::pareto_figure(front, file_optimum)}, {}, render::kDefaultDpi, creator()));
     files.insert(files.begin(),
-                 {"pareto.csv", io::pareto_csv(front, std::vector<std::string>(kDesignNames.begin(), kDesignNames.end()))});
+                 {"pareto.csv", io::pareto_csv(front, design_variable_names(problem.mechanism))});
     io::write_files(folder, files);
     print_written(folder, files);
     return 0;

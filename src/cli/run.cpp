@@ -43,19 +43,6 @@ string source_label(const string& file) {
     return file == "-" ? "standard input" : io::escaped_path(file);  // valid UTF-8 whatever the file's name
 }
 
-// The paper's case whatever the file's name or the triangles' orientation (which changes no result): then
-// the report shows the paper's reported values beside ours.
-bool is_paper_case(const Problem& p) {
-    const Problem paper = io::paper_problem();
-    const Mechanism &a = p.mechanism, &b = paper.mechanism;
-    return a.crank_length == b.crank_length && a.coupler_length == b.coupler_length && a.crank_pivot == b.crank_pivot &&
-           a.slider_line_point == b.slider_line_point && a.slide_unit().isApprox(b.slide_unit(), 1e-15) &&
-           a.speed_rpm == b.speed_rpm && a.crank_mass == b.crank_mass && a.coupler_mass == b.coupler_mass &&
-           a.slider_mass == b.slider_mass && p.design.initial == paper.design.initial &&
-           p.design.lower == paper.design.lower && p.design.upper == paper.design.upper &&
-           p.settings.nu == paper.settings.nu && p.settings.states == paper.settings.states;
-}
-
 string size_text(std::size_t bytes) {
     if (bytes >= 1000 * 1000) return fmt::format("{:.1f} MB", static_cast<double>(bytes) / 1e6);
     if (bytes >= 1000) return fmt::format("{:.0f} kB", static_cast<double>(bytes) / 1e3);
@@ -226,7 +213,7 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     files.push_back({"results.json", io::results_json(solution)});
     files.push_back({"curves.csv", io::curves_csv(solution)});
     files.push_back(
-        {"pareto.csv", io::pareto_csv(front, std::vector<string>(kDesignNames.begin(), kDesignNames.end()))});
+        {"pareto.csv", io::pareto_csv(front, design_variable_names(problem.mechanism))});
 
     // figures: everything `plot` and `sweep` draw, in every format
     std::vector<render::Figure> figures;
@@ -264,7 +251,7 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         inputs.front = &front;
         inputs.input_label = summary.source;
         inputs.input_text = input_text;
-        inputs.paper_case = is_paper_case(problem);
+        inputs.paper_case = io::is_paper_case(problem);
         inputs.version = EQUIBAL_VERSION;
         if (options.animation) inputs.animation = animation_info();
         const render::Report report = render::build_report(inputs);

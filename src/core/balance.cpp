@@ -20,8 +20,10 @@ double peak(const std::vector<double>& curve) { return stats_of(curve).peak; }
 double objective_of(const Curves& c, double nu) { return objective_from_coefficients(c.coefficients, nu); }
 
 // The changes of the three peaks with the description's scales (describe.cpp): the longest link for L.
-std::array<Change, 3> peak_changes(const Peaks& initial, const Peaks& balanced, const Mechanism& m) {
-    const RoundingScales s = rounding_scales(m.total_mass(), std::max(m.crank_length, m.coupler_length), m.omega());
+std::array<Change, 3> peak_changes(const Peaks& initial, const Peaks& balanced, const LinkageModel& m) {
+    double longest = 0.0;
+    for (const BodyModel& body : m.bodies) longest = std::max(longest, body.length);
+    const RoundingScales s = rounding_scales(m.total_mass, longest, m.omega);
     return {change_of(initial.torque, balanced.torque, s.torque), change_of(initial.force_x, balanced.force_x, s.force),
             change_of(initial.force_y, balanced.force_y, s.force)};
 }
@@ -31,10 +33,10 @@ Peaks reductions(const std::array<Change, 3>& c) { return {c[0].reduction(), c[1
 }  // namespace
 
 PreparedProblem prepare(const Problem& problem) {
-    KinematicSweep kinematics = sweep(problem.mechanism, problem.settings.states);
-    ShakingModel model = shaking_model(problem.mechanism, kinematics);
-    std::vector<DimensionlessState> coefficients = kinematic_coefficients(problem.mechanism, kinematics);
-    return {problem, std::move(kinematics), std::move(model), std::move(coefficients)};
+    LinkageModel linkage = linkage_model(problem.mechanism);
+    KinematicData data = kinematics(linkage, problem.settings.states);
+    ShakingModel regressor = shaking_model(linkage, data);
+    return {problem, std::move(linkage), std::move(data), std::move(regressor)};
 }
 
 namespace {
@@ -42,13 +44,12 @@ namespace {
 // The curves of N designs, from one pass over the states (one Davies solve per state serves all N).
 template <std::size_t N>
 std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<DesignVector, N>& z) {
-    const Mechanism& m = p.problem.mechanism;
-    const Scales scales = Scales::of(m);
-    const int n = p.model.size();
+    const Scales scales = Scales::of(p.linkage);
+    const int n = p.regressor.size();
     std::array<InertialParameters, N> pi;
     std::array<Curves, N> curves;
     for (std::size_t d = 0; d < N; ++d) {
-        pi[d] = inertial_parameters(m, z[d]);
+        pi[d] = inertial_parameters(p.linkage, z[d]);
         Curves& c = curves[d];
         for (auto* v : {&c.torque, &c.force_x, &c.force_y, &c.motor_torque}) v->reserve(n);
         c.joint_actions.reserve(n);
@@ -56,7 +57,7 @@ std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<Desig
     }
     std::array<double, N> sum_force{}, sum_torque{};
     for (int j = 0; j < n; ++j) {
-        const std::array<Loads, N> loads = p.model.loads(j, pi);
+        const std::array<Loads, N> loads = p.regressor.loads(j, pi);
         for (std::size_t d = 0; d < N; ++d) {
             Curves& c = curves[d];
             c.torque.push_back(loads[d].shaking(0));
@@ -64,9 +65,9 @@ std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<Desig
             c.force_y.push_back(loads[d].shaking(2));
             c.motor_torque.push_back(loads[d].motor_torque);
             c.joint_actions.push_back(loads[d].joint_actions);
-            DimensionlessState coefficients = p.kinematic_coefficients[j];
-            coefficients.Pi4 = force_coefficient(loads[d].shaking, p.model.slider_distance[j], scales);
-            coefficients.Pi5 = torque_coefficient(loads[d].shaking, p.model.slider_distance[j], scales);
+            DimensionlessState coefficients = p.kinematics.kinematic_groups[j];
+            coefficients.Pi4 = force_coefficient(loads[d].shaking, p.kinematics.characteristic_length[j], scales);
+            coefficients.Pi5 = torque_coefficient(loads[d].shaking, p.kinematics.characteristic_length[j], scales);
             c.coefficients.push_back(coefficients);
             sum_force[d] += coefficients.Pi4 * coefficients.Pi4;
             sum_torque[d] += coefficients.Pi5 * coefficients.Pi5;
@@ -90,15 +91,14 @@ std::array<Curves, 2> curves_at(const PreparedProblem& p, const DesignVector& a,
 }
 
 BalancingResult balance(const PreparedProblem& p, double nu) {
-    const Mechanism& m = p.problem.mechanism;
     const DesignSpace& space = p.problem.design;
-    const ObjectiveForm form = collapse_objective(p.model, nu, Scales::of(m));
-    const Optimum optimum = optimize(form, m, space);
+    const ObjectiveForm form = collapse_objective(p.regressor, nu, Scales::of(p.linkage));
+    const Optimum optimum = optimize(form, p.linkage, space);
 
     BalancingResult r;
     r.nu = nu;
-    r.crank_angle_deg.reserve(p.model.size());
-    for (double phi : p.model.crank_angle) r.crank_angle_deg.push_back(phi * 180.0 / std::numbers::pi);
+    r.crank_angle_deg.reserve(p.regressor.size());
+    for (double phi : p.kinematics.crank_angle) r.crank_angle_deg.push_back(phi * 180.0 / std::numbers::pi);
     r.z_initial = space.initial;
     r.z_balanced = optimum.z;
     auto [initial, balanced] = curves_at(p, space.initial, optimum.z);
@@ -108,7 +108,7 @@ BalancingResult balance(const PreparedProblem& p, double nu) {
     r.objective_balanced = objective_of(r.balanced, nu);
     // 100 (1 - balanced / initial) by the summary's one rule (summary.hpp): 0 where both peaks are rounding,
     // NaN where only the initial one is.
-    r.reduction_percent = reductions(peak_changes(r.initial.peak, r.balanced.peak, m));
+    r.reduction_percent = reductions(peak_changes(r.initial.peak, r.balanced.peak, p.linkage));
     r.no_effect = optimum.no_effect;
     r.optimizer = optimum.report;
     return r;
@@ -122,10 +122,10 @@ std::vector<ParetoPoint> pareto_front(const PreparedProblem& p, int nu_steps) {
     const Curves initial = curves_at(p, p.problem.design.initial);
     for (int k = 0; k < nu_steps; ++k) {
         const double nu = nu_steps == 1 ? p.problem.settings.nu : static_cast<double>(k) / (nu_steps - 1);
-        const ObjectiveForm form = collapse_objective(p.model, nu, Scales::of(p.problem.mechanism));
-        const Optimum optimum = optimize(form, p.problem.mechanism, p.problem.design);
+        const ObjectiveForm form = collapse_objective(p.regressor, nu, Scales::of(p.linkage));
+        const Optimum optimum = optimize(form, p.linkage, p.problem.design);
         const Curves balanced = curves_at(p, optimum.z);
-        const std::array<Change, 3> changes = peak_changes(initial.peak, balanced.peak, p.problem.mechanism);
+        const std::array<Change, 3> changes = peak_changes(initial.peak, balanced.peak, p.linkage);
         front.push_back({nu, objective_of(balanced, nu), balanced.rms_force_coefficient, balanced.rms_torque_coefficient,
                          changes[0], changes[1], changes[2], reductions(changes),
                          std::vector<double>(optimum.z.data(), optimum.z.data() + optimum.z.size())});

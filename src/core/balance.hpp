@@ -6,6 +6,7 @@
 
 #include "dynamics.hpp"
 #include "mechanism.hpp"
+#include "model.hpp"
 #include "objective.hpp"
 #include "optimize.hpp"
 #include "values.hpp"
@@ -36,9 +37,9 @@ struct BalancingResult {
 // The pieces that do not depend on nu or z, built once per mechanism.
 struct PreparedProblem {
     Problem problem;
-    KinematicSweep kinematics;
-    ShakingModel model;
-    std::vector<DimensionlessState> kinematic_coefficients;  // Pi1..Pi3 per state (Pi4 = Pi5 = 0 here)
+    LinkageModel linkage;     // the model every stage loops over
+    KinematicData kinematics; // every point's motion per state, and Pi1..Pi3
+    ShakingModel regressor;   // the loads as linear functions of the inertial parameters
 };
 PreparedProblem prepare(const Problem& problem);
 

@@ -46,6 +46,7 @@ class CouplingNetwork {
 public:
     // Body 0 is the ground. The network must be statically determinate: 3 (bodies - 1) unknowns.
     CouplingNetwork(int bodies, std::vector<Coupling> couplings);
+    CouplingNetwork() = default;  // no bodies: a placeholder until a linkage model assigns its network
 
     int bodies() const { return bodies_; }
     int cuts() const { return bodies_ - 1; }  // one cut around each moving body
@@ -66,7 +67,7 @@ public:
     Screw coupling_action(int coupling, const NetworkPose& pose, const Eigen::Ref<const Eigen::VectorXd>& psi) const;
 
 private:
-    int bodies_;
+    int bodies_ = 0;
     std::vector<Coupling> couplings_;
     std::vector<int> first_unknown_;
     int unknowns_ = 0;

@@ -1,7 +1,8 @@
 #pragma once
 // Kinematics in natural coordinates (Eq. 3-4). A linkage is a set of constraints Phi(q) = 0 plus a driving
-// coordinate turned at constant speed; the solver below knows nothing else about it, so another planar
-// linkage (a four-bar) is a new constraint class, not new solver code.
+// coordinate turned at constant speed; the solver below knows nothing else about it, so each planar linkage
+// is a constraint class (the slider-crank's and the four-bar's below), not new solver code. Their sweeps feed
+// the linkage model's KinematicData (core/model.hpp); nothing after it sees q.
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -25,7 +26,7 @@ public:
     using Residual = Eigen::Matrix<double, kConstraints, 1>;
     using Jacobian = Eigen::Matrix<double, kConstraints, kCoordinates>;
 
-    explicit SliderCrankLinkage(const Mechanism& mechanism);
+    explicit SliderCrankLinkage(const SliderCrank& linkage);
 
     // Phi (Eq. 3) and Phi_q at q; the second form gives Phi_q alone.
     void evaluate(const Coordinates& q, Residual& Phi, Jacobian& Phi_q) const;
@@ -51,6 +52,37 @@ private:
     Vector2d O_, A_, u_;
     mutable double cached_phi_ = std::numeric_limits<double>::quiet_NaN();
     mutable Vector2d cached_direction_;
+};
+
+// Eq. 3 for the four-bar, q = [xB, yB, xC, yC, phi]: |BC| = l2, |DC| = l3 and B on the crank circle.
+class FourBarLinkage {
+public:
+    static constexpr int kCoordinates = 5;
+    static constexpr int kConstraints = 4;
+    static constexpr int kDriver = 4;
+    using Coordinates = Eigen::Matrix<double, kCoordinates, 1>;
+    using Residual = Eigen::Matrix<double, kConstraints, 1>;
+    using Jacobian = Eigen::Matrix<double, kConstraints, kCoordinates>;
+
+    explicit FourBarLinkage(const FourBar& linkage);
+
+    void evaluate(const Coordinates& q, Residual& Phi, Jacobian& Phi_q) const;
+    void evaluate(const Coordinates& q, Jacobian& Phi_q) const;
+    Residual jacobian_rate_times_velocity(const Coordinates& q, const Coordinates& dq) const;
+    // The closed-form position at crank angle phi in the linkage's assembly: C where the circles about B
+    // (radius l2) and D (radius l3) meet, on the assembly's side of the line from B to D.
+    Coordinates initial_guess(double phi) const;
+    // +1 with C to the left of the directed line from B to D (open), -1 to its right (crossed).
+    int assembly(const Coordinates& q) const { return cross(D_ - B(q), C(q) - B(q)) >= 0.0 ? 1 : -1; }
+    double length_scale() const { return l1_ + l2_ + l3_; }
+
+    static Vector2d B(const Coordinates& q) { return q.segment<2>(0); }
+    static Vector2d C(const Coordinates& q) { return q.segment<2>(2); }
+
+private:
+    double l1_, l2_, l3_;
+    Vector2d O_, D_;
+    int side_;  // +1 open, -1 crossed
 };
 
 // q, dq, ddq at every state of one crank turn at constant speed.
@@ -157,6 +189,7 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
     return out;
 }
 
+// The sweep of a mechanism's linkage (either kind: both have q = [xB, yB, xC, yC, phi]).
 KinematicSweep sweep(const Mechanism& mechanism, int states);
 
 }  // namespace equibal

@@ -1,18 +1,68 @@
 #include "mechanism.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace equibal {
 
 double Mechanism::omega() const { return speed_rpm * 2.0 * std::numbers::pi / 60.0; }
 
-double Mechanism::total_mass() const { return crank_mass + coupler_mass + slider_mass; }
+double Mechanism::total_mass() const {
+    if (is_four_bar()) {
+        const FourBar& f = four_bar();
+        return f.crank_mass + f.coupler_mass + f.rocker_mass;
+    }
+    const SliderCrank& s = slider_crank();
+    return s.crank_mass + s.coupler_mass + s.slider_mass;
+}
 
-Vector2d Mechanism::slide_unit() const { return slider_line_direction.normalized(); }
+int design_size(const Mechanism& mechanism) { return mechanism.is_four_bar() ? 9 : 6; }
 
-std::array<DesignedLink, kDesignedLinks> designed_links(const Mechanism& m) {
-    return {DesignedLink{kCrankBlock, m.crank_mass, m.crank_length},
-            DesignedLink{kCouplerBlock, m.coupler_mass, m.coupler_length}};
+std::string design_variable_name(int i) {
+    static constexpr const char* kSymbols[] = {"r", "xC", "yC"};
+    return kSymbols[i % 3] + std::to_string(i / 3 + 1);
+}
+
+std::vector<std::string> design_variable_names(const Mechanism& mechanism) {
+    std::vector<std::string> names;
+    for (int i = 0; i < design_size(mechanism); ++i) names.push_back(design_variable_name(i));
+    return names;
+}
+
+Vector2d SliderCrank::slide_unit() const { return slider_line_direction.normalized(); }
+
+namespace {
+
+// The range of |D - B| over the turn and the range in which the dyad closes.
+struct Ranges {
+    double reach_low, reach_high;  // |l0 - l1|, l0 + l1
+    double close_low, close_high;  // |l2 - l3|, l2 + l3
+};
+Ranges ranges_of(const FourBar& f) {
+    const double l0 = f.ground_length();
+    return {std::abs(l0 - f.crank_length), l0 + f.crank_length, std::abs(f.coupler_length - f.rocker_length),
+            f.coupler_length + f.rocker_length};
+}
+
+}  // namespace
+
+double toggle_margin(const FourBar& f) {
+    const Ranges r = ranges_of(f);
+    return std::min(r.reach_low - r.close_low, r.close_high - r.reach_high) / r.close_high;
+}
+
+FourBarMobility mobility(const FourBar& f) {
+    const Ranges r = ranges_of(f);
+    if (r.reach_low > r.close_low && r.reach_high < r.close_high) return FourBarMobility::CrankTurns;
+    // Grashof's sum s + l against p + q, to the lengths' rounding.
+    double lengths[] = {f.ground_length(), f.crank_length, f.coupler_length, f.rocker_length};
+    std::sort(std::begin(lengths), std::end(lengths));
+    const double s_plus_l = lengths[0] + lengths[3], p_plus_q = lengths[1] + lengths[2];
+    const double rounding = 1e-12 * s_plus_l;
+    if (s_plus_l > p_plus_q + rounding) return FourBarMobility::NonGrashof;
+    if (s_plus_l >= p_plus_q - rounding) return FourBarMobility::ChangePoint;
+    return FourBarMobility::CrankRocks;
 }
 
 }  // namespace equibal

@@ -6,28 +6,25 @@
 #include <Eigen/Core>
 
 #include "dynamics.hpp"
-#include "kinematics.hpp"
-#include "mechanism.hpp"
+#include "model.hpp"
 #include "values.hpp"
 
 namespace equibal {
 
 // The repeating variables of the Buckingham-pi analysis: m (total moving mass), omega; x is per state.
 struct Scales {
-    double mass;   // m = m1 + m2 + m3 [kg]
+    double mass;   // m, every moving body's mass [kg]
     double omega;  // [rad/s]
-    static Scales of(const Mechanism& m) { return {m.total_mass(), m.omega()}; }
+    static Scales of(const LinkageModel& m) { return {m.total_mass, m.omega}; }
 };
 
-DimensionlessState dimensionless(const Mechanism& mechanism, const KinematicSweep& kinematics, int j,
-                                 const Screw& shaking);
-// Pi1..Pi3 at every state (Pi4 = Pi5 = 0): they depend on the kinematics alone.
-std::vector<DimensionlessState> kinematic_coefficients(const Mechanism& mechanism, const KinematicSweep& kinematics);
+// Pi1..Pi5 at state j for that state's shaking screw: the kinematic groups of the data, Eq. 6 and Eq. 7.
+DimensionlessState dimensionless(const LinkageModel& model, const KinematicData& data, int j, const Screw& shaking);
 // The scales of Eq. 6 and Eq. 7 at a state where the characteristic length is x [m]: m x omega^2 [N] and
 // m x^2 omega^2 [N m].
 inline double force_scale(double x, const Scales& s) { return s.mass * x * s.omega * s.omega; }
 inline double torque_scale(double x, const Scales& s) { return s.mass * x * x * s.omega * s.omega; }
-// Eq. 6 and Eq. 7 for one state's shaking screw, x = |OC| at that state.
+// Eq. 6 and Eq. 7 for one state's shaking screw, x the characteristic length at that state.
 inline double force_coefficient(const Screw& shaking, double x, const Scales& s) {
     return shaking.tail<2>().norm() / force_scale(x, s);
 }
@@ -41,16 +38,16 @@ inline double torque_weight(double nu) { return nu; }
 double objective_from_coefficients(std::span<const DimensionlessState> states, double nu);
 
 // The same weights on the shaking screw at one state: f_j = s^T diag(w_tau, w_F, w_F) s.
-Eigen::Vector3d state_weights(double nu, const Scales& scales, double slider_distance);
+Eigen::Vector3d state_weights(double nu, const Scales& scales, double characteristic_length);
 
 // Eq. 8 summed state by state from the shaking screws.
-double objective_from_shaking(std::span<const Screw> shaking, std::span<const double> slider_distance, double nu,
+double objective_from_shaking(std::span<const Screw> shaking, std::span<const double> characteristic_length, double nu,
                               const Scales& scales);
 
 // With shaking_j = Y_j pi + y0_j, Eq. 8 collapses to f = pi^T H pi + 2 g^T pi + c, built once.
 struct ObjectiveForm {
-    Eigen::Matrix<double, 6, 6> H;
-    Eigen::Matrix<double, 6, 1> g;
+    DesignMatrix H;
+    InertialParameters g;
     double c;
     // f at pi, and df/dpi = 2 (H pi + g) where asked: the one evaluation of the form.
     double operator()(const InertialParameters& pi, InertialParameters* gradient = nullptr) const {
@@ -62,7 +59,7 @@ struct ObjectiveForm {
 ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Scales& scales);
 
 // f(z) and, where asked, its exact gradient df/dz.
-double objective(const ObjectiveForm& form, const Mechanism& mechanism, const DesignVector& z,
+double objective(const ObjectiveForm& form, const LinkageModel& model, const DesignVector& z,
                  DesignVector* gradient = nullptr);
 
 }  // namespace equibal

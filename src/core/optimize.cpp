@@ -60,10 +60,9 @@ std::string fmt_number(const std::string& text, double value) {
     return text + buffer;
 }
 
-// Whether z(i) is a radius: the first variable of a designed link's block.
-bool is_radius(const Mechanism& m, int i) {
-    const auto links = designed_links(m);
-    return std::any_of(links.begin(), links.end(), [i](const DesignedLink& link) { return link.block == i; });
+// Whether z(i) is a radius: the first variable of a designed body's block.
+bool is_radius(const LinkageModel& m, int i) {
+    return m.design[static_cast<std::size_t>(i)].quantity == DesignVariable::Quantity::Radius;
 }
 
 // The first `count` primes: one Halton base per free variable, however many there are.
@@ -74,9 +73,9 @@ std::vector<int> first_primes(std::size_t count) {
     return primes;
 }
 
-// At most 6 free variables: Eigen's fixed-capacity types, no allocation in the Newton polish.
-using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kDesignSize, kDesignSize>;
-using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kDesignSize, 1>;
+// At most kMaxDesignSize free variables: Eigen's fixed-capacity types, no allocation in the Newton polish.
+using SmallMatrix = DesignMatrix;
+using SmallVector = DesignVector;
 
 // The NLopt handle, destroyed on every path out of optimize(), exceptions included.
 using OptimizerHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, decltype(&nlopt_destroy)>;
@@ -89,7 +88,7 @@ using OptimizerHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, declty
 // spurious stationary point that r = 0 is in z (df/dr = 2 r df/ds vanishes there whatever df/ds is).
 struct Search {
     const ObjectiveForm& form;
-    const Mechanism& mechanism;
+    const LinkageModel& model;
     double length;           // L [m]
     double objective_scale;  // F
     std::vector<int> free;   // indices in z of the free variables
@@ -118,10 +117,10 @@ struct Search {
     double evaluate(const double* w, double* grad) {
         to_z(w);
         InertialParameters dfdpi;
-        const double f = form(inertial_parameters(mechanism, z), grad ? &dfdpi : nullptr) / objective_scale;
+        const double f = form(inertial_parameters(model, z), grad ? &dfdpi : nullptr) / objective_scale;
         if (grad) {
             // d pi / d w: d pi / d z with each radius column taken per s = r^2, times dz/dw.
-            const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(mechanism, z, RadiusVariable::Squared);
+            const DesignMatrix J = inertial_parameters_jacobian(model, z, RadiusVariable::Squared);
             for (std::size_t k = 0; k < free.size(); ++k)
                 grad[k] = J.col(free[k]).dot(dfdpi) * unit(k) / objective_scale;
         }
@@ -136,12 +135,14 @@ struct Search {
         hessian.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
         to_z(w);
         InertialParameters dfdpi;
-        const double f = form(inertial_parameters(mechanism, z), &dfdpi) / objective_scale;
-        const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(mechanism, z, RadiusVariable::Squared);
-        Eigen::Matrix<double, 6, 6> full = J.transpose() * (2.0 * form.H) * J;
-        for (const DesignedLink& link : designed_links(mechanism)) {
-            full(link.block + 1, link.block + 1) += 2.0 * link.mass * dfdpi(link.block + 2);
-            full(link.block + 2, link.block + 2) += 2.0 * link.mass * dfdpi(link.block + 2);
+        const double f = form(inertial_parameters(model, z), &dfdpi) / objective_scale;
+        const DesignMatrix J = inertial_parameters_jacobian(model, z, RadiusVariable::Squared);
+        DesignMatrix full = J.transpose() * (2.0 * form.H) * J;
+        for (const BodyModel& body : model.bodies) {
+            if (!body.designed()) continue;
+            const int b = body.design_block;
+            full(b + 1, b + 1) += 2.0 * body.mass * dfdpi(b + 2);
+            full(b + 2, b + 2) += 2.0 * body.mass * dfdpi(b + 2);
         }
         for (std::size_t a = 0; a < n; ++a) {
             const auto i = static_cast<Eigen::Index>(a);
@@ -220,12 +221,13 @@ int polish(Search& search, const std::vector<double>& lower, const std::vector<d
     for (; steps < 50; ++steps) {
         const double norm = projected_norm(w, gradient.data());
         if (!(norm > kPolishedGradient)) break;
-        // The Newton system on the free set, padded to 6 x 6: a held or absent variable gets a unit row and
-        // column and a zero gradient, so that it does not move.
-        using Square = Eigen::Matrix<double, kDesignSize, kDesignSize>;
-        Square system = Square::Identity();
-        Eigen::Matrix<double, kDesignSize, 1> g = Eigen::Matrix<double, kDesignSize, 1>::Zero();
-        std::array<bool, kDesignSize> moving{};
+        // The Newton system on the free variables: a held one gets a unit row and column and a zero gradient,
+        // so that it does not move.
+        using Square = DesignMatrix;
+        const auto size = static_cast<Eigen::Index>(n);
+        Square system = Square::Identity(size, size);
+        DesignVector g = DesignVector::Zero(size);
+        std::array<bool, kMaxDesignSize> moving{};
         for (std::size_t k = 0; k < n; ++k) {
             const auto i = static_cast<Eigen::Index>(k);
             const bool held = (on_bound(w[k], lower[k]) && gradient(i) >= 0.0) ||
@@ -243,7 +245,7 @@ int polish(Search& search, const std::vector<double>& lower, const std::vector<d
         }
         // Where the Hessian is clearly positive definite (the usual case near an optimum), its LDL^T; else its
         // eigenvalues in absolute value, with flat directions (below 1e-12 of the largest) left alone.
-        Eigen::Matrix<double, kDesignSize, 1> direction;
+        DesignVector direction;
         const Eigen::LDLT<Square> ldlt(system);
         const auto pivots = ldlt.vectorD();
         if (ldlt.info() == Eigen::Success && pivots.minCoeff() > 1e-10 * pivots.maxCoeff()) {
@@ -252,8 +254,8 @@ int polish(Search& search, const std::vector<double>& lower, const std::vector<d
             const Eigen::SelfAdjointEigenSolver<Square> eigen(system);
             const auto& lambda = eigen.eigenvalues();
             const double largest = lambda.cwiseAbs().maxCoeff();
-            Eigen::Matrix<double, kDesignSize, 1> coefficients = eigen.eigenvectors().transpose() * g;
-            for (Eigen::Index a = 0; a < kDesignSize; ++a)
+            DesignVector coefficients = eigen.eigenvectors().transpose() * g;
+            for (Eigen::Index a = 0; a < size; ++a)
                 coefficients(a) = std::abs(lambda(a)) > 1e-12 * largest ? -coefficients(a) / std::abs(lambda(a)) : 0.0;
             direction = eigen.eigenvectors() * coefficients / largest_diagonal;
         }
@@ -282,17 +284,20 @@ int polish(Search& search, const std::vector<double>& lower, const std::vector<d
 
 }  // namespace
 
-std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& m) {
+std::vector<int> variables_without_effect(const ObjectiveForm& form, const LinkageModel& m) {
     // Compare the diagonal of H in dimensionless parameters: pi_x, pi_y scaled by m l, pi_3 by m l^2.
-    Eigen::Matrix<double, 6, 1> scale;
-    for (const DesignedLink& link : designed_links(m))
-        scale.segment<3>(link.block) << link.mass * link.length, link.mass * link.length, link.mass * link.length * link.length;
-    const Eigen::Matrix<double, 6, 1> influence = form.H.diagonal().cwiseProduct(scale.cwiseAbs2());
+    DesignVector scale(m.design_size());
+    for (const BodyModel& body : m.bodies)
+        if (body.designed())
+            scale.segment<3>(body.design_block) << body.mass * body.length, body.mass * body.length,
+                body.mass * body.length * body.length;
+    const DesignVector influence = form.H.diagonal().cwiseProduct(scale.cwiseAbs2());
     const double tolerance = 1e-12 * influence.maxCoeff();
     auto negligible = [&](int k) { return !(influence(k) > tolerance); };
     std::vector<int> none;
-    for (const DesignedLink& link : designed_links(m)) {
-        const int block = link.block;
+    for (const BodyModel& body : m.bodies) {
+        if (!body.designed()) continue;
+        const int block = body.design_block;
         // z block (r, xC, yC) feeds pi (., ., pi_3), (pi_x, ., pi_3), (., pi_y, pi_3).
         const bool moment_free = negligible(block + 2);
         if (moment_free) none.push_back(block);
@@ -302,21 +307,23 @@ std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mecha
     return none;
 }
 
-int flat_directions(const ObjectiveForm& form, const Mechanism& m, const DesignSpace& space, const DesignVector& z,
+int flat_directions(const ObjectiveForm& form, const LinkageModel& m, const DesignSpace& space, const DesignVector& z,
                     const std::vector<int>& free_variables) {
     // The Hessian of f in w = (s = r^2, xC, yC) per link: J^T (2 H) J plus the curvature of pi_3 = m (s + x^2
     // + y^2), 2 m in x and y, times df/dpi_3. Scaled by l^2 for s and l for x, y, so that it is dimensionless.
     InertialParameters dfdpi;
     form(inertial_parameters(m, z), &dfdpi);
-    const Eigen::Matrix<double, 6, 6> J = inertial_parameters_jacobian(m, z, RadiusVariable::Squared);
-    Eigen::Matrix<double, 6, 6> curvature = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> scale;
-    for (const DesignedLink& link : designed_links(m)) {
-        const int b = link.block;
-        curvature(b + 1, b + 1) = curvature(b + 2, b + 2) = 2 * link.mass * dfdpi(b + 2);
-        scale.segment<3>(b) << link.length * link.length, link.length, link.length;
+    const DesignMatrix J = inertial_parameters_jacobian(m, z, RadiusVariable::Squared);
+    const auto size = z.size();
+    DesignMatrix curvature = DesignMatrix::Zero(size, size);
+    DesignVector scale(size);
+    for (const BodyModel& body : m.bodies) {
+        if (!body.designed()) continue;
+        const int b = body.design_block;
+        curvature(b + 1, b + 1) = curvature(b + 2, b + 2) = 2 * body.mass * dfdpi(b + 2);
+        scale.segment<3>(b) << body.length * body.length, body.length, body.length;
     }
-    const Eigen::Matrix<double, 6, 6> hessian =
+    const DesignMatrix hessian =
         scale.asDiagonal() * (J.transpose() * (2.0 * form.H) * J + curvature) * scale.asDiagonal();
 
     std::vector<int> inside;  // the free variables strictly inside their bounds
@@ -347,23 +354,27 @@ double projected_gradient_norm(const DesignVector& gradient, const DesignVector&
     return std::sqrt(sum);
 }
 
-Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
+Optimum optimize(const ObjectiveForm& form, const LinkageModel& model, const DesignSpace& space,
                  const OptimizeOptions& options) {
     const auto started = std::chrono::steady_clock::now();
-    const double f_initial = objective(form, mechanism, space.initial);
+    const double f_initial = objective(form, model, space.initial);
     if (!std::isfinite(f_initial))  // the input checks keep every accepted mechanism away from this
         throw std::runtime_error("the objective (Eq. 8) at the initial design is not finite: " +
                                  std::to_string(f_initial));
-    Optimum best{space.initial, f_initial, variables_without_effect(form, mechanism), {}};
+    Optimum best{space.initial, f_initial, variables_without_effect(form, model), {}};
     best.report.status = "z0";
 
-    const double length = mechanism.coupler_length;
+    const double length = model.design_length;
     // f >= 0; with f(z0) = 0 z0 is optimal already, and any positive scale serves.
-    Search search{form,    mechanism, length, f_initial > 0.0 ? f_initial : 1.0,
+    Search search{form,    model,     length, f_initial > 0.0 ? f_initial : 1.0,
                   {},      {},        nullptr, space.initial,
                   0,       nullptr,   {},      std::numeric_limits<double>::infinity()};
     int fixed_by_bounds = 0;
-    for (int i = 0; i < kDesignSize; ++i) {
+    if (space.initial.size() != model.design_size() || space.lower.size() != model.design_size() ||
+        space.upper.size() != model.design_size())
+        throw std::invalid_argument("the design space has " + std::to_string(space.initial.size()) +
+                                    " variables; the linkage has " + std::to_string(model.design_size()));
+    for (int i = 0; i < model.design_size(); ++i) {
         const bool no_effect = std::find(best.no_effect.begin(), best.no_effect.end(), i) != best.no_effect.end();
         if (no_effect) continue;
         if (!(space.lower(i) < space.upper(i))) {
@@ -371,7 +382,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
             continue;
         }
         search.free.push_back(i);
-        search.radius.push_back(is_radius(mechanism, i));
+        search.radius.push_back(is_radius(model, i));
     }
     const unsigned n = static_cast<unsigned>(search.free.size());
 
@@ -386,7 +397,7 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
     auto radius_at_upper_bound = [&](const std::vector<double>& w) -> std::string {
         for (unsigned k = 0; k < n; ++k)
             if (search.radius[k] && on_bound(w[k], upper[k]))
-                return std::string(kDesignNames[static_cast<std::size_t>(search.free[k])]);
+                return model.design[static_cast<std::size_t>(search.free[k])].name;
         return "";
     };
     // |P grad (f / F)| in w: components pushing against an active bound are dropped.
@@ -503,15 +514,15 @@ Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const De
     }
 
     DesignVector gradient;
-    best.objective = objective(form, mechanism, best.z, &gradient);
+    best.objective = objective(form, model, best.z, &gradient);
     if (!(best.objective <= f_initial)) {  // rounding of w -> z: z0 itself is then the better answer
         best.z = space.initial;
-        best.objective = objective(form, mechanism, best.z, &gradient);
+        best.objective = objective(form, model, best.z, &gradient);
     }
     best.report.evaluations = search.evaluations;
     best.report.objective = best.objective;
     best.report.projected_gradient_norm = projected_gradient_norm(gradient, best.z, space, search.free);
-    best.report.flat_directions = flat_directions(form, mechanism, space, best.z, search.free);
+    best.report.flat_directions = flat_directions(form, model, space, best.z, search.free);
     best.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return best;
 }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "mechanism.hpp"
+#include "model.hpp"
 #include "objective.hpp"
 #include "values.hpp"
 
@@ -17,8 +18,8 @@ struct Optimum {
 };
 
 // The design variables on which f does not depend at all: their inertial parameters have a zero column in
-// the collapsed quadratic form (at constant crank speed the crank's radius r1; with nu = 0 both radii).
-std::vector<int> variables_without_effect(const ObjectiveForm& form, const Mechanism& mechanism);
+// the collapsed quadratic form (at constant crank speed the crank's radius r1; with nu = 0 every radius).
+std::vector<int> variables_without_effect(const ObjectiveForm& form, const LinkageModel& model);
 
 // In dimensionless variables (each radius as s = r^2, lengths in coupler lengths, f over f(z0)): the run from
 // z0, then a projected Newton polish with the exact Hessian, to rounding. Only when the result cannot be
@@ -30,13 +31,13 @@ struct OptimizeOptions {
     double explore_xtol = 1e-4;  // relative step tolerance of those starts
 };
 
-Optimum optimize(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
+Optimum optimize(const ObjectiveForm& form, const LinkageModel& model, const DesignSpace& space,
                  const OptimizeOptions& options = {});
 
 // The number of independent directions, among the free variables strictly inside their bounds, along which
 // f is flat to second order at z (Hessian eigenvalues below 1e-9 of the largest): the optimum is then one
 // point of a family of equally good designs, as every r1 is at constant crank speed.
-int flat_directions(const ObjectiveForm& form, const Mechanism& mechanism, const DesignSpace& space,
+int flat_directions(const ObjectiveForm& form, const LinkageModel& model, const DesignSpace& space,
                     const DesignVector& z, const std::vector<int>& free_variables);
 
 // The norm of the gradient projected on the box: components pushing against an active bound are dropped.

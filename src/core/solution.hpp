@@ -123,11 +123,12 @@ struct LinkageWords {
     std::string constraints;               // what Phi(q) = 0 says, in words
     std::string characteristic_length;     // what x of Eq. 6-7 is, in words: "the slider's distance"
     std::vector<std::string> characteristic_points;  // the two points x is the distance between: {"O", "C"}
+    std::vector<std::string> kinematic_groups;  // what Pi1, Pi2 and Pi3 are, in words: "the slider's velocity ..."
 };
 
 struct Solution {
     std::string name;      // the mechanism's name (the output folder)
-    std::string linkage;   // "slider-crank"
+    std::string linkage;   // "slider-crank", "four-bar"
     std::vector<Parameter> parameters;  // the mechanism's inputs (Table 1)
     LinkageWords words;
     double nu = 0.5;       // weight of the torque coefficient in Eq. 8

@@ -64,8 +64,9 @@ struct Summary {
 
 // The dimensionless groups of Sec. 3.1 at one state.
 struct DimensionlessState {
-    double Pi1;  // v / (x omega): the slider's velocity along u_AC
-    double Pi2;  // a / (x omega^2): the slider's acceleration along u_AC
+    // The kinematic groups are the linkage's own (LinkageWords::kinematic_groups). For the slider-crank:
+    double Pi1;  // v / (x omega): the slider's velocity along u_AC (four-bar: the rocker's omega_3 / omega)
+    double Pi2;  // a / (x omega^2): the slider's acceleration along u_AC (four-bar: alpha_3 / omega^2)
     double Pi3;  // alpha / omega^2: the coupler's angular acceleration
     double Pi4;  // F / (m x omega^2), F = |F_sh| (Eq. 6, force coefficient)
     double Pi5;  // tau / (m x^2 omega^2), tau = tau_sh (Eq. 7, torque coefficient)

@@ -28,10 +28,15 @@ namespace {
 // ---------------------------------------------------------------------------------------------------------
 // The schema: every key a mechanism file may hold. Anything else is a typo and is reported as one.
 
-constexpr std::string_view kMechanismKeys[] = {"crank_length",          "coupler_length", "crank_pivot",
-                                               "slider_line_point",     "slider_line_direction",
-                                               "speed_rpm",             "triangle_orientation_deg"};
-constexpr std::string_view kMassKeys[] = {"crank", "coupler", "slider"};
+// The linkage's own keys: a slider-crank's file (no `linkage`, or linkage = "slider_crank") and a four-bar's.
+constexpr std::string_view kSliderCrankKeys[] = {"linkage",           "crank_length",          "coupler_length",
+                                                 "crank_pivot",       "slider_line_point",     "slider_line_direction",
+                                                 "speed_rpm",         "triangle_orientation_deg"};
+constexpr std::string_view kSliderCrankMassKeys[] = {"crank", "coupler", "slider"};
+constexpr std::string_view kFourBarKeys[] = {"linkage",        "crank_pivot",   "rocker_pivot", "crank_length",
+                                             "coupler_length", "rocker_length", "assembly",     "speed_rpm",
+                                             "triangle_orientation_deg"};
+constexpr std::string_view kFourBarMassKeys[] = {"crank", "coupler", "rocker"};
 constexpr std::string_view kDesignKeys[] = {"initial", "lower", "upper"};
 constexpr std::string_view kBalancingKeys[] = {"nu", "states"};
 
@@ -39,8 +44,22 @@ struct TableSchema {
     std::string_view name;
     std::span<const std::string_view> keys;
 };
-constexpr TableSchema kTables[] = {
-    {"mechanism", kMechanismKeys}, {"mass", kMassKeys}, {"design", kDesignKeys}, {"balancing", kBalancingKeys}};
+constexpr TableSchema kSliderCrankTables[] = {{"mechanism", kSliderCrankKeys},
+                                              {"mass", kSliderCrankMassKeys},
+                                              {"design", kDesignKeys},
+                                              {"balancing", kBalancingKeys}};
+constexpr TableSchema kFourBarTables[] = {{"mechanism", kFourBarKeys},
+                                          {"mass", kFourBarMassKeys},
+                                          {"design", kDesignKeys},
+                                          {"balancing", kBalancingKeys}};
+
+// A linkage the format knows: its value of mechanism.linkage and its tables.
+struct LinkageSchema {
+    std::string_view name;  // "slider_crank", "four_bar"
+    std::span<const TableSchema> tables;
+};
+constexpr LinkageSchema kSliderCrankSchema{"slider_crank", kSliderCrankTables};
+constexpr LinkageSchema kFourBarSchema{"four_bar", kFourBarTables};
 constexpr std::string_view kRootValueKeys[] = {"name"};
 
 std::string full_key(std::string_view table, std::string_view leaf) {
@@ -129,7 +148,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 // The known key closest to `leaf` written in `table` ("" for the top level). A key of another table costs
 // one edit more, so that `crank` in [mechanism] suggests mass.crank.
-std::optional<std::string> closest_key(std::string_view table, std::string_view leaf) {
+std::optional<std::string> closest_key(const LinkageSchema& schema, std::string_view table, std::string_view leaf) {
     std::optional<std::string> best;
     std::size_t best_cost = std::max<std::size_t>(1, leaf.size() / 3) + 1;  // anything farther is no typo
     auto consider = [&](std::string_view candidate_table, std::string_view candidate_leaf) {
@@ -140,7 +159,7 @@ std::optional<std::string> closest_key(std::string_view table, std::string_view 
         }
     };
     for (std::string_view key : kRootValueKeys) consider("", key);
-    for (const TableSchema& t : kTables) {
+    for (const TableSchema& t : schema.tables) {
         consider("", t.name);
         for (std::string_view key : t.keys) consider(t.name, key);
     }
@@ -172,8 +191,9 @@ public:
         if (problem) fail(at, key, *problem);
     }
 
-    // Every key in the document must be in the schema; the first typo in the file is reported.
-    void reject_unknown_keys(const toml::table& root) const {
+    // Every key in the document must be in the linkage's schema; the first typo in the file is reported, and
+    // a key of the other linkage is named as one.
+    void reject_unknown_keys(const toml::table& root, const LinkageSchema& schema, const LinkageSchema& other) const {
         struct Unknown {
             toml::source_region where;
             std::string table, leaf;
@@ -187,7 +207,7 @@ public:
             }
         };
         std::vector<std::string_view> root_keys(std::begin(kRootValueKeys), std::end(kRootValueKeys));
-        for (const TableSchema& t : kTables) {
+        for (const TableSchema& t : schema.tables) {
             root_keys.push_back(t.name);
             if (const toml::table* sub = root[t.name].as_table()) collect(*sub, t.name, t.keys);
         }
@@ -197,8 +217,17 @@ public:
         const auto first = std::min_element(unknown.begin(), unknown.end(), [](const Unknown& a, const Unknown& b) {
             return a.where.begin.line < b.where.begin.line;
         });
+        auto in_other = [&] {
+            for (const TableSchema& t : other.tables)
+                if (t.name == first->table && std::find(t.keys.begin(), t.keys.end(), first->leaf) != t.keys.end())
+                    return true;
+            return false;
+        };
         std::string problem = "unknown key";
-        if (const auto suggestion = closest_key(first->table, first->leaf))
+        if (in_other())
+            problem = fmt::format("is a key of a {} file, not of a {} (mechanism.linkage = \"{}\")", other.name,
+                                  schema.name, schema.name);
+        else if (const auto suggestion = closest_key(schema, first->table, first->leaf))
             problem += fmt::format(" (did you mean {}?)", *suggestion);
         else if (first->table.empty())
             problem += " (the tables are [mechanism], [mass], [design] and [balancing])";
@@ -231,14 +260,14 @@ public:
         return value;
     }
 
-    // A fixed-length array of numbers; `element_name(i)` names element i in messages.
-    template <int N, class Name>
-    Eigen::Matrix<double, N, 1> numbers(const toml::node& node, std::string_view key, Name element_name) const {
+    // An array of exactly n numbers; `element_name(i)` names element i in messages.
+    template <class Name>
+    DesignVector numbers(const toml::node& node, std::string_view key, int n, Name element_name) const {
         const toml::array* array = node.as_array();
-        if (!array || array->size() != static_cast<std::size_t>(N))
-            fail(&node, key, fmt::format("must be an array of exactly {} numbers, got {}", N, describe(node)));
-        Eigen::Matrix<double, N, 1> out;
-        for (int i = 0; i < N; ++i) out(i) = number(*array->get(static_cast<std::size_t>(i)), element_name(i));
+        if (!array || array->size() != static_cast<std::size_t>(n))
+            fail(&node, key, fmt::format("must be an array of exactly {} numbers, got {}", n, describe(node)));
+        DesignVector out(n);
+        for (int i = 0; i < n; ++i) out(i) = number(*array->get(static_cast<std::size_t>(i)), element_name(i));
         return out;
     }
 
@@ -254,17 +283,16 @@ public:
         const toml::node* node = entry(table, table_name, leaf, false);
         if (!node) return {fallback, nullptr};
         const std::string key = full_key(table_name, leaf);
-        return {numbers<2>(*node, key, [&](int i) { return fmt::format("{}[{}]", key, i); }), node};
+        return {Vector2d(numbers(*node, key, 2, [&](int i) { return fmt::format("{}[{}]", key, i); })), node};
     }
 
-    Read<DesignVector> design(const toml::table* table, std::string_view leaf) const {
+    Read<DesignVector> design(const toml::table* table, std::string_view leaf, int size) const {
         const toml::node* node = entry(table, "design", leaf, true);
-        return {numbers<kDesignSize>(*node, full_key("design", leaf), [&](int i) { return design_key(leaf, i); }),
-                node};
+        return {numbers(*node, full_key("design", leaf), size, [&](int i) { return design_key(leaf, i); }), node};
     }
 
     static std::string design_key(std::string_view leaf, int i) {
-        return fmt::format("design.{}[{}] ({})", leaf, i, kDesignNames[static_cast<std::size_t>(i)]);
+        return fmt::format("design.{}[{}] ({})", leaf, i, design_variable_name(i));
     }
 
     // An element of an array read by numbers(), for messages about it.
@@ -299,16 +327,60 @@ constexpr double kMaxDesignReach = 1e9;                   // |z| in coupler leng
 constexpr double kMinMass = 1e-20, kMaxMass = 1e20;       // [kg]
 constexpr double kMinSpeed = 1e-9, kMaxSpeed = 1e9;       // [rpm]
 
-void read_mechanism(const Reader& reader, const toml::table& root, Mechanism& m) {
-    const toml::table* t = reader.table(root, "mechanism", true);
-    const Mechanism defaults;
+// Which linkage the file describes: mechanism.linkage, "slider_crank" when absent.
+const LinkageSchema& read_linkage(const Reader& reader, const toml::table& root) {
+    const toml::table* t = root["mechanism"].as_table();
+    const toml::node* node = t ? t->get("linkage") : nullptr;
+    if (!node) return kSliderCrankSchema;
+    const auto* text = node->as_string();
+    for (const LinkageSchema* schema : {&kSliderCrankSchema, &kFourBarSchema})
+        if (text && text->get() == schema->name) return *schema;
+    reader.fail(node, "mechanism.linkage",
+                fmt::format("must be \"slider_crank\" or \"four_bar\", got {}", describe(*node)));
+}
 
-    const Read<double> l1 = reader.number(t, "mechanism", "crank_length", std::nullopt);
-    reader.check(l1.node, "mechanism.crank_length", not_positive(l1.value));
-    reader.check(l1.node, "mechanism.crank_length", outside(l1.value, kMinLength, kMaxLength, "m"));
-    const Read<double> l2 = reader.number(t, "mechanism", "coupler_length", std::nullopt);
-    reader.check(l2.node, "mechanism.coupler_length", not_positive(l2.value));
-    reader.check(l2.node, "mechanism.coupler_length", outside(l2.value, kMinLength, kMaxLength, "m"));
+// speed_rpm and triangle_orientation_deg: the keys every linkage has.
+void read_speed_and_orientation(const Reader& reader, const toml::table* t, Mechanism& m) {
+    const Read<double> rpm = reader.number(t, "mechanism", "speed_rpm", std::nullopt);
+    reader.check(rpm.node, "mechanism.speed_rpm", not_positive(rpm.value));
+    reader.check(rpm.node, "mechanism.speed_rpm", outside(rpm.value, kMinSpeed, kMaxSpeed, "rpm"));
+    const Read<double> orientation = reader.number(t, "mechanism", "triangle_orientation_deg", 0.0);
+    if (!(std::abs(orientation.value) <= 360.0))
+        reader.fail(orientation.node, "mechanism.triangle_orientation_deg",
+                    fmt::format("must be in [-360, 360] deg, got {}", orientation.value));
+    m.speed_rpm = rpm.value;
+    m.triangle_orientation = orientation.value * std::numbers::pi / 180.0;
+}
+
+// A point of [mechanism], within kMaxReach of `scale` from the origin.
+Read<Vector2d> read_point(const Reader& reader, const toml::table* t, std::string_view leaf, const Vector2d& fallback,
+                          double scale, std::string_view scale_name) {
+    const double reach = kMaxReach * scale;
+    const Read<Vector2d> p = reader.point(t, "mechanism", leaf, fallback);
+    for (int i = 0; i < 2; ++i)
+        if (!(std::abs(p.value(i)) <= reach))
+            reader.fail(Reader::element(p.node, i), fmt::format("mechanism.{}[{}]", leaf, i),
+                        fmt::format("must be within {:g} {}s of the origin (|x| <= {:g} m), got {}", kMaxReach,
+                                    scale_name, reach, p.value(i)));
+    return p;
+}
+
+// A length of [mechanism]: required, positive, in [kMinLength, kMaxLength].
+Read<double> read_length(const Reader& reader, const toml::table* t, std::string_view leaf) {
+    const std::string key = full_key("mechanism", leaf);
+    const Read<double> l = reader.number(t, "mechanism", leaf, std::nullopt);
+    reader.check(l.node, key, not_positive(l.value));
+    reader.check(l.node, key, outside(l.value, kMinLength, kMaxLength, "m"));
+    return l;
+}
+
+void read_slider_crank(const Reader& reader, const toml::table& root, Mechanism& mechanism) {
+    const toml::table* t = reader.table(root, "mechanism", true);
+    const SliderCrank defaults;
+    SliderCrank& m = mechanism.linkage.emplace<SliderCrank>();
+
+    const Read<double> l1 = read_length(reader, t, "crank_length");
+    const Read<double> l2 = read_length(reader, t, "coupler_length");
     if (!(l1.value >= kMinCrankRatio * l2.value))
         reader.fail(l1.node, "mechanism.crank_length",
                     fmt::format("must be at least {:g} of coupler_length ({:g} m) for the slider's travel to be "
@@ -316,18 +388,9 @@ void read_mechanism(const Reader& reader, const toml::table& root, Mechanism& m)
                                 kMinCrankRatio, kMinCrankRatio * l2.value, l1.value));
 
     // Positions are absolute: far from the origin their digits go to the distance, not to the motion.
-    const double reach = kMaxReach * l2.value;
-    auto point = [&](std::string_view leaf, const Vector2d& fallback) {
-        const Read<Vector2d> p = reader.point(t, "mechanism", leaf, fallback);
-        for (int i = 0; i < 2; ++i)
-            if (!(std::abs(p.value(i)) <= reach))
-                reader.fail(Reader::element(p.node, i), fmt::format("mechanism.{}[{}]", leaf, i),
-                            fmt::format("must be within {:g} coupler lengths of the origin (|x| <= {:g} m), got {}",
-                                        kMaxReach, reach, p.value(i)));
-        return p;
-    };
-    const Read<Vector2d> O = point("crank_pivot", defaults.crank_pivot);
-    const Read<Vector2d> A = point("slider_line_point", defaults.slider_line_point);
+    const Read<Vector2d> O = read_point(reader, t, "crank_pivot", defaults.crank_pivot, l2.value, "coupler length");
+    const Read<Vector2d> A =
+        read_point(reader, t, "slider_line_point", defaults.slider_line_point, l2.value, "coupler length");
     Read<Vector2d> u = reader.point(t, "mechanism", "slider_line_direction", defaults.slider_line_direction);
     if (!(u.value.cwiseAbs().maxCoeff() > 0.0))
         reader.fail(u.node, "mechanism.slider_line_direction",
@@ -336,13 +399,7 @@ void read_mechanism(const Reader& reader, const toml::table& root, Mechanism& m)
     // so that normalising it can neither overflow ([1e200, 0]) nor underflow ([1e-200, 0]).
     const int exponent = std::ilogb(u.value.cwiseAbs().maxCoeff());
     u.value = Vector2d(std::ldexp(u.value.x(), -exponent), std::ldexp(u.value.y(), -exponent));
-    const Read<double> rpm = reader.number(t, "mechanism", "speed_rpm", std::nullopt);
-    reader.check(rpm.node, "mechanism.speed_rpm", not_positive(rpm.value));
-    reader.check(rpm.node, "mechanism.speed_rpm", outside(rpm.value, kMinSpeed, kMaxSpeed, "rpm"));
-    const Read<double> orientation = reader.number(t, "mechanism", "triangle_orientation_deg", 0.0);
-    if (!(std::abs(orientation.value) <= 360.0))
-        reader.fail(orientation.node, "mechanism.triangle_orientation_deg",
-                    fmt::format("must be in [-360, 360] deg, got {}", orientation.value));
+    read_speed_and_orientation(reader, t, mechanism);
 
     // The crank turns a full revolution only if the coupler reaches the slide line from every point of the
     // crank circle: l2 > l1 + e, e the distance from O to the line. At l2 = l1 + e the linkage locks, and
@@ -371,48 +428,122 @@ void read_mechanism(const Reader& reader, const toml::table& root, Mechanism& m)
     m.crank_pivot = O.value;
     m.slider_line_point = A.value;
     m.slider_line_direction = u.value;
-    m.speed_rpm = rpm.value;
-    m.triangle_orientation = orientation.value * std::numbers::pi / 180.0;
 }
 
-void read_mass(const Reader& reader, const toml::table& root, Mechanism& m) {
+// The four-bar's crank must turn a full revolution without passing the toggle (B, C and D collinear), where
+// the dyad B-C-D is singular and the loads grow without bound; the message names the Grashof case.
+void read_four_bar(const Reader& reader, const toml::table& root, Mechanism& mechanism) {
+    const toml::table* t = reader.table(root, "mechanism", true);
+    const FourBar defaults;
+    FourBar& f = mechanism.linkage.emplace<FourBar>();
+    const Read<double> l1 = read_length(reader, t, "crank_length");
+    const Read<double> l2 = read_length(reader, t, "coupler_length");
+    const Read<double> l3 = read_length(reader, t, "rocker_length");
+    const Read<Vector2d> O = read_point(reader, t, "crank_pivot", defaults.crank_pivot, l2.value, "coupler length");
+    const Read<Vector2d> D = read_point(reader, t, "rocker_pivot", defaults.rocker_pivot, l2.value, "coupler length");
+    const toml::node* assembly = reader.entry(t, "mechanism", "assembly", false);
+    if (assembly) {
+        const auto* text = assembly->as_string();
+        if (!text || (text->get() != "open" && text->get() != "crossed"))
+            reader.fail(assembly, "mechanism.assembly",
+                        fmt::format("must be \"open\" (C to the left of the line from B to D) or \"crossed\", got {}",
+                                    describe(*assembly)));
+        f.assembly = text->get() == "open" ? Assembly::Open : Assembly::Crossed;
+    }
+    read_speed_and_orientation(reader, t, mechanism);
+    f.crank_length = l1.value;
+    f.coupler_length = l2.value;
+    f.rocker_length = l3.value;
+    f.crank_pivot = O.value;
+    f.rocker_pivot = D.value;
+
+    const double l0 = f.ground_length();
+    if (!(l0 >= kMinCrankRatio * l2.value))
+        reader.fail(D.node, "mechanism.rocker_pivot",
+                    fmt::format("must be at least {:g} coupler lengths ({:g} m) from crank_pivot, got {} m", kMinCrankRatio,
+                                kMinCrankRatio * l2.value, l0));
+    if (!(l1.value >= kMinCrankRatio * l2.value))
+        reader.fail(l1.node, "mechanism.crank_length",
+                    fmt::format("must be at least {:g} of coupler_length ({:g} m), got {}", kMinCrankRatio,
+                                kMinCrankRatio * l2.value, l1.value));
+    const std::string lengths = fmt::format("l0 = |OD| = {:g}, l1 = {:g}, l2 = {:g}, l3 = {:g} m", l0, l1.value,
+                                            l2.value, l3.value);
+    switch (mobility(f)) {
+        case FourBarMobility::CrankTurns: break;
+        case FourBarMobility::NonGrashof:
+            reader.fail(l1.node, "mechanism.crank_length",
+                        fmt::format("the crank cannot turn fully: a non-Grashof linkage (shortest + longest > the "
+                                    "other two; {}), in which no link turns a full revolution", lengths));
+        case FourBarMobility::ChangePoint:
+            reader.fail(l1.node, "mechanism.crank_length",
+                        fmt::format("the crank cannot turn through the toggle: a change-point linkage (shortest + "
+                                    "longest = the other two; {}), singular where its links fold flat", lengths));
+        case FourBarMobility::CrankRocks:
+            reader.fail(l1.node, "mechanism.crank_length",
+                        fmt::format("the crank cannot turn fully: the linkage is Grashof ({}), but the driven link is "
+                                    "neither the shortest link nor the ground is (as in a double-rocker), so the crank "
+                                    "only rocks", lengths));
+    }
+    // Near the toggle the transmission angle theta goes to zero; the loads grow as 1 / theta and lose digits
+    // as 1 / theta^2, about 1e-16 / (8 margin) of their size for a margin of |D - B| from l2 + l3 (or
+    // |l2 - l3|) in units of l2 + l3. kToggleMargin keeps that below 1e-10.
+    const double margin = toggle_margin(f);
+    if (!(margin >= kToggleMargin))
+        reader.fail(l3.node, "mechanism.rocker_length",
+                    fmt::format("the linkage comes within {:g} of l2 + l3 of its toggle (B, C and D collinear; {}); "
+                                "at least {:g} is needed for the loads to be computed exactly",
+                                margin, lengths, kToggleMargin));
+}
+
+// A designed link's mass: required, positive, in [kMinMass, kMaxMass].
+double read_link_mass(const Reader& reader, const toml::table* t, std::string_view leaf) {
+    const std::string key = full_key("mass", leaf);
+    const Read<double> mass = reader.number(t, "mass", leaf, std::nullopt);
+    reader.check(mass.node, key, not_positive(mass.value));
+    reader.check(mass.node, key, outside(mass.value, kMinMass, kMaxMass, "kg"));
+    return mass.value;
+}
+
+void read_mass(const Reader& reader, const toml::table& root, Mechanism& mechanism) {
     const toml::table* t = reader.table(root, "mass", true);
-    const Read<double> crank = reader.number(t, "mass", "crank", std::nullopt);
-    reader.check(crank.node, "mass.crank", not_positive(crank.value));
-    reader.check(crank.node, "mass.crank", outside(crank.value, kMinMass, kMaxMass, "kg"));
-    const Read<double> coupler = reader.number(t, "mass", "coupler", std::nullopt);
-    reader.check(coupler.node, "mass.coupler", not_positive(coupler.value));
-    reader.check(coupler.node, "mass.coupler", outside(coupler.value, kMinMass, kMaxMass, "kg"));
+    if (mechanism.is_four_bar()) {
+        FourBar& f = mechanism.four_bar();
+        f.crank_mass = read_link_mass(reader, t, "crank");
+        f.coupler_mass = read_link_mass(reader, t, "coupler");
+        f.rocker_mass = read_link_mass(reader, t, "rocker");
+        return;
+    }
+    SliderCrank& m = mechanism.slider_crank();
+    m.crank_mass = read_link_mass(reader, t, "crank");
+    m.coupler_mass = read_link_mass(reader, t, "coupler");
     const Read<double> slider = reader.number(t, "mass", "slider", 0.0);
     reader.check(slider.node, "mass.slider", negative(slider.value));
     if (slider.value != 0.0)
         reader.check(slider.node, "mass.slider", outside(slider.value, kMinMass, kMaxMass, "kg (or 0)"));
-    m.crank_mass = crank.value;
-    m.coupler_mass = coupler.value;
     m.slider_mass = slider.value;
 }
 
-void read_design(const Reader& reader, const toml::table& root, double coupler_length, DesignSpace& space) {
+void read_design(const Reader& reader, const toml::table& root, int size, double coupler_length, DesignSpace& space) {
     const toml::table* t = reader.table(root, "design", true);
-    const Read<DesignVector> initial = reader.design(t, "initial");
-    const Read<DesignVector> lower = reader.design(t, "lower");
-    const Read<DesignVector> upper = reader.design(t, "upper");
+    const Read<DesignVector> initial = reader.design(t, "initial", size);
+    const Read<DesignVector> lower = reader.design(t, "lower", size);
+    const Read<DesignVector> upper = reader.design(t, "upper", size);
 
     // The optimiser works in coupler lengths (core/optimize.hpp) and finds the same optimum to rounding in
     // boxes up to 1e10 of them; beyond 1e9, pi = m (r^2 + ...) would hold more than 18 decades of a box.
     const double reach = kMaxDesignReach * coupler_length;
     for (const auto* read : {&initial, &lower, &upper}) {
         const std::string_view leaf = read == &initial ? "initial" : read == &lower ? "lower" : "upper";
-        for (int i = 0; i < kDesignSize; ++i)
+        for (int i = 0; i < size; ++i)
             if (!(std::abs(read->value(i)) <= reach))
                 reader.fail(Reader::element(read->node, i), Reader::design_key(leaf, i),
                             fmt::format("must be within {:g} coupler lengths of 0 (|z| <= {:g} m), got {}",
                                         kMaxDesignReach, reach, read->value(i)));
     }
-    for (int i = 0; i < kDesignSize; ++i) {
+    for (int i = 0; i < size; ++i) {
         const std::string key = Reader::design_key("lower", i);
         const toml::node* at = Reader::element(lower.node, i);
-        if ((i == kCrankBlock || i == kCouplerBlock) && lower.value(i) < 0.0)
+        if (i % 3 == 0 && lower.value(i) < 0.0)  // each link's block starts with its radius
             reader.fail(at, key, fmt::format("a radius of gyration cannot be negative: must be >= 0, got {}",
                                              lower.value(i)));
         if (lower.value(i) > upper.value(i))
@@ -420,7 +551,7 @@ void read_design(const Reader& reader, const toml::table& root, double coupler_l
                         fmt::format("must not exceed {} = {}, got {}", Reader::design_key("upper", i), upper.value(i),
                                     lower.value(i)));
     }
-    for (int i = 0; i < kDesignSize; ++i) {
+    for (int i = 0; i < size; ++i) {
         if (initial.value(i) < lower.value(i) || initial.value(i) > upper.value(i))
             reader.fail(Reader::element(initial.node, i), Reader::design_key("initial", i),
                         fmt::format("must lie within [lower, upper] = [{}, {}], got {}", lower.value(i),
@@ -518,13 +649,17 @@ Problem parse_problem(std::string_view toml_text, const std::string& source, con
                                      escaped_path(source), kMaxFileBytes));
     const toml::table root = parse_toml(toml_text, source);
     const Reader reader(source);
-    reader.reject_unknown_keys(root);
+    const LinkageSchema& schema = read_linkage(reader, root);
+    reader.reject_unknown_keys(root, schema, &schema == &kFourBarSchema ? kSliderCrankSchema : kFourBarSchema);
 
     Problem problem;
     problem.mechanism.name = read_name(reader, root, fallback_name);
-    read_mechanism(reader, root, problem.mechanism);
+    if (&schema == &kFourBarSchema) read_four_bar(reader, root, problem.mechanism);
+    else read_slider_crank(reader, root, problem.mechanism);
     read_mass(reader, root, problem.mechanism);
-    read_design(reader, root, problem.mechanism.coupler_length, problem.design);
+    const double coupler_length = problem.mechanism.is_four_bar() ? problem.mechanism.four_bar().coupler_length
+                                                                  : problem.mechanism.slider_crank().coupler_length;
+    read_design(reader, root, design_size(problem.mechanism), coupler_length, problem.design);
     read_balancing(reader, root, problem.settings);
     return problem;
 }
@@ -563,6 +698,18 @@ Problem read_problem(const std::filesystem::path& path, std::string* text) {
 }
 
 Problem paper_problem() { return parse_problem(kPaperToml, "paper.toml (embedded)"); }
+
+bool is_paper_case(const Problem& p) {
+    const Problem paper = paper_problem();
+    if (p.mechanism.is_four_bar()) return false;
+    const SliderCrank &a = p.mechanism.slider_crank(), &b = paper.mechanism.slider_crank();
+    return a.crank_length == b.crank_length && a.coupler_length == b.coupler_length && a.crank_pivot == b.crank_pivot &&
+           a.slider_line_point == b.slider_line_point && a.slide_unit().isApprox(b.slide_unit(), 1e-15) &&
+           p.mechanism.speed_rpm == paper.mechanism.speed_rpm && a.crank_mass == b.crank_mass &&
+           a.coupler_mass == b.coupler_mass && a.slider_mass == b.slider_mass && p.design.initial == paper.design.initial &&
+           p.design.lower == paper.design.lower && p.design.upper == paper.design.upper &&
+           p.settings.nu == paper.settings.nu && p.settings.states == paper.settings.states;
+}
 
 void apply_overrides(Problem& problem, std::optional<double> nu, std::optional<int> states) {
     // Both are checked before either is applied: a rejected override leaves the problem as it was.

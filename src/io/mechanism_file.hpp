@@ -27,6 +27,21 @@
 //   nu = 0.5                             # optional, default 0.5, in [0, 1]
 //   states = 361                         # optional, default 361, an integer in [3, kMaxStates]
 //
+// A four-bar (mechanism.linkage = "four_bar"; "slider_crank" is the default) has these [mechanism] keys:
+//
+//   linkage = "four_bar"
+//   crank_pivot = [0.0, 0.0]             # optional, default [0, 0]: O [m]
+//   rocker_pivot = [0.3, 0.0]            # optional, default [0.3, 0]: D [m], |OD| >= 1e-6 coupler_length
+//   crank_length = 0.08                  # required: l1 = |OB| [m], in [1e-9, 1e9]
+//   coupler_length = 0.28                # required: l2 = |BC| [m], in [1e-9, 1e9]
+//   rocker_length = 0.2                  # required: l3 = |DC| [m], in [1e-9, 1e9]; the crank must turn fully,
+//                                        #   at least kToggleMargin (l2 + l3) away from the toggle
+//   assembly = "open"                    # optional, default "open" (C left of the line B -> D), or "crossed"
+//   speed_rpm, triangle_orientation_deg  # as above
+//   [mass] crank, coupler, rocker        # each required, in [1e-20, 1e20] [kg]
+//   [design]                             # z = [r1, xC1, yC1, r2, xC2, yC2, r3, xC3, yC3]: 9 numbers each;
+//                                        #   frames crank O -> B, coupler B -> C, rocker D -> C
+//
 // Integers are accepted wherever a number is expected; NaN and infinities never are.
 #include <cstddef>
 #include <filesystem>
@@ -52,6 +67,13 @@ inline constexpr std::size_t kMaxFileBytes = 1 << 20;  // 1 MiB: a mechanism fil
 inline constexpr std::size_t kMaxNameBytes = 255;      // the longest file name of Linux file systems
 // The smallest accepted l2 - (l1 + e), in coupler lengths: closer to the dead point the loads lose digits.
 inline constexpr double kDeadPointMargin = 1e-8;
+// The four-bar's: the smallest accepted distance of |D - B| from its toggle values l2 + l3 and |l2 - l3|
+// over the turn, in units of l2 + l3 (core/mechanism.hpp toggle_margin).
+inline constexpr double kToggleMargin = 1e-6;
+
+// The paper's case whatever the file's name or the triangles' orientation (which changes no result): then
+// the report shows the paper's reported values beside ours.
+bool is_paper_case(const Problem& problem);
 
 // Parses and validates a mechanism file held in memory (at most kMaxFileBytes). `source` names it in
 // messages (usually its path, escaped there); without a `name` key the problem is named after the stem of

@@ -1,0 +1,103 @@
+// The four-bar as an instance of the linkage model: ground with pivots O and D, a crank OB driven by the motor
+// at O, a coupler BC and a rocker DC, all three designed; couplings O, B, C, D (revolute) and M (the motor):
+// 9 unknowns for three moving bodies.
+#include <numbers>
+
+#include "kinematics.hpp"
+#include "model.hpp"
+
+namespace equibal {
+
+namespace {
+
+enum Body { kGround = 0, kCrank = 1, kCoupler = 2, kRocker = 3 };
+enum Point { kO = 0, kB = 1, kC = 2, kD = 3 };
+
+std::vector<Parameter> parameters_of(const Mechanism& mechanism, const FourBar& f) {
+    return {
+        {"crank_length_m", "l_1", "crank length", "m", {f.crank_length}},
+        {"coupler_length_m", "l_2", "coupler length", "m", {f.coupler_length}},
+        {"rocker_length_m", "l_3", "rocker length", "m", {f.rocker_length}},
+        {"ground_length_m", "l_0", "ground link length |OD|", "m", {f.ground_length()}},
+        {"crank_pivot_m", "O", "crank pivot", "m", {f.crank_pivot.x(), f.crank_pivot.y()}},
+        {"rocker_pivot_m", "D", "rocker pivot", "m", {f.rocker_pivot.x(), f.rocker_pivot.y()}},
+        {"speed_rpm", "n", "crank speed", "rpm", {mechanism.speed_rpm}},
+        {"omega_rad_per_s", "omega", "crank angular speed", "rad/s", {mechanism.omega()}},
+        {"crank_mass_kg", "m_1", "crank mass", "kg", {f.crank_mass}},
+        {"coupler_mass_kg", "m_2", "coupler mass", "kg", {f.coupler_mass}},
+        {"rocker_mass_kg", "m_3", "rocker mass", "kg", {f.rocker_mass}},
+        {"total_mass_kg", "m", "total moving mass (Eq. 6-7)", "kg", {mechanism.total_mass()}},
+        {"triangle_orientation_deg", "gamma", "orientation of the point-mass triangles", "deg",
+         {mechanism.triangle_orientation * 180.0 / std::numbers::pi}},
+    };
+}
+
+// The sweep in q, then every point's motion. Pi1 and Pi2 are the rocker's angular velocity over omega and
+// its angular acceleration over omega^2, Pi3 the coupler's angular acceleration over omega^2; x = |OD|.
+KinematicData four_bar_kinematics(const LinkageModel& model, const FourBar& f, int states) {
+    using L = FourBarLinkage;
+    const KinematicSweep k = sweep(L(f), states, model.omega);
+    const Vector2d O = f.crank_pivot, D = f.rocker_pivot;
+    const double w = k.omega, x = f.ground_length();
+    KinematicData data;
+    data.omega = w;
+    data.point_count = 4;
+    data.crank_angle = k.crank_angle;
+    for (auto* v : {&data.position, &data.velocity, &data.acceleration}) v->reserve(4 * static_cast<std::size_t>(states));
+    data.kinematic_groups.reserve(states);
+    data.characteristic_length.assign(states, x);
+    for (int j = 0; j < k.size(); ++j) {
+        const auto &q = k.q[j], &dq = k.dq[j], &ddq = k.ddq[j];
+        data.position.insert(data.position.end(), {O, L::B(q), L::C(q), D});
+        data.velocity.insert(data.velocity.end(), {Vector2d::Zero(), L::B(dq), L::C(dq), Vector2d::Zero()});
+        data.acceleration.insert(data.acceleration.end(), {Vector2d::Zero(), L::B(ddq), L::C(ddq), Vector2d::Zero()});
+        // A link of constant length d turning at w_i: d x dd = w_i |d|^2 and d x ddd = alpha_i |d|^2.
+        const Vector2d e = L::C(q) - D, d = L::C(q) - L::B(q);
+        const double rocker_speed = cross(e, L::C(dq)) / e.squaredNorm();
+        const double rocker_acceleration = cross(e, L::C(ddq)) / e.squaredNorm();
+        const double coupler_acceleration = cross(d, Vector2d(L::C(ddq) - L::B(ddq))) / d.squaredNorm();
+        data.kinematic_groups.push_back({rocker_speed / w, rocker_acceleration / (w * w), coupler_acceleration / (w * w), 0.0, 0.0});
+    }
+    return data;
+}
+
+}  // namespace
+
+LinkageModel four_bar_model(const Mechanism& mechanism) {
+    const FourBar& f = mechanism.four_bar();
+    LinkageModel model;
+    model.kind = "four-bar";
+    model.points = {{"O", true}, {"B", false}, {"C", false}, {"D", true}};
+    model.bodies = {{"ground", 0.0, {}, 0.0, -1, ""},
+                    {"crank", f.crank_mass, {kO, kB}, f.crank_length, 0, "l_1"},
+                    {"coupler", f.coupler_mass, {kB, kC}, f.coupler_length, 3, "l_2"},
+                    {"rocker", f.rocker_mass, {kD, kC}, f.rocker_length, 6, "l_3"}};
+    model.network = CouplingNetwork(4, {
+        {"O", CouplingKind::Revolute, kGround, kCrank, kO},
+        {"B", CouplingKind::Revolute, kCrank, kCoupler, kB},
+        {"C", CouplingKind::Revolute, kCoupler, kRocker, kC},
+        {"D", CouplingKind::Revolute, kGround, kRocker, kD},
+        {"M", CouplingKind::Couple, kGround, kCrank},
+    });
+    model.motor_unknown = model.network.first_unknown(model.network.coupling_index("M"));
+    model.characteristic_points = {kO, kD};
+    model.design_length = f.coupler_length;
+    model.design = design_variables(model);
+    model.parameters = parameters_of(mechanism, f);
+    const std::string assembly = f.assembly == Assembly::Open ? "open" : "crossed";
+    model.words = {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a rocker $DC$ "
+                   "pivoted to the ground at $D$: a four-bar linkage in its " + assembly + " assembly.",
+                   {"x_B", "y_B", "x_C", "y_C", "phi"},
+                   "the coupler's and the rocker's lengths, $B$ on the crank at the angle",
+                   "the ground link's length",
+                   {"O", "D"},
+                   {"the rocker's angular velocity over omega", "the rocker's angular acceleration over omega^2",
+                    "the coupler's angular acceleration over omega^2"}};
+    model.omega = mechanism.omega();
+    model.total_mass = mechanism.total_mass();
+    model.triangle_orientation = mechanism.triangle_orientation;
+    model.kinematics = [f](const LinkageModel& self, int states) { return four_bar_kinematics(self, f, states); };
+    return model;
+}
+
+}  // namespace equibal

@@ -1,0 +1,79 @@
+#include "model.hpp"
+
+#include <stdexcept>
+
+namespace equibal {
+
+namespace {
+
+template <class Items>
+int index_of(const Items& items, const std::string& name, const char* what) {
+    for (std::size_t i = 0; i < items.size(); ++i)
+        if (items[i].name == name) return static_cast<int>(i);
+    throw std::out_of_range(std::string("the linkage has no ") + what + " named " + name);
+}
+
+}  // namespace
+
+int LinkageModel::point_index(const std::string& name) const { return index_of(points, name, "point"); }
+int LinkageModel::body_index(const std::string& name) const { return index_of(bodies, name, "body"); }
+
+KinematicData kinematics(const LinkageModel& model, int states) { return model.kinematics(model, states); }
+
+LinkMotion body_motion(const LinkageModel& model, const KinematicData& data, int j, int body) {
+    const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
+    const int i = b.points.at(0), k = b.points.at(1);
+    const Vector2d& ri = data.position_of(j, i);
+    const Vector2d& ai = data.acceleration_of(j, i);
+    return {ri, data.position_of(j, k) - ri, ai, data.acceleration_of(j, k) - ai, b.length};
+}
+
+LinkInertia body_inertia(const BodyModel& body, const DesignVector& z) {
+    const int b = body.design_block;
+    return {body.mass, Vector2d(z(b + 1), z(b + 2)), z(b)};
+}
+
+std::array<PointMass, 3> body_point_masses(const LinkageModel& model, int body, const DesignVector& z) {
+    return equimomental_triangle(body_inertia(model.bodies[static_cast<std::size_t>(body)], z), model.triangle_orientation);
+}
+
+Screw body_inertial_screw(const LinkageModel& model, const KinematicData& data, int j, int body, const DesignVector& z) {
+    const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
+    if (b.designed()) return inertial_screw(body_point_masses(model, body, z), body_motion(model, data, j, body));
+    // A point mass at its one point: -m [p x a; a].
+    const int p = b.points.at(0);
+    return -b.mass * force_screw(data.position_of(j, p), data.acceleration_of(j, p));
+}
+
+std::vector<DesignVariable> design_variables(const LinkageModel& model) {
+    static constexpr std::array<const char*, 3> kRoles = {"radius of gyration about the normal axis",
+                                                          "centre of mass x in the link frame",
+                                                          "centre of mass y in the link frame"};
+    static constexpr std::array<DesignVariable::Quantity, 3> kQuantities = {
+        DesignVariable::Quantity::Radius, DesignVariable::Quantity::CentreX, DesignVariable::Quantity::CentreY};
+    std::vector<DesignVariable> design;
+    for (const BodyModel& body : model.bodies) {
+        if (!body.designed()) continue;
+        if (body.design_block != static_cast<int>(design.size()))
+            throw std::logic_error("the designed bodies' blocks of z must follow one another in body order");
+        for (int k = 0; k < 3; ++k) {
+            DesignVariable v;
+            v.name = design_variable_name(static_cast<int>(design.size()));
+            v.unit = "m";
+            v.link = body.name;
+            v.role = kRoles[k];
+            v.quantity = kQuantities[k];
+            design.push_back(std::move(v));
+        }
+    }
+    return design;
+}
+
+LinkageModel slider_crank_model(const Mechanism& mechanism);
+LinkageModel four_bar_model(const Mechanism& mechanism);
+
+LinkageModel linkage_model(const Mechanism& mechanism) {
+    return mechanism.is_four_bar() ? four_bar_model(mechanism) : slider_crank_model(mechanism);
+}
+
+}  // namespace equibal

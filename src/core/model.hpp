@@ -1,0 +1,117 @@
+#pragma once
+// The linkage model, in the manner of a const Model and a per-state Data: built once from the input, it is
+// everything the solver loops over (bodies, points, guides, Davies' coupling network, the driver, the design
+// variables) and everything the outputs say about the linkage (its words and Table 1). A linkage is an
+// instance of it: core/slider_crank.cpp and core/four_bar.cpp each build one and solve its position analysis.
+// After the kinematics (KinematicData below) nothing sees the generalised coordinates q.
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "davies.hpp"
+#include "equimomental.hpp"
+#include "mechanism.hpp"
+#include "solution.hpp"
+#include "values.hpp"
+
+namespace equibal {
+
+// A point of the linkage: a joint, or a ground pivot.
+struct PointModel {
+    std::string name;  // "O", "B", ...
+    bool fixed = false;
+};
+
+// A body. Its frame has its origin at points[0] and its x axis towards points[1]; a body with one point is a
+// point mass there (the slider). A designed body's inertia is three equal point masses set by its block of z.
+struct BodyModel {
+    std::string name;         // "ground", "crank", ...
+    double mass = 0.0;        // [kg]
+    std::vector<int> points;  // indices into LinkageModel::points, frame order
+    double length = 0.0;      // |points[1] - points[0]| [m]; 0 for a point mass
+    int design_block = -1;    // index in z of its (r, xC, yC); -1 when not designed
+    std::string length_symbol;  // the paper's symbol of its length, "l_1"
+    bool designed() const { return design_block >= 0; }
+};
+
+// A straight guide fixed to the ground, along which a body's point slides.
+struct GuideModel {
+    std::string name;   // "slide"
+    int body = -1;      // the body that slides along it
+    Vector2d point;     // a point of the line [m]
+    Vector2d direction; // unit
+    int offset_from = -1;       // the fixed point whose distance from the line the figures dimension
+    std::string offset_symbol;  // "e"
+};
+
+struct KinematicData;
+
+struct LinkageModel {
+    std::string kind;                 // "slider-crank", "four-bar": the linkage's name in words
+    std::vector<BodyModel> bodies;    // [0] is the ground; cut k of Davies' network is around body k + 1
+    std::vector<PointModel> points;
+    std::vector<GuideModel> guides;
+    std::vector<Vector2d> directions;  // the guides' directions: what the network's slides refer to by index
+    CouplingNetwork network;          // the couplings between the bodies, named as the outputs name joints
+    int motor_unknown = -1;           // index of the motor's torque on the driven body among the unknowns
+    std::array<int, 2> characteristic_points{};  // x of Eq. 6-7 is the distance between these two points
+    double design_length = 0.0;       // the length the optimiser measures design variables in [m]
+    std::vector<DesignVariable> design;  // one per entry of z: names, units, links and roles (bounds unset)
+    std::vector<Parameter> parameters;   // the inputs, for Table 1 and results.json
+    LinkageWords words;
+    double omega = 0.0;               // driver speed [rad/s]
+    double total_mass = 0.0;          // m of Eq. 6-7 [kg]
+    double triangle_orientation = 0.0;  // of every equimomental triangle in its link frame [rad]
+    // The position analysis (Eq. 3-4) over one turn in `states` crank angles.
+    std::function<KinematicData(const LinkageModel&, int states)> kinematics;
+
+    int design_size() const { return static_cast<int>(design.size()); }
+    int moving_bodies() const { return static_cast<int>(bodies.size()) - 1; }
+    int point_index(const std::string& name) const;
+    int body_index(const std::string& name) const;
+};
+
+// The model of a mechanism's linkage, built from the input once.
+LinkageModel linkage_model(const Mechanism& mechanism);
+
+// Every point's position, velocity and acceleration at every state, and the kinematic groups Pi1..Pi3 of
+// Sec. 3.1: the output of the position analysis, and all that later stages know of the motion.
+struct KinematicData {
+    double omega = 0.0;               // [rad/s]
+    int point_count = 0;
+    std::vector<double> crank_angle;  // [rad]
+    std::vector<Vector2d> position, velocity, acceleration;  // [state * point_count + point]
+    std::vector<DimensionlessState> kinematic_groups;        // Pi1..Pi3 per state (Pi4 = Pi5 = 0)
+    std::vector<double> characteristic_length;               // x_j of Eq. 6-7 [m]
+
+    int size() const { return static_cast<int>(crank_angle.size()); }
+    const Vector2d* positions(int j) const { return position.data() + static_cast<std::size_t>(j) * point_count; }
+    const Vector2d& position_of(int j, int point) const { return positions(j)[point]; }
+    const Vector2d& acceleration_of(int j, int point) const {
+        return acceleration[static_cast<std::size_t>(j) * point_count + point];
+    }
+};
+
+KinematicData kinematics(const LinkageModel& model, int states);
+
+// A body's motion at state j in natural coordinates (its frame's origin and axis, and their accelerations).
+LinkMotion body_motion(const LinkageModel& model, const KinematicData& data, int j, int body);
+
+// A designed body's inertia at design z: its block (r, xC, yC) of z with its mass.
+LinkInertia body_inertia(const BodyModel& body, const DesignVector& z);
+
+// The design variables of a model's designed bodies, in the order of their blocks: (r_i, xC_i, yC_i) for
+// the i-th designed body, with its name, unit and role.
+std::vector<DesignVariable> design_variables(const LinkageModel& model);
+
+// The inertial screw (Eq. 2) of a body at state j for design z: its equimomental triangle's for a designed
+// body, its point mass's otherwise.
+Screw body_inertial_screw(const LinkageModel& model, const KinematicData& data, int j, int body, const DesignVector& z);
+
+// The design z read as whole links: their point masses in each designed body's frame (Sec. 2).
+std::array<PointMass, 3> body_point_masses(const LinkageModel& model, int body, const DesignVector& z);
+
+}  // namespace equibal

@@ -1,0 +1,106 @@
+// The slider-crank of Fig. 2 as an instance of the linkage model: ground, crank OB, coupler BC and a slider
+// at C on a straight guide; couplings O, B, C (revolute), P (the slide) and M (the motor at O).
+#include <numbers>
+
+#include "kinematics.hpp"
+#include "model.hpp"
+
+namespace equibal {
+
+namespace {
+
+enum Body { kGround = 0, kCrank = 1, kCoupler = 2, kSlider = 3 };
+enum Point { kO = 0, kB = 1, kC = 2 };
+
+std::vector<Parameter> parameters_of(const Mechanism& mechanism, const SliderCrank& m) {
+    const Vector2d u = m.slide_unit();
+    const double offset = cross(u, m.crank_pivot - m.slider_line_point);
+    return {
+        {"crank_length_m", "l_1", "crank length", "m", {m.crank_length}},
+        {"coupler_length_m", "l_2", "coupler length", "m", {m.coupler_length}},
+        {"crank_pivot_m", "O", "crank pivot", "m", {m.crank_pivot.x(), m.crank_pivot.y()}},
+        {"slider_line_point_m", "A", "point of the slide line", "m", {m.slider_line_point.x(), m.slider_line_point.y()}},
+        {"slider_line_direction", "u_AC", "slide line direction", "1",
+         {m.slider_line_direction.x(), m.slider_line_direction.y()}},
+        {"slide_offset_m", "e", "offset of O from the slide line (left of u_AC positive)", "m", {offset}},
+        {"speed_rpm", "n", "crank speed", "rpm", {mechanism.speed_rpm}},
+        {"omega_rad_per_s", "omega", "crank angular speed", "rad/s", {mechanism.omega()}},
+        {"crank_mass_kg", "m_1", "crank mass", "kg", {m.crank_mass}},
+        {"coupler_mass_kg", "m_2", "coupler mass", "kg", {m.coupler_mass}},
+        {"slider_mass_kg", "m_3", "slider mass", "kg", {m.slider_mass}},
+        {"total_mass_kg", "m", "total moving mass (Eq. 6-7)", "kg", {mechanism.total_mass()}},
+        {"triangle_orientation_deg", "gamma", "orientation of the point-mass triangles", "deg",
+         {mechanism.triangle_orientation * 180.0 / std::numbers::pi}},
+    };
+}
+
+// The sweep in q, then every point's motion; Pi1 and Pi2 along the slide, Pi3 of the coupler, x = |OC|.
+KinematicData slider_crank_kinematics(const LinkageModel& model, const SliderCrank& m, int states) {
+    using L = SliderCrankLinkage;
+    const KinematicSweep k = sweep(L(m), states, model.omega);
+    const Vector2d O = m.crank_pivot, u = m.slide_unit();
+    const double w = k.omega;
+    KinematicData data;
+    data.omega = w;
+    data.point_count = 3;
+    data.crank_angle = k.crank_angle;
+    for (auto* v : {&data.position, &data.velocity, &data.acceleration}) v->reserve(3 * static_cast<std::size_t>(states));
+    data.kinematic_groups.reserve(states);
+    data.characteristic_length.reserve(states);
+    for (int j = 0; j < k.size(); ++j) {
+        const auto &q = k.q[j], &dq = k.dq[j], &ddq = k.ddq[j];
+        data.position.insert(data.position.end(), {O, L::B(q), L::C(q)});
+        data.velocity.insert(data.velocity.end(), {Vector2d::Zero(), L::B(dq), L::C(dq)});
+        data.acceleration.insert(data.acceleration.end(), {Vector2d::Zero(), L::B(ddq), L::C(ddq)});
+        const double x = (L::C(q) - O).norm();
+        const Vector2d d = L::C(q) - L::B(q), dd = L::C(ddq) - L::B(ddq);
+        // |d| is constant, so the coupler's angular acceleration is (d x dd) / |d|^2.
+        const double alpha = cross(d, dd) / d.squaredNorm();
+        data.kinematic_groups.push_back({u.dot(L::C(dq)) / (x * w), u.dot(L::C(ddq)) / (x * w * w), alpha / (w * w), 0.0, 0.0});
+        data.characteristic_length.push_back(x);
+    }
+    return data;
+}
+
+}  // namespace
+
+LinkageModel slider_crank_model(const Mechanism& mechanism) {
+    const SliderCrank& m = mechanism.slider_crank();
+    LinkageModel model;
+    model.kind = "slider-crank";
+    model.points = {{"O", true}, {"B", false}, {"C", false}};
+    model.bodies = {{"ground", 0.0, {}, 0.0, -1, ""},
+                    {"crank", m.crank_mass, {kO, kB}, m.crank_length, 0, "l_1"},
+                    {"coupler", m.coupler_mass, {kB, kC}, m.coupler_length, 3, "l_2"},
+                    {"slider", m.slider_mass, {kC}, 0.0, -1, ""}};
+    model.guides = {{"slide", kSlider, m.slider_line_point, m.slide_unit(), kO, "e"}};
+    model.directions = {m.slide_unit()};
+    model.network = CouplingNetwork(4, {
+        {"O", CouplingKind::Revolute, kGround, kCrank, kO},
+        {"B", CouplingKind::Revolute, kCrank, kCoupler, kB},
+        {"C", CouplingKind::Revolute, kCoupler, kSlider, kC},
+        {"P", CouplingKind::Prismatic, kGround, kSlider, kC, 0},
+        {"M", CouplingKind::Couple, kGround, kCrank},
+    });
+    model.motor_unknown = model.network.first_unknown(model.network.coupling_index("M"));
+    model.characteristic_points = {kO, kC};
+    model.design_length = m.coupler_length;
+    model.design = design_variables(model);
+    model.parameters = parameters_of(mechanism, m);
+    model.words = {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a slider at $C$ on a "
+                   "straight guide (the paper's Fig. 2).",
+                   {"x_B", "y_B", "x_C", "y_C", "phi"},
+                   "the coupler's length, $C$ on the slide line, $B$ on the crank at the angle",
+                   "the slider's distance",
+                   {"O", "C"},
+                   {"the slider's velocity along the slide over x omega",
+                    "the slider's acceleration along the slide over x omega^2",
+                    "the coupler's angular acceleration over omega^2"}};
+    model.omega = mechanism.omega();
+    model.total_mass = mechanism.total_mass();
+    model.triangle_orientation = mechanism.triangle_orientation;
+    model.kinematics = [m](const LinkageModel& self, int states) { return slider_crank_kinematics(self, m, states); };
+    return model;
+}
+
+}  // namespace equibal
