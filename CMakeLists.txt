@@ -152,7 +152,7 @@ include(Catch)
 # so each of its test cases starts in milliseconds and `ctest -L core` is the fast subset (README).
 # equibal-tests: everything else (figures, animation, reports, the command line end to end).
 set(EQUIBAL_CORE_TEST_NAMES kinematics dynamics equimomental objective optimize global io robust_io
-                            robust_optimize solution summary four_bar_reference)
+                            robust_optimize solution summary four_bar_reference four_bar)
 list(TRANSFORM EQUIBAL_CORE_TEST_NAMES PREPEND ${CMAKE_SOURCE_DIR}/tests/test_ OUTPUT_VARIABLE EQUIBAL_CORE_TEST_SOURCES)
 list(TRANSFORM EQUIBAL_CORE_TEST_SOURCES APPEND .cpp)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)

@@ -30,6 +30,7 @@ struct Parameter {
     std::string description;  // lowercase words: "crank length"
     std::string unit;         // "m", "kg", "rpm", "rad/s", "deg", "1"
     std::vector<double> values;
+    bool derived = false;     // it follows from the other inputs (the offset e, omega, m): not an input itself
 };
 
 // A body of the mechanism that moves. Its frame has its x axis from joints[0] to joints[1] (when it has two).

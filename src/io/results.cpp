@@ -133,7 +133,11 @@ std::string joints_convention(const Solution& s) {
             components += fmt::format("{}{} [{}]", i ? ", " : "", j.components[i], j.units[i]);
         text += fmt::format(" {} {} on {} ({});", j.name, j.from, j.to, components);
     }
-    text += " normal_force is along S u_AC (u_AC turned +90 deg); couples counter-clockwise positive";
+    // A slide's normal force is along its guide's direction turned by +90 degrees.
+    for (const Guide& g : s.guides)
+        text += fmt::format(" normal_force of {} is along S u = [{}, {}] (u its direction turned +90 deg);", g.name,
+                            0.0 - g.direction.y(), g.direction.x());
+    text += " couples counter-clockwise positive";
     return text;
 }
 

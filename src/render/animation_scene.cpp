@@ -178,7 +178,8 @@ gl::Bounds AnimationScene::clip_box(int panel) const {
             static_cast<float>(box.bottom())};
 }
 
-// The slide guide, the crank's circle, the centre of mass's locus and the ground pivot.
+// The guides, the paths of the links' ends about the ground pivots, the centre of mass's locus and the
+// ground pivots.
 void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
     const Solution& s = solution_;
     const DesignSolution& d = design(panel);
@@ -220,13 +221,12 @@ void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
         }
     }
 
-    // Where the crank's end goes: a faint circle.
+    // Where the end of each link pivoted to the ground goes: a faint circle for a crank, an arc for a rocker.
     for (const Link& link : s.links) {
-        if (link.joints.size() != 2) continue;
-        const int first = s.point_index(link.joints[0]);
-        if (!s.points[static_cast<std::size_t>(first)].fixed) continue;
-        add(gl::arc(px(pivot), static_cast<float>(link.length * scale_), 0.f, static_cast<float>(2 * kPi), 1.0f * u,
-                    tint(kLinkageColour, 0.35)));
+        if (link.joints.size() != 2 || !s.point(link.joints[0]).fixed) continue;
+        const std::vector<Vector2d>& end = s.point(link.joints[1]).positions;
+        for (std::size_t j = 0; j + 1 < end.size(); ++j)
+            add(gl::segment(px(end[j]), px(end[j + 1]), 1.0f * u, tint(kLinkageColour, 0.35)));
     }
 
     // The whole mechanism's centre of mass over the turn: its locus (a point when the force is balanced).
@@ -246,9 +246,10 @@ void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
                         tint(kLinkageColour, 0.6)));
     }
 
-    // The ground pivot: a triangle under it on a hatched base.
-    {
-        const gl::Point o = px(pivot);
+    // Every ground pivot: a triangle under it on a hatched base.
+    for (const NamedPoint& p : s.points) {
+        if (!p.fixed) continue;
+        const gl::Point o = px(p.positions.front());
         add(gl::triangle(o, offset(o, 9 * u, 15 * u), offset(o, -9 * u, 15 * u), rgba(kPartFill), 1.2f * uf,
                          rgba(kLinkageColour)));
         add(gl::segment(offset(o, -14 * u, 15.6 * u), offset(o, 14 * u, 15.6 * u), 1.4 * u, rgba(kLinkageColour)));

@@ -203,13 +203,20 @@ Table parameter_table(const Solution& s) {
     Table t;
     t.id = "table-1";
     t.title = "Table 1: the mechanism";
-    t.caption.text("Table 1. The mechanism: lengths, masses, speed and slide line (the inputs; ")
-        .math(M::mi("e"))
-        .text(", ")
-        .math(omega())
-        .text(" and ")
-        .math(M::mi("m"))
-        .text(" follow from them).");
+    // The quantities that follow from the inputs, named in the caption: "e, omega and m".
+    std::vector<const Parameter*> derived;
+    for (const Parameter& p : s.parameters)
+        if (p.derived) derived.push_back(&p);
+    t.caption.text("Table 1. The mechanism: lengths, masses, speed").text(s.guides.empty() ? "" : " and slide line");
+    if (!derived.empty()) {
+        t.caption.text(" (the inputs; ");
+        for (std::size_t k = 0; k < derived.size(); ++k) {
+            if (k > 0) t.caption.text(k + 1 == derived.size() ? " and " : ", ");
+            t.caption.math(parameter_symbol(derived[k]->symbol));
+        }
+        t.caption.text(derived.size() == 1 ? " follows from them)" : " follow from them)");
+    }
+    t.caption.text(".");
     t.header = {Rich("Symbol"), Rich("Quantity"), Rich("Value"), Rich("Unit")};
     t.align = "llrl";
     for (const Parameter& p : s.parameters) {
@@ -313,8 +320,8 @@ std::vector<Block> method_text(const Solution& s) {
     if (!prismatics.empty()) davies.text(prismatics.size() == 1 ? ", the slide " : ", the slides ").append(symbol_list(prismatics));
     if (!motors.empty()) davies.text(", the motor ").append(symbol_list(motors));
     davies.text(", and each link's inertial screw as a known action. One cut-set around each moving body gives " + count +
-                " linear equations for the " + count +
-                " unknown magnitudes (two per revolute joint, a force and a couple per slide, the motor torque) at every "
+                " linear equations for the " + count + " unknown magnitudes (two per revolute joint" +
+                (prismatics.empty() ? "" : ", a force and a couple per slide") + ", the motor torque) at every "
                 "crank angle. The actions on the ground of the couplings that touch it sum to the shaking screw, the "
                 "load the mechanism puts on its base:");
     b.push_back(paragraph(std::move(davies)));
@@ -884,11 +891,12 @@ Table loads_table(const Solution& s) {
                                  value_of(q, q.balanced.rms), change_cell(q.rms_change),
                                  Rich().number(unit_text(q.unit))}));
     }
-    t.notes.push_back(
-        Rich("Each load is the action of the first body on the second; the slide's couple is left out "
-             "(its force is normal to the slide). Changes and ")
-            .append(approx_zero())
-            .text(" as in Table 3."));
+    const bool slides = std::any_of(s.joints.begin(), s.joints.end(), [](const JointInfo& j) { return j.kind == "prismatic"; });
+    t.notes.push_back(Rich(slides ? "Each load is the action of the first body on the second; the slide's couple is left "
+                                    "out (its force is normal to the slide). Changes and "
+                                  : "Each load is the action of the first body on the second. Changes and ")
+                          .append(approx_zero())
+                          .text(" as in Table 3."));
     return t;
 }
 
@@ -992,7 +1000,7 @@ std::vector<Block> loads_text(const Solution& s) {
             .text(" to ")
             .append(value_or_zero(s.summary.peak_power_balanced, q.scale * s.omega, 4))
             .text(
-                " W. With no friction and no load on the slider, its mean power over a turn is zero either way: the "
+                " W. With no friction and no external load, its mean power over a turn is zero either way: the "
                 "torque only exchanges kinetic energy with the links.");
         b.push_back(paragraph(std::move(m)));
     }
