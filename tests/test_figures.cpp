@@ -305,8 +305,12 @@ TEST_CASE("figures: fig3.tex reads the columns curves.csv has", "[figures][tex]"
     for (const char* column : {"torque_initial", "torque_balanced", "force_x_initial", "force_x_balanced", "force_y_initial",
                                "force_y_balanced", "crank_angle_deg"})
         CHECK_THAT(tex, Catch::Matchers::Contains(std::string("=") + column));
-    CHECK_THAT(tex, Catch::Matchers::Contains("group size=3 by 1"));
-    CHECK_THAT(tex, Catch::Matchers::Contains("peak reduced by 65.93\\,\\%"));
+    std::size_t axes = 0;
+    for (std::size_t at = tex.find("\\begin{axis}"); at != std::string::npos; at = tex.find("\\begin{axis}", at + 1)) ++axes;
+    CHECK(axes == 3);
+    CHECK_THAT(tex, Catch::Matchers::Contains("{peak reduced}"));
+    CHECK_THAT(tex, Catch::Matchers::Contains("{by 65.93\\,\\%}"));
+    CHECK_THAT(tex, Catch::Matchers::Contains("\\begin{figure*}"));  // the comment's recipe: it is the text width
     // Balanced braces and environments, so that LaTeX does not stop on it.
     int depth = 0;
     for (char c : tex) {

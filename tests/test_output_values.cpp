@@ -300,7 +300,10 @@ TEST_CASE("figures by value: every curve panel draws results.json's curves, its 
             const auto [verb, amount] = expected_change(peak_by_hand(curve(c, "initial", keys[k])),
                                                         peak_by_hand(curve(c, "balanced", keys[k])),
                                                         rounding_limit(c, k == 0));
-            CHECK_THAT(tex, Catch::Matchers::Contains("{peak " + verb + (amount.empty() ? "" : " by " + amount + "\\,\\%") + "}"));
+            // Two lines, as fig3.pdf's note: "peak <verb>" (a rise in bold) and "by <amount> %".
+            CHECK_THAT(tex, Catch::Matchers::Contains("{peak " + (verb == "increased" ? "\\textbf{increased}" : verb) + "}"));
+            if (!amount.empty())
+                CHECK_THAT(tex, Catch::Matchers::Contains(amount == "from zero" ? "{from zero}" : "{by " + amount + "\\,\\%}"));
         }
         CHECK(tex.find("by $-$") == std::string::npos);
     }

@@ -546,6 +546,19 @@ Plot fig3_panel(const Solution& s, int component) {
     return plot;
 }
 
+Figure fig3_figure(const Solution& s, const SizePreset& preset) {
+    std::vector<Plot> panels;
+    for (int k = 0; k < 3; ++k) {
+        Plot p = fig3_panel(s, k);
+        p.legend = false;
+        p.panel_label = string("(") + static_cast<char>('a' + k) + ")";
+        panels.push_back(std::move(p));
+    }
+    const double wide = double_width(preset);
+    return panel_grid("fig3", "Fig. 3: shaking torque and shaking force, initial and balanced", wide,
+                      preset.row_aspect * wide, std::move(panels), 3, plot_style(preset), design_legend(s));
+}
+
 std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& options) {
     const PlotStyle style = plot_style(options.preset);
     const double wide = double_width(options.preset), narrow = single_width(options.preset);
@@ -554,15 +567,7 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
 
     // Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
     {
-        std::vector<Plot> panels;
-        for (int k = 0; k < 3; ++k) {
-            Plot p = fig3_panel(s, k);
-            p.legend = false;
-            p.panel_label = string("(") + static_cast<char>('a' + k) + ")";
-            panels.push_back(std::move(p));
-        }
-        figures.push_back(panel_grid("fig3", "Fig. 3: shaking torque and shaking force, initial and balanced", wide,
-                                     row_height, std::move(panels), 3, style, design_legend(s)));
+        figures.push_back(fig3_figure(s, options.preset));
         for (int k = 0; k < 3; ++k) {
             const Fig3Component& c = fig3_components()[static_cast<std::size_t>(k)];
             figures.push_back(single_panel(c.stem, string("Fig. 3 (") + static_cast<char>('a' + k) + "): " + c.title,

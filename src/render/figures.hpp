@@ -56,14 +56,20 @@ ParetoPoint trade_off_point(const Solution& solution);
 // x_markers set to the current crank angle). component: 0 shaking torque, 1 force x, 2 force y.
 Plot fig3_panel(const Solution& solution, int component);
 
+// fig3 alone (the first of solution_figures): its three panels in a row under one legend, at the preset's
+// full text width. fig3_tex draws it to read back where everything went.
+Figure fig3_figure(const Solution& solution, const SizePreset& preset = kDefaultPreset);
+
 // The style (label and tick sizes) of a preset.
 PlotStyle plot_style(const SizePreset& preset);
 
 // The preset named `name` ("springer", "ieee", "elsevier", "slide"), or nullptr.
 const SizePreset* find_preset(std::string_view name);
 
-// fig3.tex: a pgfplots picture of Fig. 3's three panels reading curves.csv from the same folder, at the
-// preset's full text width, for users who want LaTeX to typeset the figure.
+// fig3.tex: a pgfplots picture of Fig. 3's three panels reading curves.csv, the twin of fig3.pdf: the same
+// size, axes where fig3_figure lays them out (read back through a PlotRecorder), the same ranges, ticks and
+// tick labels, the shared legend and each panel's notes where the plot layer put them (off the data).
+// For a `figure*` of a two-column paper, for users who want LaTeX to typeset the figure.
 std::string fig3_tex(const Solution& solution, const SizePreset& preset = kDefaultPreset);
 
 }  // namespace equibal::render

@@ -563,6 +563,9 @@ Rect draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, double x,
                  const PlotStyle& style, bool framed) {
     const Rect size = legend_size(cr, entries, horizontal, style);
     const Rect box{x, y, size.width, size.height};
+    DrawnLegend* drawn = nullptr;
+    if (recorder != nullptr)
+        drawn = &recorder->legends_.emplace_back(DrawnLegend{box, horizontal, entries, {}, {}, kLegendSample, kLegendGap});
     if (framed) draw_box_background(cr, box, true);
     TextStyle text;
     text.size = style.label_size;
@@ -571,6 +574,7 @@ Rect draw_legend(cairo_t* cr, const std::vector<LegendEntry>& entries, double x,
     for (const LegendEntry& e : entries) {
         const TextBox b = measure_text(cr, e.label, text);
         const double mid = cy + 0.5 * b.height;
+        if (drawn != nullptr) drawn->sample_x.push_back(cx), drawn->middle_y.push_back(mid);
         if (e.line_width > 0) {
             cairo_move_to(cr, cx, mid);
             cairo_line_to(cr, cx + kLegendSample, mid);
@@ -643,10 +647,21 @@ Frame draw_plot(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyl
     if (recorder != nullptr) {
         drawn = &recorder->plots_.emplace_back();
         drawn->frame = f;
+        drawn->outer = outer;
+        drawn->x_ticks = L.x_ticks;
+        drawn->y_ticks = L.y_ticks;
         drawn->panel_label = plot.panel_label;
         drawn->x_label = plot.x.label;
         drawn->y_label = plot.y.label;
-        if (L.has_notes) drawn->notes = plot.notes;
+        TextStyle tick_style;
+        tick_style.size = style.tick_label_size;
+        drawn->panel_label_bottom = f.box.y - 0.5 * measure_text(cr, "0", tick_style).height - 1.0;  // as draw_axes
+        if (L.has_notes) {
+            drawn->notes = plot.notes;
+            drawn->notes_box = L.notes;
+            drawn->notes_padding = kBoxPadding;
+            drawn->notes_line_height = measure_lines(cr, plot.notes, style.tick_label_size).line_height;
+        }
     }
     for (const Series& s : plot.series) {
         DrawnSeries* line = nullptr;

@@ -139,9 +139,22 @@ struct DrawnSeries {
 };
 struct DrawnPlot {
     Frame frame;
+    Rect outer;                      // the rectangle the plot filled, labels included
+    Ticks x_ticks, y_ticks;          // the ticks it drew (values, label format, exponent)
     std::string panel_label, x_label, y_label;
+    double panel_label_bottom = 0;   // [pt] the panel label's bottom edge (its left edge is outer.x)
     std::vector<DrawnSeries> series;
     std::vector<std::string> notes;  // empty when the plot had none or no room for them
+    Rect notes_box;                  // where the notes' white box is, when there are notes
+    double notes_padding = 0, notes_line_height = 0;  // [pt] the text's inset in that box, its line pitch
+};
+// A legend drawn by draw_legend (a panel's own or one shared by a row of panels).
+struct DrawnLegend {
+    Rect box;
+    bool horizontal = false;
+    std::vector<LegendEntry> entries;
+    std::vector<double> sample_x, middle_y;  // [pt] where each entry's line sample starts, its height
+    double sample_length = 0, sample_gap = 0;  // [pt] the sample's length, then the gap to the label
 };
 class PlotRecorder {
 public:
@@ -150,10 +163,13 @@ public:
     PlotRecorder(const PlotRecorder&) = delete;
     PlotRecorder& operator=(const PlotRecorder&) = delete;
     const std::vector<DrawnPlot>& plots() const { return plots_; }
+    const std::vector<DrawnLegend>& legends() const { return legends_; }
 
 private:
     friend Frame draw_plot(cairo_t*, const Plot&, const Rect&, const PlotStyle&, const Margins&);
+    friend Rect draw_legend(cairo_t*, const std::vector<LegendEntry>&, double, double, bool, const PlotStyle&, bool);
     std::vector<DrawnPlot> plots_;
+    std::vector<DrawnLegend> legends_;
     PlotRecorder* previous_;
 };
 
