@@ -215,3 +215,62 @@ TEST_CASE("the browser checks see a request and a console message when a page ma
     REQUIRE(b.console_messages.size() == 1);
     CHECK(b.console_messages[0].find("boom") != std::string::npos);
 }
+
+// Fig. 3 at a phone's width (390 CSS px, an iPhone's) and at a laptop's, measured by the page's own layout:
+// the report in an iframe of that width (headless Chromium's window is never narrower than 500 px; the
+// iframe's media queries see its own width), and a probe in the parent page that finds which of Fig. 3's
+// SVGs are shown and how many CSS px a point of each is drawn at. Their 7 pt tick labels' digits are 0.644
+// em tall (Latin Modern), so 7 x 0.644 x (px per pt) must be 8 px or more on the phone; the page itself
+// must not scroll sideways (only a panel may).
+namespace {
+struct Fig3Layout {
+    int shown = 0;          // Fig. 3's SVGs displayed
+    double digit_px = 0;    // the smallest of their tick digits' height [CSS px]
+    double page_width = 0;  // the report's scroll width [CSS px]
+    double viewport = 0;    // the report's window width [CSS px]
+};
+
+Fig3Layout fig3_layout(int width) {
+    ScratchFolder folder("browser-phone");
+    const fs::path report = paper_run().out() / "report.html";
+    const std::string probe =
+        "<!DOCTYPE html><html><body style=\"margin:0\"><iframe id=\"f\" src=\"file://" + report.string() +
+        "\" style=\"border:0; width:" + std::to_string(width) + "px; height:3000px\"></iframe><script>"
+        "f.addEventListener('load', () => { const d = f.contentDocument, w = f.contentWindow;"
+        "let shown = 0, digit = 1e9;"
+        "for (const svg of d.querySelectorAll('#fig-fig3 svg')) {"
+        "  const r = svg.getBoundingClientRect();"
+        "  if (r.width === 0) continue;"
+        "  shown++; digit = Math.min(digit, 7 * 0.644 * r.width / svg.viewBox.baseVal.width); }"
+        "document.body.setAttribute('data-probe', 'shown=' + shown + ' digit=' + digit + ' page=' +"
+        "  d.documentElement.scrollWidth + ' viewport=' + w.innerWidth);});</script></body></html>";
+    const fs::path page = folder.path() / "probe.html";
+    test::write_bytes(page, probe);
+    const BrowserRun b = chromium(folder, page, "--allow-file-access-from-files --window-size=1400,3000 --dump-dom");
+    std::smatch m;
+    INFO(b.out.substr(0, 400) << "\n" << b.err.substr(0, 2000));
+    REQUIRE(std::regex_search(
+        b.out, m, std::regex(R"re(data-probe="shown=([0-9]+) digit=([0-9.e+]+) page=([0-9.]+) viewport=([0-9.]+)")re")));
+    return {std::stoi(m[1]), std::stod(m[2]), std::stod(m[3]), std::stod(m[4])};
+}
+}  // namespace
+
+TEST_CASE("report.html at 390 px: Fig. 3's panels stacked, their tick labels 8 px tall", "[browser][report]") {
+    EQUIBAL_REQUIRE_GL(render::gl::Backend::automatic);  // paper_run() animates
+    REQUIRE_CHROMIUM();
+    REQUIRE(paper_run().result.exit_code == 0);
+    const Fig3Layout phone = fig3_layout(390);
+    INFO("phone: " << phone.shown << " shown, digits " << phone.digit_px << " px, page " << phone.page_width << " of "
+                   << phone.viewport);
+    CHECK(phone.viewport == 390);
+    CHECK(phone.shown == 3);  // the three panels, not the row
+    CHECK(phone.digit_px >= 8.0);
+    CHECK(phone.page_width <= phone.viewport);
+    // On a laptop the row as before, scaled to the column (928 px of 493 pt: its digits 8.5 px tall).
+    const Fig3Layout laptop = fig3_layout(1280);
+    INFO("laptop: " << laptop.shown << " shown, digits " << laptop.digit_px << " px");
+    CHECK(laptop.viewport == 1280);
+    CHECK(laptop.shown == 1);
+    CHECK(laptop.digit_px >= 6.0);
+    CHECK(laptop.page_width <= laptop.viewport);
+}

@@ -150,6 +150,26 @@ mustache::data figure(const FigureItem& f, const HtmlAssets& assets, const char*
     out.set("caption_html", f.caption.html());
     // Up to 1.6 times the printed size on a wide screen, so that the 8 pt labels stay readable.
     out.set("max_width", fmt::format("{:.0f}", it->second.width_pt * 96.0 / 72.0 * 1.6));
+    out.set("has_panels", false);
+    return out;
+}
+
+// Fig. 3 with its panels as well (fig3a_torque, ...: one column wide each), which the page shows stacked in
+// place of the row on a phone (report.css), each as wide as kPhonePanelScale times its printed size.
+constexpr const char* kFig3Panels[3] = {"fig3a_torque", "fig3b_force_x", "fig3c_force_y"};
+mustache::data figure_with_panels(const FigureItem& f, const HtmlAssets& assets) {
+    mustache::data out = figure(f, assets, "wide");
+    mustache::list panels;
+    for (const char* name : kFig3Panels) {
+        const auto it = assets.figures.find(name);
+        if (it == assets.figures.end()) return out;  // not rendered: the row alone, scaled to the column
+        mustache::data panel;
+        panel.set("svg", it->second.svg);
+        panel.set("width", fmt::format("{:.0f}", it->second.width_pt * 96.0 / 72.0 * kPhonePanelScale));
+        panels.push_back(panel);
+    }
+    out.set("has_panels", true);
+    out.set("panels", panels);
     return out;
 }
 
@@ -259,7 +279,7 @@ std::string report_html(const Report& r, const HtmlAssets& assets) {
     d.set("shaking", section(r.shaking, 4));
     d.set("shaking_table", table(r.shaking_table));
     d.set("figures", section(r.figures, 5));
-    d.set("fig3", figure(r.fig3, assets, "wide"));
+    d.set("fig3", figure_with_panels(r.fig3, assets));
     if (r.animation) {
         if (assets.animation == nullptr) throw std::runtime_error("report.html: the animation's video was not made");
         mustache::data a;

@@ -20,6 +20,11 @@ struct HtmlFigure {
     double width_pt = 0.0;  // its printed size
 };
 
+// On a phone (a page narrower than 36rem) Fig. 3's panels are stacked, each this many times its printed
+// size (scrolled sideways where the screen is narrower): its 7 pt tick labels' digits (0.644 em in Latin
+// Modern) are then 7 x 96/72 x 0.644 x 1.35 = 8.1 CSS px tall.
+inline constexpr double kPhonePanelScale = 1.35;
+
 struct HtmlAssets {
     std::map<std::string, HtmlFigure> figures;  // by Figure::name: every name of report_figure_names()
     std::string font_css;                       // @font-face rules, latin_modern_font_faces()
