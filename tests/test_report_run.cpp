@@ -56,11 +56,23 @@ TEST_CASE("run: the paper's case writes every output, both reports and the anima
     CHECK(run.result.err.find("equibal: drawing the figures\n") != std::string::npos);
     CHECK(run.result.err.find('\r') == std::string::npos);
 
-    // The report's PDF carries the animation's four key frames (at 200 dpi) and embeds every font.
+    // The report's PDF carries the animation's four key frames, one per row, large enough that the frame's
+    // smallest text (its 7 pt ticks and notes, in a frame 720 px tall drawn at 2 px per point: 14 px per em,
+    // animation_frame.cpp) prints at 5 pt or more: 7 pt x (image height / 720) x 2 px / (x-ppi / 72).
     if (!test::on_path("pdfimages")) FAIL("pdfimages is not installed: bash .ci/install installs poppler-utils");
     const test::ProgramRun images = run.folder.shell("pdfimages -list out/report.pdf");
     CHECK(count(images.out, "\n") == 2 + 4);
-    CHECK(count(images.out, "   200   200 ") == 4);
+    const std::regex image_row(R"(\n\s*\d+\s+\d+\s+image\s+(\d+)\s+(\d+)\s+\w+\s+\d+\s+\d+\s+\w+\s+\w+\s+\d+\s+\d+\s+(\d+)\s+(\d+))");
+    int frames = 0;
+    for (auto it = std::sregex_iterator(images.out.begin(), images.out.end(), image_row); it != std::sregex_iterator(); ++it) {
+        const double height_px = std::stod((*it)[2]), ppi = std::stod((*it)[3]);
+        const double text_pt = 7.0 * (height_px / 720.0) * 2.0 / (ppi / 72.0);
+        INFO("key frame " << (*it)[1] << " x " << (*it)[2] << " at " << ppi << " ppi: its 7 pt text prints at " << text_pt << " pt");
+        CHECK(text_pt >= 5.0);
+        CHECK(ppi >= 150.0);  // still sharp
+        ++frames;
+    }
+    CHECK(frames == 4);
     const test::ProgramRun fonts = run.folder.shell("pdffonts out/report.pdf");
     CHECK(fonts.exit_code == 0);
     CHECK(std::regex_search(fonts.out, std::regex(R"(\n[^\n]*\sno\s+(yes|no)\s+(yes|no)\s+\d+\s+\d+\n)")) == false);

@@ -1046,28 +1046,28 @@ std::string report_pdf(const Report& r, const std::vector<Figure>& figures, std:
         const std::vector<KeyFrame> frames =
             r.animation && key_frame_source ? key_frame_source() : std::vector<KeyFrame>{};
         if (!frames.empty()) {
-            const int columns = frames.size() >= 4 ? 2 : static_cast<int>(frames.size());
+            // One frame per row, across the text width: the frame's 7 pt text (its ticks and notes, in a
+            // frame 640 of its points wide) prints at 7 x 493 / 640 = 5.4 pt; two per row printed it at 2.6 pt.
             const double gap = 10.0, label = 12.0;
-            const double w = (kTextWidth - gap * (columns - 1)) / columns;
+            const double w = kTextWidth;
             const double aspect =
                 r.animation->width > 0 ? static_cast<double>(r.animation->height) / r.animation->width : 0.5625;
             const double h = w * aspect;
-            const int rows = static_cast<int>((frames.size() + columns - 1) / columns);
             Rich caption =
                 Rich("Key frames of the animation (animation.mp4, beside this report). ").append(r.animation_caption);
             const double caption_height =
                 measure_text(cr, caption.pango(), paragraph_style(kCaptionSize, kTextWidth)).height;
-            doc.need(rows * (h + label + gap) + caption_height);
-            doc.outline("Key frames of the animation", id);
             for (std::size_t k = 0; k < frames.size(); ++k) {
-                const int row = static_cast<int>(k) / columns, col = static_cast<int>(k) % columns;
-                const double x = kMargin + col * (w + gap), y = doc.y() + row * (h + label + gap);
+                // The caption stays with the last frame.
+                doc.need(h + label + gap + (k + 1 == frames.size() ? caption_height : 0.0));
+                if (k == 0) doc.outline("Key frames of the animation", id);
+                const double x = kMargin, y = doc.y();
                 draw_key_frame(cr, frames[k], x, y, w, h);
                 TextStyle s = paragraph_style(kCaptionSize, w, HAlign::Centre);
                 draw_text(cr, math_letter("phi") + " = " + fixed(frames[k].crank_angle_deg, 0) + "\u00B0", x,
                           y + h + 2.0, s);
+                doc.advance(h + label + gap);
             }
-            doc.advance(rows * (h + label + gap));
             draw_text(cr, caption.pango(), kMargin, doc.y(), paragraph_style(kCaptionSize, kTextWidth));
             doc.advance(caption_height + 12.0);
         }
