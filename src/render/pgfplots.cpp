@@ -21,9 +21,8 @@ namespace {
 std::string tex_number(double value, int decimals) {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-    std::string s = buffer;
-    if (s == "-0" || s.find_first_not_of("-0.") == std::string::npos) s = "0";  // no "-0.000"
-    return s;
+    const std::string s = buffer;
+    return s.find_first_not_of("-0.") == std::string::npos ? std::string(1, '0') : s;  // no "-0.000"
 }
 
 // TeX's big points: the figures' points are PostScript's (1/72 in); TeX's pt is 1/72.27 in.
@@ -79,13 +78,21 @@ std::string font(double size) {
 
 std::string list(const std::vector<double>& values) {
     std::string out;
-    for (double v : values) out += (out.empty() ? "" : ",") + tex_number(v, 9);
+    for (double v : values) {
+        if (!out.empty()) out += ',';
+        out += tex_number(v, 9);
+    }
     return out;
 }
 
 std::string tick_labels(const Ticks& ticks) {
     std::string out;
-    for (double v : ticks.values) out += (out.empty() ? "" : ",") + std::string("{") + tex_text(tick_label(v, ticks)) + "}";
+    for (double v : ticks.values) {
+        if (!out.empty()) out += ',';
+        out += '{';
+        out += tex_text(tick_label(v, ticks));
+        out += '}';
+    }
     return out;
 }
 
@@ -115,7 +122,14 @@ std::string fig3_tex(const Solution& solution, const SizePreset& preset) {
     const double W = figure.width_pt, H = figure.height_pt;
     auto X = [](double x) { return pt(x); };
     auto Y = [H](double y) { return pt(H - y); };  // the page's y runs down, TikZ's up
-    auto at = [&](double x, double y) { return "(" + X(x) + "," + Y(y) + ")"; };
+    auto at = [&](double x, double y) {
+        std::string point = "(";  // appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on that
+        point += X(x);
+        point += ',';
+        point += Y(y);
+        point += ')';
+        return point;
+    };
 
     std::string tex;
     tex += "% Fig. 3 typeset by pgfplots from curves.csv, written by equibal plot and run (" + std::string(preset.name) +
