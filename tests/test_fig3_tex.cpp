@@ -52,10 +52,11 @@ struct TexRun {
     std::string log;
 };
 
-TexRun pdflatex(const ScratchFolder& folder, const std::string& stem, const std::string& source) {
+TexRun pdflatex(const ScratchFolder& folder, const std::string& stem, const std::string& source,
+              const std::string& engine = "pdflatex") {
     write_bytes(folder.path() / (stem + ".tex"), source);
     const test::ProgramRun r =
-        folder.shell("timeout 120 pdflatex -interaction=nonstopmode -halt-on-error '" + stem + ".tex'");
+        folder.shell("timeout 120 " + engine + " -interaction=nonstopmode -halt-on-error '" + stem + ".tex'");
     return {r.exit_code, read_bytes(folder.path() / (stem + ".log"))};
 }
 
@@ -65,7 +66,8 @@ const std::string kStandalone = R"(\documentclass{article}
 \begin{document}
 \setbox0=\hbox{\input{fig3.tex}}
 \typeout{EQUIBAL-BOX \the\wd0\space\the\ht0\space\the\dp0}
-\pdfpagewidth=\wd0 \pdfpageheight=\dimexpr\ht0+\dp0\relax
+\ifdefined\pdfpagewidth \pdfpagewidth=\wd0 \pdfpageheight=\dimexpr\ht0+\dp0\relax
+\else \pagewidth=\wd0 \pageheight=\dimexpr\ht0+\dp0\relax \fi
 \hoffset=-1in \voffset=-1in
 \shipout\box0
 \end{document}
@@ -180,6 +182,16 @@ TEST_CASE("fig3.tex typesets at fig3.pdf's size for every preset, with fig3.pdf'
         CHECK(tex_numbers.size() >= 20);
         CHECK(tex_numbers == numbers_in(folder, "fig3.pdf"));
         for (const std::string& n : tex_numbers) CHECK(n.find(',') == std::string::npos);
+        // LuaLaTeX typesets it alike (texlive-latex-base has it too).
+        if (std::string_view(preset.name) == "springer" && test::on_path("lualatex")) {
+            const TexRun lua = pdflatex(folder, "lua", kStandalone, "lualatex");
+            INFO(lua.log.substr(lua.log.size() > 3000 ? lua.log.size() - 3000 : 0));
+            REQUIRE(lua.exit_code == 0);
+            const auto [lua_w, lua_h] = page_size(folder, "lua.pdf");
+            CHECK(std::abs(lua_w - pdf_w) <= 0.5 * kMillimetre);
+            CHECK(std::abs(lua_h - pdf_h) <= 0.5 * kMillimetre);
+            CHECK(numbers_in(folder, "lua.pdf") == tex_numbers);
+        }
     }
 }
 
