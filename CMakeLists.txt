@@ -143,7 +143,8 @@ set(EQUIBAL_LIGHT_OPTIMISATION $<$<CONFIG:Release>:-O1>)
 target_compile_options(equibal PRIVATE ${EQUIBAL_LIGHT_OPTIMISATION})
 
 add_executable(equibal-bench src/bench/bench.cpp)
-target_link_libraries(equibal-bench PRIVATE equibal_core equibal_render equibal_animation benchmark::benchmark)
+target_link_libraries(equibal-bench PRIVATE equibal_core equibal_io equibal_render equibal_animation benchmark::benchmark)
+target_compile_definitions(equibal-bench PRIVATE EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 equibal_target_defaults(equibal-bench)
 
 enable_testing()

@@ -206,7 +206,7 @@ TEST_CASE("the regressor path ShakingModel::loads agrees with loads_direct at ev
             std::vector<Loads> direct, regressed;
             for (int j = 0; j < k.size(); ++j) {
                 direct.push_back(equibal::loads_direct(k_linkage.model, k_linkage.data, j, z));
-                regressed.push_back(model.loads(j, equibal::inertial_parameters(k_linkage.model, z)));
+                regressed.push_back(model.loads(k_linkage.data, j, equibal::inertial_parameters(k_linkage.model, z)));
             }
             std::vector<Screw> shaking;
             double torque_peak = 0.0, force_peak = 0.0;
@@ -226,8 +226,8 @@ TEST_CASE("the regressor path ShakingModel::loads agrees with loads_direct at ev
                 const equibal::LinkageModel& lm = k_linkage.model;
                 check_screw(model.shaking(j, equibal::inertial_parameters(lm, z)), direct[j].shaking, scale, 1e-10);
                 // Two designs in one solve give what each gives alone.
-                const auto both = model.loads<2>(j, {equibal::inertial_parameters(lm, other), equibal::inertial_parameters(lm, z)});
-                const JointActions alone = model.loads(j, equibal::inertial_parameters(lm, other)).joint_actions;
+                const auto both = model.loads<2>(k_linkage.data, j, {equibal::inertial_parameters(lm, other), equibal::inertial_parameters(lm, z)});
+                const JointActions alone = model.loads(k_linkage.data, j, equibal::inertial_parameters(lm, other)).joint_actions;
                 CHECK_THAT(both[1].joint_actions, AllClose(regressed[j].joint_actions, 1e-14 * force_peak));
                 CHECK_THAT(both[0].joint_actions, AllClose(alone, 1e-14 * force_peak));
                 CHECK(std::abs(regressed[j].motor_torque - direct[j].motor_torque) <= 1e-10 * torque_peak);
@@ -265,7 +265,7 @@ TEST_CASE("a coupler equivalent to masses at B and C leaves no shaking moment ab
             double force_peak = 0.0;
             for (int j = 0; j < k.size(); ++j) {
                 const Loads direct = equibal::loads_direct(km.model, km.data, j, z);
-                const Loads regressed = model_m.loads(j, equibal::inertial_parameters(km.model, z));
+                const Loads regressed = model_m.loads(km.data, j, equibal::inertial_parameters(km.model, z));
                 CHECK(std::abs(direct.shaking(0)) <= 1e-9 * usual);
                 CHECK(std::abs(regressed.shaking(0)) <= 1e-9 * usual);
                 force_peak = std::max(force_peak, direct.shaking.tail<2>().norm());
@@ -279,7 +279,7 @@ TEST_CASE("a coupler equivalent to masses at B and C leaves no shaking moment ab
         z(4) = xC2;
         double moment_peak = 0.0;
         for (int j = 0; j < k.size(); ++j)
-            moment_peak = std::max(moment_peak, std::abs(model.loads(j, equibal::inertial_parameters(k_linkage.model, z)).shaking(0)));
+            moment_peak = std::max(moment_peak, std::abs(model.loads(k_linkage.data, j, equibal::inertial_parameters(k_linkage.model, z)).shaking(0)));
         CHECK(moment_peak > 1e-3 * usual);
     }
 }

@@ -3,6 +3,7 @@
 
 #include "core/balance.hpp"
 #include "core/describe.hpp"
+#include "io/mechanism_file.hpp"
 #include "render/figures.hpp"
 
 using namespace equibal;
@@ -83,6 +84,13 @@ void BM_Optimize_Paper(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(balance(problem));
 }
 BENCHMARK(BM_Optimize_Paper)->Unit(benchmark::kMicrosecond);
+
+// The same for examples/four_bar.toml: three designed links, nine design variables, four revolute joints.
+void BM_Optimize_FourBar(benchmark::State& state) {
+    const Problem problem = io::read_problem(EQUIBAL_SOURCE_DIR "/examples/four_bar.toml");
+    for (auto _ : state) benchmark::DoNotOptimize(balance(problem));
+}
+BENCHMARK(BM_Optimize_FourBar)->Unit(benchmark::kMicrosecond);
 
 // What `equibal plot` draws for the paper's case: the ten figures, each as PDF, SVG and PNG (300 dpi), on
 // two threads (the argument), the solve aside. The goal: under 1 s with both cores.

@@ -57,7 +57,7 @@ std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<Desig
     }
     std::array<double, N> sum_force{}, sum_torque{};
     for (int j = 0; j < n; ++j) {
-        const std::array<Loads, N> loads = p.regressor.loads(j, pi);
+        const std::array<Loads, N> loads = p.regressor.loads(p.kinematics, j, pi);
         for (std::size_t d = 0; d < N; ++d) {
             Curves& c = curves[d];
             c.torque.push_back(loads[d].shaking(0));

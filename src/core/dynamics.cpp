@@ -42,20 +42,19 @@ DesignMatrix inertial_parameters_jacobian(const LinkageModel& model, const Desig
 }
 
 Screw ShakingModel::shaking(int j, const InertialParameters& pi) const {
-    return states[j].shaking * pi + states[j].shaking0;
+    return states[j].shaking.lazyProduct(pi) + states[j].shaking0;
 }
 
 ShakingModel shaking_model(const LinkageModel& model, const KinematicData& data) {
     if (model.network.cuts() != kRegressorCuts)
         throw std::logic_error("the regressor's Davies solve is built for " + std::to_string(kRegressorCuts) +
                                " moving bodies; this linkage has " + std::to_string(model.network.cuts()));
-    ShakingModel out{{}, data.crank_angle, data.characteristic_length, data.position, data.point_count, {},
-                     model.motor_unknown, FixedDirectionSolver<kRegressorCuts>(model.network, model.directions)};
+    ShakingModel out{{}, data.crank_angle, data.characteristic_length, {}, model.motor_unknown, FixedDirectionSolver<kRegressorCuts>(model.network, model.directions)};
     for (int cut = 0; cut < kRegressorCuts; ++cut) out.design_block[cut] = model.bodies[cut + 1].design_block;
     const int n = model.design_size();
-    out.states.reserve(data.size());
+    out.states.resize(static_cast<std::size_t>(data.size()));
     for (int j = 0; j < data.size(); ++j) {
-        StateRegressor r;
+        StateRegressor& r = out.states[static_cast<std::size_t>(j)];
         r.shaking.setZero(3, n);
         r.shaking0.setZero();
         for (int body = 1; body <= kRegressorCuts; ++body) {
@@ -71,7 +70,6 @@ ShakingModel shaking_model(const LinkageModel& model, const KinematicData& data)
             }
             r.shaking0 += e;
         }
-        out.states.push_back(r);
     }
     return out;
 }

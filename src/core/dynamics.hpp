@@ -17,7 +17,7 @@ namespace equibal {
 
 // Every coupling's unknown magnitudes, in the network's order (a revolute's (fx, fy), a slide's normal force
 // and couple, the motor's torque).
-using JointActions = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxNetworkRows, 1>;
+using JointActions = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kMaxDesignedLinks, 1>;
 
 struct Loads {
     Screw shaking;              // the load on the base, moment about the origin (Eq. 5)
@@ -45,37 +45,40 @@ DesignMatrix inertial_parameters_jacobian(const LinkageModel& model, const Desig
 // body's is Y_i pi_i + e_i, a point mass's is e_i. The cut around all moving bodies (the sum of their cuts)
 // is crossed only by the ground's couplings, so its equilibrium is Eq. 5 without a solve:
 // shaking = Y pi + y0 with Y = [Y_1 Y_2 ...] and y0 = sum e_i. The joint actions need the whole network.
-inline constexpr int kMaxMovingBodies = kMaxNetworkRows / 3;
-struct StateRegressor {
-    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxDesignSize> shaking;  // Y
-    Screw shaking0;                                     // y0
-    std::array<Screw, kMaxMovingBodies> known0;         // e_i per moving body, in cut order
-};
-
-// The fast solve serves networks of this many moving bodies (the slider-crank's and the four-bar's).
+// The fast solve serves networks of this many moving bodies (the slider-crank's and the four-bar's); a
+// linkage with more has the direct path (loads_direct) until the regressor is given a solver for its size.
 inline constexpr int kRegressorCuts = 3;
+
+struct StateRegressor {
+    StateRegressor() {}  // left unset, not zeroed: shaking_model() sets every entry, one state at a time
+    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3 * kRegressorCuts> shaking;  // Y
+    Screw shaking0;                                 // y0
+    std::array<Screw, kRegressorCuts> known0;       // e_i per moving body, in cut order
+};
 
 struct ShakingModel {
     std::vector<StateRegressor> states;
     std::vector<double> crank_angle;            // [rad]
     std::vector<double> characteristic_length;  // x_j of Eq. 6-7 [m]
-    std::vector<Vector2d> points;               // every point per state: [state * point_count + point]
-    int point_count = 0;
     std::array<int, kRegressorCuts> design_block{};  // per moving body: its block in z and pi, or -1
     int motor_unknown = -1;
     FixedDirectionSolver<kRegressorCuts> network;    // Davies' solve for the model's coupling network
     int size() const { return static_cast<int>(states.size()); }
     // Y pi + y0 at state j (the shaking screw without the joint actions).
     Screw shaking(int j, const InertialParameters& pi) const;
-    // Every load at state j for N designs at once (one solve serves them all, at the cost of one): the known
-    // actions Y_i pi_i + e_i on each cut, Davies' solve for the joint actions, and Eq. 5 from the ground's.
+    // Every load at state j of `data` (the kinematics it was built from) for N designs at once (one solve
+    // serves them all, at the cost of one): the known actions Y_i pi_i + e_i on each cut, Davies' solve for
+    // the joint actions, and Eq. 5 from the ground's.
     template <std::size_t N>
-    std::array<Loads, N> loads(int j, const std::array<InertialParameters, N>& pi) const;
-    Loads loads(int j, const InertialParameters& pi) const { return loads<1>(j, {pi})[0]; }
+    std::array<Loads, N> loads(const KinematicData& data, int j, const std::array<InertialParameters, N>& pi) const;
+    Loads loads(const KinematicData& data, int j, const InertialParameters& pi) const {
+        return loads<1>(data, j, {pi})[0];
+    }
 };
 
 template <std::size_t N>
-std::array<Loads, N> ShakingModel::loads(int j, const std::array<InertialParameters, N>& pi) const {
+std::array<Loads, N> ShakingModel::loads(const KinematicData& data, int j,
+                                         const std::array<InertialParameters, N>& pi) const {
     constexpr int kUnknowns = 3 * kRegressorCuts;
     const StateRegressor& s = states[j];
     Eigen::Matrix<double, N, kUnknowns> known;  // one load case per design: the known actions on the cuts
@@ -89,7 +92,7 @@ std::array<Loads, N> ShakingModel::loads(int j, const std::array<InertialParamet
                     (s.shaking.template middleCols<3>(block) * pi[d].template segment<3>(block) + s.known0[cut]).transpose();
             }
         }
-    const std::span<const Vector2d> at(points.data() + static_cast<std::size_t>(j) * point_count, point_count);
+    const std::span<const Vector2d> at(data.positions(j), data.point_count);
     const Eigen::Matrix<double, N, kUnknowns> psi = network.solve(at, known);
     const Eigen::Matrix<double, N, 3> shaking = network.ground_load(at, psi);
     std::array<Loads, N> out;

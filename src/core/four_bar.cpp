@@ -36,21 +36,25 @@ std::vector<Parameter> parameters_of(const Mechanism& mechanism, const FourBar& 
 // its angular acceleration over omega^2, Pi3 the coupler's angular acceleration over omega^2; x = |OD|.
 KinematicData four_bar_kinematics(const LinkageModel& model, const FourBar& f, int states) {
     using L = FourBarLinkage;
-    const KinematicSweep k = sweep(L(f), states, model.omega);
+    const KinematicSweep k = sweep(f, states, model.omega);
     const Vector2d O = f.crank_pivot, D = f.rocker_pivot;
     const double w = k.omega, x = f.ground_length();
     KinematicData data;
     data.omega = w;
     data.point_count = 4;
     data.crank_angle = k.crank_angle;
-    for (auto* v : {&data.position, &data.velocity, &data.acceleration}) v->reserve(4 * static_cast<std::size_t>(states));
+    // resize, not assign: every entry is set below (Eigen leaves a resized vector's values unset).
+    for (auto* v : {&data.position, &data.velocity, &data.acceleration}) v->resize(4 * static_cast<std::size_t>(k.size()));
     data.kinematic_groups.reserve(states);
     data.characteristic_length.assign(states, x);
     for (int j = 0; j < k.size(); ++j) {
         const auto &q = k.q[j], &dq = k.dq[j], &ddq = k.ddq[j];
-        data.position.insert(data.position.end(), {O, L::B(q), L::C(q), D});
-        data.velocity.insert(data.velocity.end(), {Vector2d::Zero(), L::B(dq), L::C(dq), Vector2d::Zero()});
-        data.acceleration.insert(data.acceleration.end(), {Vector2d::Zero(), L::B(ddq), L::C(ddq), Vector2d::Zero()});
+        Vector2d* p = &data.position[4 * static_cast<std::size_t>(j)];
+        Vector2d* v = &data.velocity[4 * static_cast<std::size_t>(j)];
+        Vector2d* a = &data.acceleration[4 * static_cast<std::size_t>(j)];
+        p[kO] = O, p[kB] = L::B(q), p[kC] = L::C(q), p[kD] = D;
+        v[kO] = Vector2d::Zero(), v[kB] = L::B(dq), v[kC] = L::C(dq), v[kD] = Vector2d::Zero();
+        a[kO] = Vector2d::Zero(), a[kB] = L::B(ddq), a[kC] = L::C(ddq), a[kD] = Vector2d::Zero();
         // A link of constant length d turning at w_i: d x dd = w_i |d|^2 and d x ddd = alpha_i |d|^2.
         const Vector2d e = L::C(q) - D, d = L::C(q) - L::B(q);
         const double rocker_speed = cross(e, L::C(dq)) / e.squaredNorm();

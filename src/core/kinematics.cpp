@@ -99,9 +99,17 @@ FourBarLinkage::Coordinates FourBarLinkage::initial_guess(double phi) const {
     return q;
 }
 
+KinematicSweep sweep(const SliderCrank& linkage, int states, double omega) {
+    return sweep(SliderCrankLinkage(linkage), states, omega);
+}
+
+KinematicSweep sweep(const FourBar& linkage, int states, double omega) {
+    return sweep(FourBarLinkage(linkage), states, omega);
+}
+
 KinematicSweep sweep(const Mechanism& mechanism, int states) {
-    if (mechanism.is_four_bar()) return sweep(FourBarLinkage(mechanism.four_bar()), states, mechanism.omega());
-    return sweep(SliderCrankLinkage(mechanism.slider_crank()), states, mechanism.omega());
+    if (mechanism.is_four_bar()) return sweep(mechanism.four_bar(), states, mechanism.omega());
+    return sweep(mechanism.slider_crank(), states, mechanism.omega());
 }
 
 }  // namespace equibal

@@ -189,6 +189,9 @@ KinematicSweepOf<Linkage::kCoordinates> sweep(const Linkage& linkage, int states
     return out;
 }
 
+// The sweep of each linkage, compiled beside its constraints so that they inline into the Newton loop.
+KinematicSweep sweep(const SliderCrank& linkage, int states, double omega);
+KinematicSweep sweep(const FourBar& linkage, int states, double omega);
 // The sweep of a mechanism's linkage (either kind: both have q = [xB, yB, xC, yC, phi]).
 KinematicSweep sweep(const Mechanism& mechanism, int states);
 

@@ -22,7 +22,7 @@ KinematicData kinematics(const LinkageModel& model, int states) { return model.k
 
 LinkMotion body_motion(const LinkageModel& model, const KinematicData& data, int j, int body) {
     const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
-    const int i = b.points.at(0), k = b.points.at(1);
+    const int i = b.points[0], k = b.points[1];
     const Vector2d& ri = data.position_of(j, i);
     const Vector2d& ai = data.acceleration_of(j, i);
     return {ri, data.position_of(j, k) - ri, ai, data.acceleration_of(j, k) - ai, b.length};

@@ -40,10 +40,10 @@ ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Sca
     for (int j = 0; j < model.size(); ++j) {
         const StateRegressor& r = model.states[j];
         const Eigen::Vector3d w = state_weights(nu, s, model.characteristic_length[j]);
-        const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxDesignSize> WY = w.asDiagonal() * r.shaking;
+        const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3 * kRegressorCuts> WY = w.asDiagonal() * r.shaking;
         for (int col = 0; col < n; ++col)  // H is symmetric: its lower triangle, mirrored below
-            form.H.col(col).tail(n - col).noalias() += r.shaking.rightCols(n - col).transpose() * WY.col(col);
-        form.g.noalias() += WY.transpose() * r.shaking0;
+            form.H.col(col).tail(n - col).noalias() += r.shaking.rightCols(n - col).transpose().lazyProduct(WY.col(col));
+        form.g.noalias() += WY.transpose().lazyProduct(r.shaking0);
         form.c += r.shaking0.dot(w.asDiagonal() * r.shaking0);
     }
     form.H.triangularView<Eigen::StrictlyUpper>() = form.H.transpose();
@@ -53,7 +53,7 @@ ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Sca
 double objective(const ObjectiveForm& form, const LinkageModel& m, const DesignVector& z, DesignVector* gradient) {
     InertialParameters dfdpi;
     const double f = form(inertial_parameters(m, z), gradient ? &dfdpi : nullptr);
-    if (gradient) *gradient = inertial_parameters_jacobian(m, z).transpose() * dfdpi;
+    if (gradient) *gradient = inertial_parameters_jacobian(m, z).transpose().lazyProduct(dfdpi);
     return f;
 }
 

@@ -51,7 +51,9 @@ struct ObjectiveForm {
     double c;
     // f at pi, and df/dpi = 2 (H pi + g) where asked: the one evaluation of the form.
     double operator()(const InertialParameters& pi, InertialParameters* gradient = nullptr) const {
-        const InertialParameters Hpi = H * pi;
+        // lazyProduct: a coefficient-wise product, without the dispatch of Eigen's general matrix-vector
+        // kernel, which costs more than the product itself at these sizes (at most kMaxDesignSize).
+        const InertialParameters Hpi = H.lazyProduct(pi);
         if (gradient) *gradient = 2.0 * (Hpi + g);
         return pi.dot(Hpi) + 2.0 * g.dot(pi) + c;
     }

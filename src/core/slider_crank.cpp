@@ -37,21 +37,25 @@ std::vector<Parameter> parameters_of(const Mechanism& mechanism, const SliderCra
 // The sweep in q, then every point's motion; Pi1 and Pi2 along the slide, Pi3 of the coupler, x = |OC|.
 KinematicData slider_crank_kinematics(const LinkageModel& model, const SliderCrank& m, int states) {
     using L = SliderCrankLinkage;
-    const KinematicSweep k = sweep(L(m), states, model.omega);
+    const KinematicSweep k = sweep(m, states, model.omega);
     const Vector2d O = m.crank_pivot, u = m.slide_unit();
     const double w = k.omega;
     KinematicData data;
     data.omega = w;
     data.point_count = 3;
     data.crank_angle = k.crank_angle;
-    for (auto* v : {&data.position, &data.velocity, &data.acceleration}) v->reserve(3 * static_cast<std::size_t>(states));
+    // resize, not assign: every entry is set below (Eigen leaves a resized vector's values unset).
+    for (auto* v : {&data.position, &data.velocity, &data.acceleration}) v->resize(3 * static_cast<std::size_t>(k.size()));
     data.kinematic_groups.reserve(states);
     data.characteristic_length.reserve(states);
     for (int j = 0; j < k.size(); ++j) {
         const auto &q = k.q[j], &dq = k.dq[j], &ddq = k.ddq[j];
-        data.position.insert(data.position.end(), {O, L::B(q), L::C(q)});
-        data.velocity.insert(data.velocity.end(), {Vector2d::Zero(), L::B(dq), L::C(dq)});
-        data.acceleration.insert(data.acceleration.end(), {Vector2d::Zero(), L::B(ddq), L::C(ddq)});
+        Vector2d* p = &data.position[3 * static_cast<std::size_t>(j)];
+        Vector2d* v = &data.velocity[3 * static_cast<std::size_t>(j)];
+        Vector2d* a = &data.acceleration[3 * static_cast<std::size_t>(j)];
+        p[kO] = O, p[kB] = L::B(q), p[kC] = L::C(q);
+        v[kO] = Vector2d::Zero(), v[kB] = L::B(dq), v[kC] = L::C(dq);
+        a[kO] = Vector2d::Zero(), a[kB] = L::B(ddq), a[kC] = L::C(ddq);
         const double x = (L::C(q) - O).norm();
         const Vector2d d = L::C(q) - L::B(q), dd = L::C(ddq) - L::B(ddq);
         // |d| is constant, so the coupler's angular acceleration is (d x dd) / |d|^2.
