@@ -201,8 +201,8 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
     Solution s;
     s.name = p.problem.mechanism.name;
     s.linkage = model.kind;
-    s.parameters = model.parameters;
-    s.words = model.words;
+    s.parameters = model.parameters(model.mechanism);
+    s.words = model.words(model.mechanism);
     s.nu = r.nu;
     s.states = n;
     s.omega = model.omega;

@@ -13,7 +13,8 @@ namespace {
 enum Body { kGround = 0, kCrank = 1, kCoupler = 2, kRocker = 3 };
 enum Point { kO = 0, kB = 1, kC = 2, kD = 3 };
 
-std::vector<Parameter> parameters_of(const Mechanism& mechanism, const FourBar& f) {
+std::vector<Parameter> parameters_of(const Mechanism& mechanism) {
+    const FourBar& f = mechanism.four_bar();
     return {
         {"crank_length_m", "l_1", "crank length", "m", {f.crank_length}},
         {"coupler_length_m", "l_2", "coupler length", "m", {f.coupler_length}},
@@ -34,7 +35,8 @@ std::vector<Parameter> parameters_of(const Mechanism& mechanism, const FourBar& 
 
 // The sweep in q, then every point's motion. Pi1 and Pi2 are the rocker's angular velocity over omega and
 // its angular acceleration over omega^2, Pi3 the coupler's angular acceleration over omega^2; x = |OD|.
-KinematicData four_bar_kinematics(const LinkageModel& model, const FourBar& f, int states) {
+KinematicData four_bar_kinematics(const LinkageModel& model, int states) {
+    const FourBar& f = model.mechanism.four_bar();
     using L = FourBarLinkage;
     const KinematicSweep k = sweep(f, states, model.omega);
     const Vector2d O = f.crank_pivot, D = f.rocker_pivot;
@@ -65,6 +67,18 @@ KinematicData four_bar_kinematics(const LinkageModel& model, const FourBar& f, i
     return data;
 }
 
+LinkageWords words_of(const Mechanism& mechanism) {
+    const std::string assembly = mechanism.four_bar().assembly == Assembly::Open ? "open" : "crossed";
+    return {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a rocker $DC$ pivoted to "
+            "the ground at $D$: a four-bar linkage in its " + assembly + " assembly.",
+            {"x_B", "y_B", "x_C", "y_C", "phi"},
+            "the coupler's and the rocker's lengths, $B$ on the crank at the angle",
+            "the ground link's length",
+            {"O", "D"},
+            {"the rocker's angular velocity over omega", "the rocker's angular acceleration over omega^2",
+             "the coupler's angular acceleration over omega^2"}};
+}
+
 }  // namespace
 
 LinkageModel four_bar_model(const Mechanism& mechanism) {
@@ -87,20 +101,13 @@ LinkageModel four_bar_model(const Mechanism& mechanism) {
     model.characteristic_points = {kO, kD};
     model.design_length = f.coupler_length;
     model.design = design_variables(model);
-    model.parameters = parameters_of(mechanism, f);
-    const std::string assembly = f.assembly == Assembly::Open ? "open" : "crossed";
-    model.words = {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a rocker $DC$ "
-                   "pivoted to the ground at $D$: a four-bar linkage in its " + assembly + " assembly.",
-                   {"x_B", "y_B", "x_C", "y_C", "phi"},
-                   "the coupler's and the rocker's lengths, $B$ on the crank at the angle",
-                   "the ground link's length",
-                   {"O", "D"},
-                   {"the rocker's angular velocity over omega", "the rocker's angular acceleration over omega^2",
-                    "the coupler's angular acceleration over omega^2"}};
     model.omega = mechanism.omega();
     model.total_mass = mechanism.total_mass();
     model.triangle_orientation = mechanism.triangle_orientation;
-    model.kinematics = [f](const LinkageModel& self, int states) { return four_bar_kinematics(self, f, states); };
+    model.mechanism = mechanism;
+    model.kinematics = four_bar_kinematics;
+    model.parameters = parameters_of;
+    model.words = words_of;
     return model;
 }
 

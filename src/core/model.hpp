@@ -5,7 +5,6 @@
 // instance of it: core/slider_crank.cpp and core/four_bar.cpp each build one and solve its position analysis.
 // After the kinematics (KinematicData below) nothing sees the generalised coordinates q.
 #include <array>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,13 +59,16 @@ struct LinkageModel {
     std::array<int, 2> characteristic_points{};  // x of Eq. 6-7 is the distance between these two points
     double design_length = 0.0;       // the length the optimiser measures design variables in [m]
     std::vector<DesignVariable> design;  // one per entry of z: names, units, links and roles (bounds unset)
-    std::vector<Parameter> parameters;   // the inputs, for Table 1 and results.json
-    LinkageWords words;
     double omega = 0.0;               // driver speed [rad/s]
     double total_mass = 0.0;          // m of Eq. 6-7 [kg]
     double triangle_orientation = 0.0;  // of every equimomental triangle in its link frame [rad]
-    // The position analysis (Eq. 3-4) over one turn in `states` crank angles.
-    std::function<KinematicData(const LinkageModel&, int states)> kinematics;
+    Mechanism mechanism;              // the input it was built from: the geometry its functions below read
+    // The linkage's own functions: its position analysis (Eq. 3-4) over one turn in `states` crank angles,
+    // its inputs as Table 1 and results.json list them, and its words for the reports. Plain function
+    // pointers, and the text built only when a solution is described: the model is built on every solve.
+    KinematicData (*kinematics)(const LinkageModel& model, int states) = nullptr;
+    std::vector<Parameter> (*parameters)(const Mechanism& mechanism) = nullptr;
+    LinkageWords (*words)(const Mechanism& mechanism) = nullptr;
 
     int design_size() const { return static_cast<int>(design.size()); }
     int moving_bodies() const { return static_cast<int>(bodies.size()) - 1; }

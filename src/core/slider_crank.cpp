@@ -12,7 +12,8 @@ namespace {
 enum Body { kGround = 0, kCrank = 1, kCoupler = 2, kSlider = 3 };
 enum Point { kO = 0, kB = 1, kC = 2 };
 
-std::vector<Parameter> parameters_of(const Mechanism& mechanism, const SliderCrank& m) {
+std::vector<Parameter> parameters_of(const Mechanism& mechanism) {
+    const SliderCrank& m = mechanism.slider_crank();
     const Vector2d u = m.slide_unit();
     const double offset = cross(u, m.crank_pivot - m.slider_line_point);
     return {
@@ -35,7 +36,8 @@ std::vector<Parameter> parameters_of(const Mechanism& mechanism, const SliderCra
 }
 
 // The sweep in q, then every point's motion; Pi1 and Pi2 along the slide, Pi3 of the coupler, x = |OC|.
-KinematicData slider_crank_kinematics(const LinkageModel& model, const SliderCrank& m, int states) {
+KinematicData slider_crank_kinematics(const LinkageModel& model, int states) {
+    const SliderCrank& m = model.mechanism.slider_crank();
     using L = SliderCrankLinkage;
     const KinematicSweep k = sweep(m, states, model.omega);
     const Vector2d O = m.crank_pivot, u = m.slide_unit();
@@ -66,6 +68,17 @@ KinematicData slider_crank_kinematics(const LinkageModel& model, const SliderCra
     return data;
 }
 
+LinkageWords words_of(const Mechanism&) {
+    return {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a slider at $C$ on a "
+            "straight guide (the paper's Fig. 2).",
+            {"x_B", "y_B", "x_C", "y_C", "phi"},
+            "the coupler's length, $C$ on the slide line, $B$ on the crank at the angle",
+            "the slider's distance",
+            {"O", "C"},
+            {"the slider's velocity along the slide over x omega", "the slider's acceleration along the slide over x omega^2",
+             "the coupler's angular acceleration over omega^2"}};
+}
+
 }  // namespace
 
 LinkageModel slider_crank_model(const Mechanism& mechanism) {
@@ -90,20 +103,13 @@ LinkageModel slider_crank_model(const Mechanism& mechanism) {
     model.characteristic_points = {kO, kC};
     model.design_length = m.coupler_length;
     model.design = design_variables(model);
-    model.parameters = parameters_of(mechanism, m);
-    model.words = {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a slider at $C$ on a "
-                   "straight guide (the paper's Fig. 2).",
-                   {"x_B", "y_B", "x_C", "y_C", "phi"},
-                   "the coupler's length, $C$ on the slide line, $B$ on the crank at the angle",
-                   "the slider's distance",
-                   {"O", "C"},
-                   {"the slider's velocity along the slide over x omega",
-                    "the slider's acceleration along the slide over x omega^2",
-                    "the coupler's angular acceleration over omega^2"}};
     model.omega = mechanism.omega();
     model.total_mass = mechanism.total_mass();
     model.triangle_orientation = mechanism.triangle_orientation;
-    model.kinematics = [m](const LinkageModel& self, int states) { return slider_crank_kinematics(self, m, states); };
+    model.mechanism = mechanism;
+    model.kinematics = slider_crank_kinematics;
+    model.parameters = parameters_of;
+    model.words = words_of;
     return model;
 }
 
