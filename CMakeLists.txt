@@ -69,14 +69,14 @@ target_link_libraries(equibal_io PUBLIC equibal_description
 target_compile_definitions(equibal_io PUBLIC EQUIBAL_VERSION="${PROJECT_VERSION}")
 equibal_target_defaults(equibal_io)
 
-# Figures on Cairo + Pango: it reads the description only, like io. Its users write "render/figures.hpp".
+# Figures on Cairo + Pango: it reads the description only, like io. Its users write "render/figures/figures.hpp"; its sources sit in plot/ (the plot layer) and figures/.
 add_library(equibal_render
-  src/render/numbers.cpp
-  src/render/text.cpp
-  src/render/plot.cpp
-  src/render/figure.cpp
-  src/render/figures.cpp
-  src/render/pgfplots.cpp)
+  src/render/plot/numbers.cpp
+  src/render/plot/text.cpp
+  src/render/plot/plot.cpp
+  src/render/figures/figure.cpp
+  src/render/figures/figures.cpp
+  src/render/figures/pgfplots.cpp)
 target_include_directories(equibal_render INTERFACE src)
 target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO PRIVATE Threads::Threads)
 equibal_target_defaults(equibal_render)
@@ -84,21 +84,21 @@ equibal_target_defaults(equibal_render)
 # Animations: OpenGL off-screen (EGL surfaceless or OSMesa, both opened with dlopen at run time so that the
 # binary links neither libGL nor libOpenGL and starts where only one exists; their headers are optional at
 # build time), the figures' Cairo/Pango layer for overlays, FFmpeg's libraries for MP4 and GIF. Reads the
-# description only. Its users write "render/animation.hpp".
+# description only. Its users write "render/animation/animation.hpp".
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavfilter libswscale libavutil)
 add_library(equibal_animation
-  src/render/gl/dynamic_library.cpp
-  src/render/gl/functions.cpp
-  src/render/gl/context.cpp
-  src/render/gl/egl_context.cpp
-  src/render/gl/osmesa_context.cpp
-  src/render/gl/shapes.cpp
-  src/render/gl/shaders.cpp
-  src/render/gl/shape_renderer.cpp
-  src/render/animation_scene.cpp
-  src/render/animation_frame.cpp
-  src/render/animation_encoders.cpp
-  src/render/animation.cpp)
+  src/render/animation/gl/dynamic_library.cpp
+  src/render/animation/gl/functions.cpp
+  src/render/animation/gl/context.cpp
+  src/render/animation/gl/egl_context.cpp
+  src/render/animation/gl/osmesa_context.cpp
+  src/render/animation/gl/shapes.cpp
+  src/render/animation/gl/shaders.cpp
+  src/render/animation/gl/shape_renderer.cpp
+  src/render/animation/animation_scene.cpp
+  src/render/animation/animation_frame.cpp
+  src/render/animation/animation_encoders.cpp
+  src/render/animation/animation.cpp)
 target_include_directories(equibal_animation INTERFACE src)
 target_link_libraries(equibal_animation PUBLIC equibal_description equibal_render
                                         PRIVATE PkgConfig::FFMPEG fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
@@ -117,12 +117,12 @@ file(READ ${CMAKE_SOURCE_DIR}/templates/table.mustache EQUIBAL_TABLE_PARTIAL)
 file(READ ${CMAKE_SOURCE_DIR}/templates/blocks.mustache EQUIBAL_BLOCKS_PARTIAL)
 file(READ ${CMAKE_SOURCE_DIR}/templates/figure.mustache EQUIBAL_FIGURE_PARTIAL)
 file(READ ${CMAKE_SOURCE_DIR}/templates/report.css EQUIBAL_REPORT_CSS)
-configure_file(src/render/report_templates.hpp.in ${CMAKE_BINARY_DIR}/generated/render/report_templates.hpp @ONLY)
+configure_file(src/render/report/report_templates.hpp.in ${CMAKE_BINARY_DIR}/generated/render/report_templates.hpp @ONLY)
 add_library(equibal_report
-  src/render/report_text.cpp
-  src/render/report.cpp
-  src/render/report_html.cpp
-  src/render/report_pdf.cpp)
+  src/render/report/report_text.cpp
+  src/render/report/report.cpp
+  src/render/report/report_html.cpp
+  src/render/report/report_pdf.cpp)
 target_include_directories(equibal_report PRIVATE ${CMAKE_BINARY_DIR}/generated ${KAINJOW_MUSTACHE_INCLUDE_DIR} INTERFACE src)
 target_link_libraries(equibal_report PUBLIC equibal_render PRIVATE PkgConfig::FONTCONFIG fmt::fmt)
 equibal_target_defaults(equibal_report)

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "render/gl/context.hpp"
+#include "render/animation/gl/context.hpp"
 #include "support.hpp"
 
 namespace equibal::test {

@@ -11,7 +11,7 @@
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "gl_support.hpp"
-#include "render/animation_frame.hpp"
+#include "render/animation/animation_frame.hpp"
 
 using namespace equibal;
 using namespace equibal::render;

@@ -15,7 +15,7 @@
 #include <catch2/catch.hpp>
 #include <png.h>
 
-#include "render/animation_encoders.hpp"
+#include "render/animation/animation_encoders.hpp"
 #include "report_support.hpp"
 #include "support.hpp"
 #include "video_probe.hpp"

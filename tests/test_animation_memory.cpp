@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
-#include "render/animation_encoders.hpp"
+#include "render/animation/animation_encoders.hpp"
 #include "video_probe.hpp"
 
 namespace fs = std::filesystem;

@@ -14,8 +14,8 @@
 #include <catch2/catch.hpp>
 
 #include "io/results.hpp"
-#include "render/figures.hpp"
-#include "render/numbers.hpp"
+#include "render/figures/figures.hpp"
+#include "render/plot/numbers.hpp"
 #include "report_support.hpp"
 #include "support.hpp"
 

@@ -20,10 +20,10 @@
 
 #include "core/balance.hpp"
 #include "core/describe.hpp"
-#include "render/figures.hpp"
-#include "render/numbers.hpp"
-#include "render/handles.hpp"
-#include "render/text.hpp"
+#include "render/figures/figures.hpp"
+#include "render/plot/numbers.hpp"
+#include "render/plot/handles.hpp"
+#include "render/plot/text.hpp"
 
 using namespace equibal;
 using namespace equibal::render;

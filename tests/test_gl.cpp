@@ -11,8 +11,8 @@
 #include <catch2/catch.hpp>
 
 #include "gl_support.hpp"
-#include "render/gl/context.hpp"
-#include "render/gl/shape_renderer.hpp"
+#include "render/animation/gl/context.hpp"
+#include "render/animation/gl/shape_renderer.hpp"
 
 using namespace equibal::render::gl;
 using Catch::Matchers::Contains;

@@ -22,7 +22,7 @@
 #include "io/messages.hpp"
 #include "io/output_transaction.hpp"
 #include "io/results.hpp"
-#include "render/animation.hpp"
+#include "render/animation/animation.hpp"
 #include "report_support.hpp"
 
 using Catch::Matchers::Contains;

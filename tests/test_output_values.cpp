@@ -19,11 +19,11 @@
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
 #include "io/results.hpp"
-#include "render/figures.hpp"
-#include "render/handles.hpp"
-#include "render/numbers.hpp"
-#include "render/plot.hpp"
-#include "render/report.hpp"
+#include "render/figures/figures.hpp"
+#include "render/plot/handles.hpp"
+#include "render/plot/numbers.hpp"
+#include "render/plot/plot.hpp"
+#include "render/report/report.hpp"
 #include "report_support.hpp"
 
 using namespace equibal;

@@ -15,8 +15,8 @@
 
 #include "core/balance.hpp"
 #include "io/mechanism_file.hpp"
-#include "render/figures.hpp"
-#include "render/handles.hpp"
+#include "render/figures/figures.hpp"
+#include "render/plot/handles.hpp"
 
 using namespace equibal;
 using namespace equibal::render;

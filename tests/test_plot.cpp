@@ -12,11 +12,11 @@
 #include <catch2/catch.hpp>
 
 #include "approval.hpp"
-#include "render/figure.hpp"
-#include "render/handles.hpp"
-#include "render/plot.hpp"
-#include "render/style.hpp"
-#include "render/text.hpp"
+#include "render/figures/figure.hpp"
+#include "render/plot/handles.hpp"
+#include "render/plot/plot.hpp"
+#include "render/plot/style.hpp"
+#include "render/plot/text.hpp"
 
 using namespace equibal::render;
 namespace fs = std::filesystem;

@@ -7,12 +7,12 @@
 #include <catch2/catch.hpp>
 #include <pango/pango.h>
 
-#include "render/figures.hpp"
-#include "render/report.hpp"
-#include "render/report_html.hpp"
-#include "render/report_pdf.hpp"
+#include "render/figures/figures.hpp"
+#include "render/report/report.hpp"
+#include "render/report/report_html.hpp"
+#include "render/report/report_pdf.hpp"
 #include "approval.hpp"
-#include "render/text.hpp"
+#include "render/plot/text.hpp"
 #include "report_support.hpp"
 
 using namespace equibal;

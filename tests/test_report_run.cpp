@@ -8,7 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "cli/run.hpp"
-#include "render/figures.hpp"
+#include "render/figures/figures.hpp"
 #include "gl_support.hpp"
 #include "report_support.hpp"
 

@@ -4,7 +4,7 @@
 #include "core/balance.hpp"
 #include "core/describe.hpp"
 #include "io/mechanism_file.hpp"
-#include "render/figures.hpp"
+#include "render/figures/figures.hpp"
 
 using namespace equibal;
 
@@ -112,9 +112,9 @@ BENCHMARK(BM_Figures_Paper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseR
 #include <sys/resource.h>
 
 #include "core/describe.hpp"
-#include "render/animation.hpp"
-#include "render/animation_encoders.hpp"
-#include "render/gl/shape_renderer.hpp"
+#include "render/animation/animation.hpp"
+#include "render/animation/animation_encoders.hpp"
+#include "render/animation/gl/shape_renderer.hpp"
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "cli/run.hpp"
-#include "render/figure.hpp"
-#include "render/figures.hpp"
-#include "render/gl/context.hpp"
+#include "render/figures/figure.hpp"
+#include "render/figures/figures.hpp"
+#include "render/animation/gl/context.hpp"
 
 namespace equibal::cli {
 

@@ -23,10 +23,10 @@
 #include "io/messages.hpp"
 #include "io/output_transaction.hpp"
 #include "io/results.hpp"
-#include "render/animation.hpp"
-#include "render/figures.hpp"
-#include "render/numbers.hpp"
-#include "render/text.hpp"
+#include "render/animation/animation.hpp"
+#include "render/figures/figures.hpp"
+#include "render/plot/numbers.hpp"
+#include "render/plot/text.hpp"
 
 #include <unistd.h>
 
@@ -77,7 +77,7 @@ void print_design_table(const Solution& s) {
     }
 }
 
-// A change as every output prints it (render/numbers.hpp), in ASCII: "-65.93 %", "+61.15 %", "unchanged".
+// A change as every output prints it (render/plot/numbers.hpp), in ASCII: "-65.93 %", "+61.15 %", "unchanged".
 std::string change_text(const Change& c) { return render::ascii(render::change_cell_text(c)); }
 
 // The peaks of the summary; a value that is rounding as "~0".

@@ -19,14 +19,14 @@
 #include "io/messages.hpp"
 #include "io/paper_toml.hpp"  // generated: the paper's case, echoed in the report when no file is given
 #include "io/results.hpp"
-#include "render/animation.hpp"
-#include "render/animation_encoders.hpp"
-#include "render/figures.hpp"
-#include "render/numbers.hpp"
-#include "render/report.hpp"
-#include "render/report_html.hpp"
-#include "render/report_pdf.hpp"
-#include "render/text.hpp"
+#include "render/animation/animation.hpp"
+#include "render/animation/animation_encoders.hpp"
+#include "render/figures/figures.hpp"
+#include "render/plot/numbers.hpp"
+#include "render/report/report.hpp"
+#include "render/report/report_html.hpp"
+#include "render/report/report_pdf.hpp"
+#include "render/plot/text.hpp"
 
 namespace equibal::cli {
 

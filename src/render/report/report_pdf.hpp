@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "figure.hpp"
+#include "../figures/figure.hpp"
 #include "report.hpp"
 
 namespace equibal::render {

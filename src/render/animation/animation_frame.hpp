@@ -15,8 +15,8 @@
 #include "animation_scene.hpp"
 #include "gl/context.hpp"
 #include "gl/shape_renderer.hpp"
-#include "handles.hpp"
-#include "plot.hpp"
+#include "../plot/handles.hpp"
+#include "../plot/plot.hpp"
 
 namespace equibal::render {
 

@@ -9,9 +9,9 @@
 #include <cairo-pdf.h>
 #include <fmt/format.h>
 
-#include "handles.hpp"
-#include "style.hpp"
-#include "text.hpp"
+#include "../plot/handles.hpp"
+#include "../plot/style.hpp"
+#include "../plot/text.hpp"
 
 namespace equibal::render {
 

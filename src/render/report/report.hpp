@@ -13,7 +13,7 @@
 
 #include "core/solution.hpp"
 #include "core/values.hpp"
-#include "numbers.hpp"
+#include "../plot/numbers.hpp"
 #include "report_text.hpp"
 
 namespace equibal::render {

@@ -16,9 +16,9 @@
 #include <cairo-svg.h>
 #include <png.h>
 
-#include "handles.hpp"
-#include "style.hpp"
-#include "text.hpp"
+#include "../plot/handles.hpp"
+#include "../plot/style.hpp"
+#include "../plot/text.hpp"
 
 namespace equibal::render {
 

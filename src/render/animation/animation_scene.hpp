@@ -21,7 +21,7 @@
 #include "core/planar.hpp"
 #include "core/solution.hpp"
 #include "gl/shapes.hpp"
-#include "style.hpp"
+#include "../plot/style.hpp"
 
 namespace equibal::render {
 

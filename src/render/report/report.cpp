@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "figures.hpp"
-#include "numbers.hpp"
+#include "../figures/figures.hpp"
+#include "../plot/numbers.hpp"
 
 namespace equibal::render {
 

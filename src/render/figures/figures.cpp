@@ -8,9 +8,9 @@
 #include <numbers>
 #include <optional>
 
-#include "handles.hpp"
-#include "numbers.hpp"
-#include "text.hpp"
+#include "../plot/handles.hpp"
+#include "../plot/numbers.hpp"
+#include "../plot/text.hpp"
 
 namespace equibal::render {
 

@@ -1,6 +1,6 @@
 #include "animation_frame.hpp"
 
-#include "numbers.hpp"
+#include "../plot/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "figures.hpp"
-#include "numbers.hpp"
-#include "text.hpp"
+#include "../figures/figures.hpp"
+#include "../plot/numbers.hpp"
+#include "../plot/text.hpp"
 
 namespace equibal::render {
 namespace {

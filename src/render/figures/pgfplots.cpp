@@ -12,7 +12,7 @@
 #include <string>
 
 #include "figures.hpp"
-#include "numbers.hpp"
+#include "../plot/numbers.hpp"
 
 namespace equibal::render {
 

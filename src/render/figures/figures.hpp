@@ -9,8 +9,8 @@
 #include "core/solution.hpp"
 #include "core/values.hpp"
 #include "figure.hpp"
-#include "plot.hpp"
-#include "style.hpp"
+#include "../plot/plot.hpp"
+#include "../plot/style.hpp"
 
 namespace equibal::render {
 
