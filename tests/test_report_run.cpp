@@ -1,6 +1,9 @@
 // equibal run end to end: every output and both reports, the summary and the progress lines, --quiet,
 // bad input, a hostile name through the command line, and a stage made to fail (in-process, through the
 // stage hook) leaving the folder exactly as it was.
+#include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -167,4 +170,47 @@ TEST_CASE("run: a stage made to fail leaves the folder as it was and no half-wri
         if (s == "reports") throw std::runtime_error("injected");
     }));
     CHECK(!fs::exists(folder.path() / "new"));
+}
+
+TEST_CASE("run: a four-bar writes both reports, the figures and the animation, and no word of a slider",
+          "[run][cli][four-bar]") {
+    EQUIBAL_REQUIRE_GL(render::gl::Backend::automatic);
+    test::ScratchFolder folder("run-four-bar");
+    const test::ProgramRun run = folder.equibal("run " + std::string(EQUIBAL_SOURCE_DIR) + "/examples/four_bar.toml --out out");
+    INFO(run.err);
+    REQUIRE(run.exit_code == 0);
+    const fs::path out = folder.path() / "out";
+    for (const char* name : {"report.html", "report.pdf", "results.json", "animation.mp4", "animation.gif", "fig3.pdf",
+                             "fig3.tex", "joint_loads.pdf", "mechanism.svg", "pareto.csv"})
+        CHECK(fs::exists(out / name));
+    // The reports' words: the four-bar's own, nothing of the slider-crank's slide or slider.
+    const std::string raw = test::read_bytes(out / "report.html");
+    // Its text: the inlined SVGs (glyph outlines), the style sheet and the tags left out (by hand: std::regex
+    // recurses per character and would overflow the stack on 4 MB).
+    std::string html;
+    for (std::size_t at = 0; at < raw.size();) {
+        std::size_t skip_to = std::string::npos;
+        for (const auto& [open, close] : {std::pair{"<svg", "</svg>"}, std::pair{"<style", "</style>"}})
+            if (raw.compare(at, std::strlen(open), open) == 0) skip_to = raw.find(close, at) + std::strlen(close);
+        if (skip_to == std::string::npos && raw[at] == '<') skip_to = raw.find('>', at) + 1;
+        if (skip_to != std::string::npos) {
+            html += ' ';
+            at = skip_to;
+        } else {
+            html += raw[at++];
+        }
+    }
+    std::transform(html.begin(), html.end(), html.begin(), [](unsigned char c) { return std::tolower(c); });
+    CHECK(html.find("slid") == std::string::npos);
+    CHECK(html.find("rocker") != std::string::npos);
+    CHECK(html.find("four-bar") != std::string::npos);
+    if (!test::on_path("pdftotext")) FAIL("pdftotext is not installed: bash .ci/install installs poppler-utils");
+    std::string pdf = folder.shell("(pdftotext out/report.pdf - && pdfinfo out/report.pdf)").out;
+    std::transform(pdf.begin(), pdf.end(), pdf.begin(), [](unsigned char c) { return std::tolower(c); });
+    CHECK(pdf.find("slid") == std::string::npos);
+    CHECK(pdf.find("balancing of a four-bar mechanism") != std::string::npos);  // the metadata's subject
+    CHECK(pdf.find("rocker") != std::string::npos);
+    // Table 2 with nine variables: the rocker's r3, xC3 and yC3 set as formulas.
+    CHECK(raw.find("<msub><mi>r</mi><mn>3</mn></msub>") != std::string::npos);
+    CHECK(test::count(raw, "<msub><mi>C</mi><mn>3</mn></msub>") >= 2);
 }

@@ -1062,6 +1062,7 @@ Report build_report(const ReportInputs& in) {
     const std::vector<ParetoPoint>& front = in.front != nullptr ? *in.front : no_front;
     Report r;
     r.name = s.name;
+    r.linkage = s.linkage;
     r.version = in.version;
     r.subtitle = subtitle_of(s, in);
     r.highlights = highlights_of(s);

@@ -94,6 +94,7 @@ struct Section {
 
 struct Report {
     std::string name;  // the mechanism's name: user text, escaped by each writer
+    std::string linkage;  // "slider-crank", "four-bar": for the PDF's metadata
     std::string version;
     Rich subtitle;
     std::vector<Rich> highlights;  // the results in a few lines, under the title

@@ -676,12 +676,13 @@ public:
         const string creator_text(creator);
         cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_TITLE, title.c_str());
         cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_AUTHOR, creator_text.c_str());
-        cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_SUBJECT,
-                                       "Dimensionally consistent dynamic balancing of a slider-crank mechanism with "
-                                       "equimomental point masses, screw theory and Davies' method");
-        cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_KEYWORDS,
-                                       "dynamic balancing, slider-crank, equimomental systems, shaking force, shaking "
-                                       "moment, screw theory, Davies' method, Buckingham pi");
+        const string subject = "Dimensionally consistent dynamic balancing of a " + report.linkage +
+                               " mechanism with equimomental point masses, screw theory and Davies' method";
+        const string keywords = "dynamic balancing, " + report.linkage +
+                                ", equimomental systems, shaking force, shaking moment, screw theory, Davies' method, "
+                                "Buckingham pi";
+        cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_SUBJECT, subject.c_str());
+        cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_KEYWORDS, keywords.c_str());
         cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_CREATOR, creator_text.c_str());
         const string date = source_date_for_pdf();  // "" leaves the date out: the same input, the same bytes
         cairo_pdf_surface_set_metadata(surface_.get(), CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
