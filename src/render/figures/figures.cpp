@@ -559,13 +559,32 @@ Figure fig3_figure(const Solution& s, const SizePreset& preset) {
                       preset.row_aspect * wide, std::move(panels), 3, plot_style(preset), design_legend(s));
 }
 
-std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& options) {
-    const PlotStyle style = plot_style(options.preset);
-    const double wide = double_width(options.preset), narrow = single_width(options.preset);
-    const double row_height = options.preset.row_aspect * wide, panel_height = options.preset.panel_aspect * narrow;
-    std::vector<Figure> figures;
+namespace {
+
+// What every figure's builder shares: the preset, its style and the sizes it sets.
+struct Layout {
+    const FigureOptions& options;
+    PlotStyle style;
+    double wide, narrow, row_height, panel_height;
+};
+
+// The pose the linkage figures draw: the state nearest the options' crank angle.
+struct PoseAt {
+    int j;
+    Pose pose;
+    int links;
+    string note;  // "phi = 60 deg"
+};
+PoseAt pose_at(const Solution& s, const FigureOptions& options) {
+    const int j = pose_index(s, options.pose_deg);
+    return {j, pose_of(s, j), static_cast<int>(s.links.size()),
+            kVarphi + " = " + number(s.crank_angle_deg[static_cast<std::size_t>(j)], 0) + kDeg};
+}
 
     // Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
+std::vector<Figure> fig3_figures(const Solution& s, const Layout& layout) {
+    const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
+    std::vector<Figure> figures;
     {
         figures.push_back(fig3_figure(s, options.preset));
         for (int k = 0; k < 3; ++k) {
@@ -574,8 +593,13 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
                                            narrow, panel_height, fig3_panel(s, k), style));
         }
     }
+    return figures;
+}
 
     // The motor's driving torque.
+std::vector<Figure> motor_torque_figures(const Solution& s, const Layout& layout) {
+    const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
+    std::vector<Figure> figures;
     {
         Plot p;
         p.x = crank_angle_axis();
@@ -585,9 +609,14 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
                                        panel_height, std::move(p), style));
     }
+    return figures;
+}
 
     // The shaking force's locus over a turn, equal scales; a marker where the turn starts, an arrow for
     // its sense.
+std::vector<Figure> shaking_force_polar_figures(const Solution& s, const Layout& layout) {
+    const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
+    std::vector<Figure> figures;
     {
         Plot p;
         p.x.label = "Shaking force <i>F</i>_{sh,<i>x</i>} [N]";
@@ -616,13 +645,14 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         figures.push_back(single_panel("shaking_force_polar", "Locus of the shaking force over one turn", narrow, height,
                                        std::move(p), style));
     }
-
-    const int j = pose_index(s, options.pose_deg);
-    const Pose pose = pose_of(s, j);
-    const int links = static_cast<int>(s.links.size());
-    const string pose_note = kVarphi + " = " + number(s.crank_angle_deg[static_cast<std::size_t>(j)], 0) + kDeg;
+    return figures;
+}
 
     // The whole mechanism's centre of mass over a turn, over the linkage at one pose.
+std::vector<Figure> centre_of_mass_figures(const Solution& s, const Layout& layout) {
+    const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
+    const auto [j, pose, links, pose_note] = pose_at(s, options);
+    std::vector<Figure> figures;
     {
         Plot p;
         p.x.label = "<i>x</i> [m]";
@@ -652,8 +682,13 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         figures.push_back(single_panel("centre_of_mass", "Locus of the mechanism's centre of mass, initial and balanced",
                                        narrow, height, std::move(p), style));
     }
+    return figures;
+}
 
     // The load in each joint that carries a force: O, B, C and the slide.
+std::vector<Figure> joint_loads_figures(const Solution& s, const Layout& layout) {
+    const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
+    std::vector<Figure> figures;
     {
         std::vector<Plot> panels;
         char letter = 'a';
@@ -675,9 +710,14 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide,
                                      1.65 * options.preset.row_aspect * wide, std::move(panels), 2, style, design_legend(s)));
     }
+    return figures;
+}
 
     // The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and Pi1..Pi3 (kinematic,
     // the same for both designs).
+std::vector<Figure> coefficients_figures(const Solution& s, const Layout& layout) {
+    const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
+    std::vector<Figure> figures;
     {
         auto coefficient = [&](const DesignSolution& d, int which) {
             std::vector<double> values;
@@ -716,9 +756,15 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         figures.push_back(panel_grid("coefficients", "Dimensionless coefficients over the cycle", wide, row_height,
                                      std::move(panels), 3, style, std::move(legend)));
     }
+    return figures;
+}
 
     // The linkage at one pose with both designs' point masses (discs of area proportional to mass), their
     // triangles, the links' centres of mass, and the dimensions l1, l2 and the offset.
+std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
+    const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
+    const auto [j, pose, links, pose_note] = pose_at(s, options);
+    std::vector<Figure> figures;
     {
         Plot p;
         p.x.label = "<i>x</i> [m]";
@@ -829,6 +875,34 @@ std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& opt
         figures.push_back(single_panel("mechanism", "The linkage with both designs' equimomental point masses", narrow,
                                        height, std::move(p), style));
     }
+    return figures;
+}
+
+// Every figure of a solution, in the order of solution_figures: a table of builders, each named by the files
+// it makes.
+struct FigureBuilder {
+    const char* files;
+    std::vector<Figure> (*build)(const Solution&, const Layout&);
+};
+constexpr FigureBuilder kFigureBuilders[] = {
+    {"fig3 and fig3a_torque, fig3b_force_x, fig3c_force_y", fig3_figures},
+    {"motor_torque", motor_torque_figures},
+    {"shaking_force_polar", shaking_force_polar_figures},
+    {"centre_of_mass", centre_of_mass_figures},
+    {"joint_loads", joint_loads_figures},
+    {"coefficients", coefficients_figures},
+    {"mechanism", mechanism_figures},
+};
+
+}  // namespace
+
+std::vector<Figure> solution_figures(const Solution& s, const FigureOptions& options) {
+    const double wide = double_width(options.preset), narrow = single_width(options.preset);
+    const Layout layout{options, plot_style(options.preset), wide, narrow, options.preset.row_aspect * wide,
+                        options.preset.panel_aspect * narrow};
+    std::vector<Figure> figures;
+    for (const FigureBuilder& builder : kFigureBuilders)
+        for (Figure& figure : builder.build(s, layout)) figures.push_back(std::move(figure));
     return figures;
 }
 
