@@ -122,6 +122,7 @@ add_library(equibal_report
   src/render/report/report_text.cpp
   src/render/report/report.cpp
   src/render/report/report_html.cpp
+  src/render/report/pdf_math.cpp
   src/render/report/report_pdf.cpp)
 target_include_directories(equibal_report PRIVATE ${CMAKE_BINARY_DIR}/generated ${KAINJOW_MUSTACHE_INCLUDE_DIR} INTERFACE src)
 target_link_libraries(equibal_report PUBLIC equibal_render PRIVATE PkgConfig::FONTCONFIG fmt::fmt)
