@@ -480,9 +480,9 @@ void read_four_bar(const Reader& reader, const toml::table& root, Mechanism& mec
                                     "longest = the other two; {}), singular where its links fold flat", lengths));
         case FourBarMobility::CrankRocks:
             reader.fail(l1.node, "mechanism.crank_length",
-                        fmt::format("the crank cannot turn fully: the linkage is Grashof ({}), but the driven link is "
-                                    "neither the shortest link nor the ground is (as in a double-rocker), so the crank "
-                                    "only rocks", lengths));
+                        fmt::format("the crank cannot turn fully: the linkage is Grashof ({}), but neither the crank "
+                                    "nor the ground link is the shortest (a double-rocker or a rocker-crank), so the "
+                                    "crank only rocks", lengths));
     }
     // Near the toggle the transmission angle theta goes to zero; the loads grow as 1 / theta and lose digits
     // as 1 / theta^2, about 1e-16 / (8 margin) of their size for a margin of |D - B| from l2 + l3 (or

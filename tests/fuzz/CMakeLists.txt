@@ -6,9 +6,13 @@ set(EQUIBAL_FUZZ_SOURCES
   ${CMAKE_SOURCE_DIR}/src/io/messages.cpp
   ${CMAKE_SOURCE_DIR}/src/core/mechanism.cpp
   ${CMAKE_SOURCE_DIR}/src/core/solution.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/summary.cpp
   ${CMAKE_SOURCE_DIR}/src/core/equimomental.cpp
   ${CMAKE_SOURCE_DIR}/src/core/kinematics.cpp
   ${CMAKE_SOURCE_DIR}/src/core/davies.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/model.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/slider_crank.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/four_bar.cpp
   ${CMAKE_SOURCE_DIR}/src/core/dynamics.cpp
   ${CMAKE_SOURCE_DIR}/src/core/objective.cpp
   ${CMAKE_SOURCE_DIR}/src/core/optimize.cpp

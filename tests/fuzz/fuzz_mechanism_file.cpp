@@ -25,16 +25,25 @@ void require(bool condition, const char* what) {
 
 void check_accepted(equibal::Problem problem) {
     using namespace equibal;
-    const Mechanism& m = problem.mechanism;
-    require(m.crank_length > 0.0 && m.coupler_length > 0.0, "positive lengths");
-    const double e = std::abs(cross(m.slide_unit(), m.crank_pivot - m.slider_line_point));
-    require(m.coupler_length - m.crank_length - e >= 0.99 * io::kDeadPointMargin * m.coupler_length,
-            "dead-point margin");
+    const Mechanism& mechanism = problem.mechanism;
+    if (mechanism.is_four_bar()) {
+        const FourBar& f = mechanism.four_bar();
+        require(f.crank_length > 0.0 && f.coupler_length > 0.0 && f.rocker_length > 0.0, "positive lengths");
+        require(mobility(f) == FourBarMobility::CrankTurns, "a crank that turns fully");
+        require(toggle_margin(f) >= 0.99 * io::kToggleMargin, "toggle margin");
+    } else {
+        const SliderCrank& m = mechanism.slider_crank();
+        require(m.crank_length > 0.0 && m.coupler_length > 0.0, "positive lengths");
+        const double e = std::abs(cross(m.slide_unit(), m.crank_pivot - m.slider_line_point));
+        require(m.coupler_length - m.crank_length - e >= 0.99 * io::kDeadPointMargin * m.coupler_length,
+                "dead-point margin");
+    }
+    require(problem.design.initial.size() == design_size(mechanism), "one design variable per entry of z");
     require((problem.design.lower.array() <= problem.design.initial.array()).all() &&
                 (problem.design.initial.array() <= problem.design.upper.array()).all(),
             "z0 within the bounds");
     require(problem.settings.nu >= 0.0 && problem.settings.nu <= 1.0, "nu in [0, 1]");
-    require(io::is_plain_file_name(m.name), "a plain name");
+    require(io::is_plain_file_name(mechanism.name), "a plain name");
 
     problem.settings.states = std::min(problem.settings.states, 9);  // the solver's cost grows with the states
     const BalancingResult r = balance(problem);
