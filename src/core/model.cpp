@@ -56,15 +56,8 @@ std::vector<DesignVariable> design_variables(const LinkageModel& model) {
         if (!body.designed()) continue;
         if (body.design_block != static_cast<int>(design.size()))
             throw std::logic_error("the designed bodies' blocks of z must follow one another in body order");
-        for (int k = 0; k < 3; ++k) {
-            DesignVariable v;
-            v.name = design_variable_name(static_cast<int>(design.size()));
-            v.unit = "m";
-            v.link = body.name;
-            v.role = kRoles[k];
-            v.quantity = kQuantities[k];
-            design.push_back(std::move(v));
-        }
+        for (int k = 0; k < 3; ++k)
+            design.push_back({design_variable_name(static_cast<int>(design.size())), "m", body.name, kRoles[k], kQuantities[k]});
     }
     return design;
 }

@@ -34,20 +34,40 @@ double objective_from_shaking(std::span<const Screw> shaking, std::span<const do
     return f;
 }
 
-ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Scales& s) {
-    const int n = model.size() > 0 ? static_cast<int>(model.states[0].shaking.cols()) : 0;
-    ObjectiveForm form{DesignMatrix::Zero(n, n), InertialParameters::Zero(n), 0.0};
+namespace {
+
+// The sums of collapse_objective with N design variables known when compiling (N = Eigen::Dynamic: any).
+// Each state's Y is 3 x n, stored column after column, so a fixed-size view of it is its own data.
+template <int N>
+ObjectiveForm collapse(const ShakingModel& model, int n, double nu, const Scales& s) {
+    using Square = Eigen::Matrix<double, N, N, 0, (N > 0 ? N : kMaxDesignSize), (N > 0 ? N : kMaxDesignSize)>;
+    using Column = Eigen::Matrix<double, N, 1, 0, (N > 0 ? N : kMaxDesignSize), 1>;
+    using Regressor = Eigen::Matrix<double, 3, N, 0, 3, (N > 0 ? N : 3 * kRegressorCuts)>;
+    Square H = Square::Zero(n, n);
+    Column g = Column::Zero(n);
+    double c = 0.0;
     for (int j = 0; j < model.size(); ++j) {
         const StateRegressor& r = model.states[j];
+        const Eigen::Map<const Regressor> Y(r.shaking.data(), 3, n);
         const Eigen::Vector3d w = state_weights(nu, s, model.characteristic_length[j]);
-        const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3 * kRegressorCuts> WY = w.asDiagonal() * r.shaking;
+        const Regressor WY = w.asDiagonal() * Y;
         for (int col = 0; col < n; ++col)  // H is symmetric: its lower triangle, mirrored below
-            form.H.col(col).tail(n - col).noalias() += r.shaking.rightCols(n - col).transpose().lazyProduct(WY.col(col));
-        form.g.noalias() += WY.transpose().lazyProduct(r.shaking0);
-        form.c += r.shaking0.dot(w.asDiagonal() * r.shaking0);
+            H.col(col).tail(n - col).noalias() += Y.rightCols(n - col).transpose() * WY.col(col);
+        g.noalias() += WY.transpose() * r.shaking0;
+        c += r.shaking0.dot(w.asDiagonal() * r.shaking0);
     }
-    form.H.triangularView<Eigen::StrictlyUpper>() = form.H.transpose();
-    return form;
+    H.template triangularView<Eigen::StrictlyUpper>() = H.transpose();
+    return {H, g, c};
+}
+
+}  // namespace
+
+ObjectiveForm collapse_objective(const ShakingModel& model, double nu, const Scales& s) {
+    const int n = model.size() > 0 ? static_cast<int>(model.states[0].shaking.cols()) : 0;
+    // The slider-crank's 6 and the four-bar's 9 variables at compiled sizes: several times faster per state.
+    if (n == 6) return collapse<6>(model, n, nu, s);
+    if (n == 9) return collapse<9>(model, n, nu, s);
+    return collapse<Eigen::Dynamic>(model, n, nu, s);
 }
 
 double objective(const ObjectiveForm& form, const LinkageModel& m, const DesignVector& z, DesignVector* gradient) {
