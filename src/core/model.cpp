@@ -4,20 +4,6 @@
 
 namespace equibal {
 
-namespace {
-
-template <class Items>
-int index_of(const Items& items, const std::string& name, const char* what) {
-    for (std::size_t i = 0; i < items.size(); ++i)
-        if (items[i].name == name) return static_cast<int>(i);
-    throw std::out_of_range(std::string("the linkage has no ") + what + " named " + name);
-}
-
-}  // namespace
-
-int LinkageModel::point_index(const std::string& name) const { return index_of(points, name, "point"); }
-int LinkageModel::body_index(const std::string& name) const { return index_of(bodies, name, "body"); }
-
 KinematicData kinematics(const LinkageModel& model, int states) { return model.kinematics(model, states); }
 
 LinkMotion body_motion(const LinkageModel& model, const KinematicData& data, int j, int body) {

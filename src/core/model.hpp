@@ -71,9 +71,6 @@ struct LinkageModel {
     LinkageWords (*words)(const Mechanism& mechanism) = nullptr;
 
     int design_size() const { return static_cast<int>(design.size()); }
-    int moving_bodies() const { return static_cast<int>(bodies.size()) - 1; }
-    int point_index(const std::string& name) const;
-    int body_index(const std::string& name) const;
 };
 
 // The model of a mechanism's linkage, built from the input once.
