@@ -52,7 +52,8 @@ std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<Desig
         pi[d] = inertial_parameters(p.linkage, z[d]);
         Curves& c = curves[d];
         for (auto* v : {&c.torque, &c.force_x, &c.force_y, &c.motor_torque}) v->reserve(n);
-        c.joint_actions.reserve(n);
+        c.unknowns = p.linkage.network.unknowns();
+        c.joint_actions.reserve(static_cast<std::size_t>(n) * c.unknowns);
         c.coefficients.reserve(n);
     }
     std::array<double, N> sum_force{}, sum_torque{};
@@ -64,7 +65,8 @@ std::array<Curves, N> curves_of(const PreparedProblem& p, const std::array<Desig
             c.force_x.push_back(loads[d].shaking(1));
             c.force_y.push_back(loads[d].shaking(2));
             c.motor_torque.push_back(loads[d].motor_torque);
-            c.joint_actions.push_back(loads[d].joint_actions);
+            const JointActions& psi = loads[d].joint_actions;
+            c.joint_actions.insert(c.joint_actions.end(), psi.data(), psi.data() + psi.size());
             DimensionlessState coefficients = p.kinematics.kinematic_groups[j];
             coefficients.Pi4 = force_coefficient(loads[d].shaking, p.kinematics.characteristic_length[j], scales);
             coefficients.Pi5 = torque_coefficient(loads[d].shaking, p.kinematics.characteristic_length[j], scales);

@@ -16,7 +16,13 @@ namespace equibal {
 struct Curves {
     std::vector<double> torque, force_x, force_y;  // the shaking screw on the base (Eq. 5) [N m, N, N]
     std::vector<double> motor_torque;              // [N m]
-    std::vector<JointActions> joint_actions;       // every coupling's unknowns (see Loads)
+    // Every coupling's unknowns (see Loads), state after state, `unknowns` numbers each: one flat array, so
+    // that filling it copies no dynamic-size vector per state.
+    std::vector<double> joint_actions;
+    int unknowns = 0;
+    Eigen::Map<const Eigen::VectorXd> joint_actions_at(int j) const {
+        return {joint_actions.data() + static_cast<std::size_t>(j) * unknowns, unknowns};
+    }
     std::vector<DimensionlessState> coefficients;  // Pi1..Pi5
     Peaks peak;
     double rms_force_coefficient;   // sqrt(mean Pi4^2)

@@ -133,7 +133,7 @@ DesignSolution design_solution(const PreparedProblem& p, const std::string& labe
         d.centre_of_mass.push_back(first_moment / model.total_mass);
 
         // Joint loads: each coupling's unknowns and the screw of its action.
-        const JointActions& psi = c.joint_actions[j];
+        const Eigen::Map<const Eigen::VectorXd> psi = c.joint_actions_at(j);
         const NetworkPose pose = network_pose(model, data, j);
         for (std::size_t k = 0; k < network.couplings().size(); ++k) {
             JointLoadSeries& s = d.joint_loads[k];

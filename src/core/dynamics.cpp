@@ -66,7 +66,7 @@ ShakingModel shaking_model(const LinkageModel& model, const KinematicData& data)
                 r.shaking.middleCols<3>(b.design_block) = W.rightCols<3>();
                 e = b.mass * W.col(0);
             } else {
-                e = body_inertial_screw(model, data, j, body, DesignVector());
+                e = point_mass_inertial_screw(b, data, j);
             }
             r.shaking0 += e;
         }

@@ -96,8 +96,11 @@ std::array<Loads, N> ShakingModel::loads(const KinematicData& data, int j,
     const Eigen::Matrix<double, N, kUnknowns> psi = network.solve(at, known);
     const Eigen::Matrix<double, N, 3> shaking = network.ground_load(at, psi);
     std::array<Loads, N> out;
-    for (std::size_t d = 0; d < N; ++d)
-        out[d] = {shaking.row(d).transpose(), psi(d, motor_unknown), JointActions(psi.row(d).transpose())};
+    for (std::size_t d = 0; d < N; ++d) {  // member by member: a Loads temporary would be copied (a memcpy call)
+        out[d].shaking = shaking.row(d).transpose();
+        out[d].motor_torque = psi(d, motor_unknown);
+        out[d].joint_actions = psi.row(d).transpose();
+    }
     return out;
 }
 ShakingModel shaking_model(const LinkageModel& model, const KinematicData& data);

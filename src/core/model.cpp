@@ -6,14 +6,6 @@ namespace equibal {
 
 KinematicData kinematics(const LinkageModel& model, int states) { return model.kinematics(model, states); }
 
-LinkMotion body_motion(const LinkageModel& model, const KinematicData& data, int j, int body) {
-    const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
-    const int i = b.points[0], k = b.points[1];
-    const Vector2d& ri = data.position_of(j, i);
-    const Vector2d& ai = data.acceleration_of(j, i);
-    return {ri, data.position_of(j, k) - ri, ai, data.acceleration_of(j, k) - ai, b.length};
-}
-
 LinkInertia body_inertia(const BodyModel& body, const DesignVector& z) {
     const int b = body.design_block;
     return {body.mass, Vector2d(z(b + 1), z(b + 2)), z(b)};
@@ -26,9 +18,7 @@ std::array<PointMass, 3> body_point_masses(const LinkageModel& model, int body, 
 Screw body_inertial_screw(const LinkageModel& model, const KinematicData& data, int j, int body, const DesignVector& z) {
     const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
     if (b.designed()) return inertial_screw(body_point_masses(model, body, z), body_motion(model, data, j, body));
-    // A point mass at its one point: -m [p x a; a].
-    const int p = b.points.at(0);
-    return -b.mass * force_screw(data.position_of(j, p), data.acceleration_of(j, p));
+    return point_mass_inertial_screw(b, data, j);
 }
 
 std::vector<DesignVariable> design_variables(const LinkageModel& model) {

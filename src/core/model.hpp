@@ -97,7 +97,20 @@ struct KinematicData {
 KinematicData kinematics(const LinkageModel& model, int states);
 
 // A body's motion at state j in natural coordinates (its frame's origin and axis, and their accelerations).
-LinkMotion body_motion(const LinkageModel& model, const KinematicData& data, int j, int body);
+// Inline: the regressor calls it for every body at every state.
+inline LinkMotion body_motion(const LinkageModel& model, const KinematicData& data, int j, int body) {
+    const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
+    const int i = b.points[0], k = b.points[1];
+    const Vector2d& ri = data.position_of(j, i);
+    const Vector2d& ai = data.acceleration_of(j, i);
+    return {ri, data.position_of(j, k) - ri, ai, data.acceleration_of(j, k) - ai, b.length};
+}
+
+// The inertial screw -m [p x a; a] of a point-mass body (one point) at state j.
+inline Screw point_mass_inertial_screw(const BodyModel& body, const KinematicData& data, int j) {
+    const int p = body.points[0];
+    return -body.mass * force_screw(data.position_of(j, p), data.acceleration_of(j, p));
+}
 
 // A designed body's inertia at design z: its block (r, xC, yC) of z with its mass.
 LinkInertia body_inertia(const BodyModel& body, const DesignVector& z);
