@@ -581,300 +581,286 @@ PoseAt pose_at(const Solution& s, const FigureOptions& options) {
             kVarphi + " = " + number(s.crank_angle_deg[static_cast<std::size_t>(j)], 0) + kDeg};
 }
 
-    // Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
+// Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
 std::vector<Figure> fig3_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     std::vector<Figure> figures;
-    {
-        figures.push_back(fig3_figure(s, options.preset));
-        for (int k = 0; k < 3; ++k) {
-            const Fig3Component& c = fig3_components()[static_cast<std::size_t>(k)];
-            figures.push_back(single_panel(c.stem, string("Fig. 3 (") + static_cast<char>('a' + k) + "): " + c.title,
-                                           narrow, panel_height, fig3_panel(s, k), style));
-        }
+    figures.push_back(fig3_figure(s, options.preset));
+    for (int k = 0; k < 3; ++k) {
+        const Fig3Component& c = fig3_components()[static_cast<std::size_t>(k)];
+        figures.push_back(single_panel(c.stem, string("Fig. 3 (") + static_cast<char>('a' + k) + "): " + c.title,
+                                       narrow, panel_height, fig3_panel(s, k), style));
     }
     return figures;
 }
 
-    // The motor's driving torque.
+// The motor's driving torque.
 std::vector<Figure> motor_torque_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     std::vector<Figure> figures;
-    {
-        Plot p;
-        p.x = crank_angle_axis();
-        p.y.label = "Motor torque " + kTauSym + "_{m} [" + kNm + "]";
-        for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, look.design->motor_torque, look));
-        p.notes = change_note(s.summary.motor_torque);
-        figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
-                                       panel_height, std::move(p), style));
-    }
+    Plot p;
+    p.x = crank_angle_axis();
+    p.y.label = "Motor torque " + kTauSym + "_{m} [" + kNm + "]";
+    for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, look.design->motor_torque, look));
+    p.notes = change_note(s.summary.motor_torque);
+    figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
+                                   panel_height, std::move(p), style));
     return figures;
 }
 
-    // The shaking force's locus over a turn, equal scales; a marker where the turn starts, an arrow for
-    // its sense.
+// The shaking force's locus over a turn, equal scales; a marker where the turn starts, an arrow for
+// its sense.
 std::vector<Figure> shaking_force_polar_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     std::vector<Figure> figures;
-    {
-        Plot p;
-        p.x.label = "Shaking force <i>F</i>_{sh,<i>x</i>} [N]";
-        p.y.label = "Shaking force <i>F</i>_{sh,<i>y</i>} [N]";
-        p.equal_scale = true;
-        for (const DesignLook& look : designs_of(s)) {
-            Series c = curve(shaking_component(*look.design, 1), shaking_component(*look.design, 2), look);
-            c.marker = Marker::Circle;
-            c.marker_filled = look.filled;
-            c.marker_size = 3.0;
-            c.marker_at = {0};
-            p.series.push_back(std::move(c));
-        }
-        p.notes = {"markers: " + kVarphi + " = 0" + kDeg};
-        const auto series = p.series;
-        p.overlay = [series](cairo_t* cr, const Frame& f) {
-            for (const Series& c : series) {
-                const std::size_t n = c.x.size();
-                if (n < 8) continue;
-                const std::size_t i = n / 8;  // an eighth of a turn on
-                set_colour(cr, c.colour);
-                arrowhead(cr, f.px(c.x[i]), f.py(c.y[i]), f.px(c.x[i + 1]) - f.px(c.x[i - 1]), f.py(c.y[i + 1]) - f.py(c.y[i - 1]), 4.0);
-            }
-        };
-        const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
-        figures.push_back(single_panel("shaking_force_polar", "Locus of the shaking force over one turn", narrow, height,
-                                       std::move(p), style));
+    Plot p;
+    p.x.label = "Shaking force <i>F</i>_{sh,<i>x</i>} [N]";
+    p.y.label = "Shaking force <i>F</i>_{sh,<i>y</i>} [N]";
+    p.equal_scale = true;
+    for (const DesignLook& look : designs_of(s)) {
+        Series c = curve(shaking_component(*look.design, 1), shaking_component(*look.design, 2), look);
+        c.marker = Marker::Circle;
+        c.marker_filled = look.filled;
+        c.marker_size = 3.0;
+        c.marker_at = {0};
+        p.series.push_back(std::move(c));
     }
+    p.notes = {"markers: " + kVarphi + " = 0" + kDeg};
+    const auto series = p.series;
+    p.overlay = [series](cairo_t* cr, const Frame& f) {
+        for (const Series& c : series) {
+            const std::size_t n = c.x.size();
+            if (n < 8) continue;
+            const std::size_t i = n / 8;  // an eighth of a turn on
+            set_colour(cr, c.colour);
+            arrowhead(cr, f.px(c.x[i]), f.py(c.y[i]), f.px(c.x[i + 1]) - f.px(c.x[i - 1]), f.py(c.y[i + 1]) - f.py(c.y[i - 1]), 4.0);
+        }
+    };
+    const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
+    figures.push_back(single_panel("shaking_force_polar", "Locus of the shaking force over one turn", narrow, height,
+                                   std::move(p), style));
     return figures;
 }
 
-    // The whole mechanism's centre of mass over a turn, over the linkage at one pose.
+// The whole mechanism's centre of mass over a turn, over the linkage at one pose.
 std::vector<Figure> centre_of_mass_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     const auto [j, pose, links, pose_note] = pose_at(s, options);
     std::vector<Figure> figures;
-    {
-        Plot p;
-        p.x.label = "<i>x</i> [m]";
-        p.y.label = "<i>y</i> [m]";
-        p.equal_scale = true;
-        for (const DesignLook& look : designs_of(s)) {
-            Series c;
-            c.label = look.label;
-            c.colour = look.colour;
-            c.dash = look.dash;
-            for (const Vector2d& g : look.design->centre_of_mass) c.x.push_back(g.x()), c.y.push_back(g.y());
-            c.marker = Marker::CentreOfMass;
-            c.marker_size = 4.5;
-            c.marker_at = {j};
-            p.series.push_back(std::move(c));
-        }
-        // The driven link's circle and room for a block beside every joint.
-        const double l1 = pose.driven_length;
-        std::vector<Vector2d> reach = {pivot_of(pose) + Vector2d(-l1, -l1), pivot_of(pose) + Vector2d(l1, l1)};
-        for (const Pose::Joint& q : pose.joints) reach.push_back(q.at + Vector2d(0.15 * l1, 0)), reach.push_back(q.at - Vector2d(0.15 * l1, 0));
-        p.series.push_back(extent(reach));
-        p.notes = {"linkage at " + pose_note};
-        p.keep_clear = linkage_points(pose);
-        p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
-        p.overlay = [pose, style](cairo_t* cr, const Frame& f) { label_joints(cr, f, pose, style); };
-        const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
-        figures.push_back(single_panel("centre_of_mass", "Locus of the mechanism's centre of mass, initial and balanced",
-                                       narrow, height, std::move(p), style));
+    Plot p;
+    p.x.label = "<i>x</i> [m]";
+    p.y.label = "<i>y</i> [m]";
+    p.equal_scale = true;
+    for (const DesignLook& look : designs_of(s)) {
+        Series c;
+        c.label = look.label;
+        c.colour = look.colour;
+        c.dash = look.dash;
+        for (const Vector2d& g : look.design->centre_of_mass) c.x.push_back(g.x()), c.y.push_back(g.y());
+        c.marker = Marker::CentreOfMass;
+        c.marker_size = 4.5;
+        c.marker_at = {j};
+        p.series.push_back(std::move(c));
     }
+    // The driven link's circle and room for a block beside every joint.
+    const double l1 = pose.driven_length;
+    std::vector<Vector2d> reach = {pivot_of(pose) + Vector2d(-l1, -l1), pivot_of(pose) + Vector2d(l1, l1)};
+    for (const Pose::Joint& q : pose.joints) reach.push_back(q.at + Vector2d(0.15 * l1, 0)), reach.push_back(q.at - Vector2d(0.15 * l1, 0));
+    p.series.push_back(extent(reach));
+    p.notes = {"linkage at " + pose_note};
+    p.keep_clear = linkage_points(pose);
+    p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
+    p.overlay = [pose, style](cairo_t* cr, const Frame& f) { label_joints(cr, f, pose, style); };
+    const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
+    figures.push_back(single_panel("centre_of_mass", "Locus of the mechanism's centre of mass, initial and balanced",
+                                   narrow, height, std::move(p), style));
     return figures;
 }
 
-    // The load in each joint that carries a force: O, B, C and the slide.
+// The load in each joint that carries a force: O, B, C and the slide.
 std::vector<Figure> joint_loads_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     std::vector<Figure> figures;
-    {
-        std::vector<Plot> panels;
-        char letter = 'a';
-        for (std::size_t k = 0; k < s.joints.size(); ++k) {
-            const JointInfo& joint = s.joints[k];
-            if (joint.kind == "motor") continue;
-            Plot p;
-            p.x = crank_angle_axis();
-            const string where = joint.kind == "prismatic" ? "slide " + joint.name : "joint " + joint.name;
-            p.y.label = "Load at " + where + " [N]";
-            p.y.include_zero = true;
-            for (const DesignLook& look : designs_of(s))
-                p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
-            p.panel_label = string("(") + letter++ + ") " + joint.from + "\u2013" + joint.to;
-            p.notes = change_note(s.summary.joints[k]);
-            p.legend = false;
-            panels.push_back(std::move(p));
-        }
-        figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide,
-                                     1.65 * options.preset.row_aspect * wide, std::move(panels), 2, style, design_legend(s)));
+    std::vector<Plot> panels;
+    char letter = 'a';
+    for (std::size_t k = 0; k < s.joints.size(); ++k) {
+        const JointInfo& joint = s.joints[k];
+        if (joint.kind == "motor") continue;
+        Plot p;
+        p.x = crank_angle_axis();
+        const string where = joint.kind == "prismatic" ? "slide " + joint.name : "joint " + joint.name;
+        p.y.label = "Load at " + where + " [N]";
+        p.y.include_zero = true;
+        for (const DesignLook& look : designs_of(s))
+            p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
+        p.panel_label = string("(") + letter++ + ") " + joint.from + "\u2013" + joint.to;
+        p.notes = change_note(s.summary.joints[k]);
+        p.legend = false;
+        panels.push_back(std::move(p));
     }
+    figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide,
+                                 1.65 * options.preset.row_aspect * wide, std::move(panels), 2, style, design_legend(s)));
     return figures;
 }
 
-    // The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and Pi1..Pi3 (kinematic,
-    // the same for both designs).
+// The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and Pi1..Pi3 (kinematic,
+// the same for both designs).
 std::vector<Figure> coefficients_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     std::vector<Figure> figures;
-    {
-        auto coefficient = [&](const DesignSolution& d, int which) {
-            std::vector<double> values;
-            for (const DimensionlessState& c : d.coefficients)
-                values.push_back(which == 1 ? c.Pi1 : which == 2 ? c.Pi2 : which == 3 ? c.Pi3 : which == 4 ? c.Pi4 : c.Pi5);
-            return values;
-        };
-        std::vector<Plot> panels;
-        for (int which : {4, 5}) {
-            Plot p;
-            p.x = crank_angle_axis();
-            p.y.label = kPiSym + "_{" + std::to_string(which) + "} " +
-                        (which == 4 ? "(force coefficient)" : "(torque coefficient)");
-            for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, coefficient(*look.design, which), look, false));
-            p.legend = false;
-            panels.push_back(std::move(p));
-        }
-        Plot kinematic;
-        kinematic.x = crank_angle_axis();
-        kinematic.y.label = "Kinematic groups";
-        for (int which = 1; which <= 3; ++which) {
-            Series c;
-            c.label = kPiSym + "_{" + std::to_string(which) + "}";
-            c.x = s.crank_angle_deg;
-            c.y = coefficient(s.initial, which);
-            c.colour = kSeriesColours[static_cast<std::size_t>(which - 1)];
-            c.dash = kSeriesDashes[static_cast<std::size_t>(which - 1)];
-            kinematic.series.push_back(std::move(c));
-        }
-        // Three curves fill the panel: their legend joins the designs' in the row above the panels.
-        kinematic.legend = false;
-        std::vector<LegendEntry> legend = design_legend(s);
-        for (const LegendEntry& e : legend_entries(kinematic.series)) legend.push_back(e);
-        panels.push_back(std::move(kinematic));
-        for (std::size_t k = 0; k < panels.size(); ++k) panels[k].panel_label = string("(") + static_cast<char>('a' + k) + ")";
-        figures.push_back(panel_grid("coefficients", "Dimensionless coefficients over the cycle", wide, row_height,
-                                     std::move(panels), 3, style, std::move(legend)));
+    auto coefficient = [&](const DesignSolution& d, int which) {
+        std::vector<double> values;
+        for (const DimensionlessState& c : d.coefficients)
+            values.push_back(which == 1 ? c.Pi1 : which == 2 ? c.Pi2 : which == 3 ? c.Pi3 : which == 4 ? c.Pi4 : c.Pi5);
+        return values;
+    };
+    std::vector<Plot> panels;
+    for (int which : {4, 5}) {
+        Plot p;
+        p.x = crank_angle_axis();
+        p.y.label = kPiSym + "_{" + std::to_string(which) + "} " +
+                    (which == 4 ? "(force coefficient)" : "(torque coefficient)");
+        for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, coefficient(*look.design, which), look, false));
+        p.legend = false;
+        panels.push_back(std::move(p));
     }
+    Plot kinematic;
+    kinematic.x = crank_angle_axis();
+    kinematic.y.label = "Kinematic groups";
+    for (int which = 1; which <= 3; ++which) {
+        Series c;
+        c.label = kPiSym + "_{" + std::to_string(which) + "}";
+        c.x = s.crank_angle_deg;
+        c.y = coefficient(s.initial, which);
+        c.colour = kSeriesColours[static_cast<std::size_t>(which - 1)];
+        c.dash = kSeriesDashes[static_cast<std::size_t>(which - 1)];
+        kinematic.series.push_back(std::move(c));
+    }
+    // Three curves fill the panel: their legend joins the designs' in the row above the panels.
+    kinematic.legend = false;
+    std::vector<LegendEntry> legend = design_legend(s);
+    for (const LegendEntry& e : legend_entries(kinematic.series)) legend.push_back(e);
+    panels.push_back(std::move(kinematic));
+    for (std::size_t k = 0; k < panels.size(); ++k) panels[k].panel_label = string("(") + static_cast<char>('a' + k) + ")";
+    figures.push_back(panel_grid("coefficients", "Dimensionless coefficients over the cycle", wide, row_height,
+                                 std::move(panels), 3, style, std::move(legend)));
     return figures;
 }
 
-    // The linkage at one pose with both designs' point masses (discs of area proportional to mass), their
-    // triangles, the links' centres of mass, and the dimensions l1, l2 and the offset.
+// The linkage at one pose with both designs' point masses (discs of area proportional to mass), their
+// triangles, the links' centres of mass, and the dimensions l1, l2 and the offset.
 std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     const auto [j, pose, links, pose_note] = pose_at(s, options);
     std::vector<Figure> figures;
-    {
-        Plot p;
-        p.x.label = "<i>x</i> [m]";
-        p.y.label = "<i>y</i> [m]";
-        p.equal_scale = true;
-        std::vector<Vector2d> points;
-        for (const Pose::Joint& q : pose.joints) points.push_back(q.at);
-        double heaviest = 0.0;
-        for (const DesignLook& look : designs_of(s))
-            for (const PointMassTrack& t : look.design->point_masses) {
-                points.push_back(t.positions[static_cast<std::size_t>(j)]);
-                heaviest = std::max(heaviest, t.mass);
-            }
-        const double l1 = pose.driven_length;
-        std::vector<Vector2d> padded;
-        for (const Vector2d& q : points)
-            for (const Vector2d& d : {Vector2d(0.12 * l1, 0.12 * l1), Vector2d(-0.12 * l1, -0.12 * l1)}) padded.push_back(q + d);
-        p.series.push_back(extent(padded));
-        for (const DesignLook& look : designs_of(s)) {
-            Series legend = legend_only(look, Marker::Circle, look.label);
-            legend.line_width = kDataLineWidth;
-            p.series.push_back(legend);
+    Plot p;
+    p.x.label = "<i>x</i> [m]";
+    p.y.label = "<i>y</i> [m]";
+    p.equal_scale = true;
+    std::vector<Vector2d> points;
+    for (const Pose::Joint& q : pose.joints) points.push_back(q.at);
+    double heaviest = 0.0;
+    for (const DesignLook& look : designs_of(s))
+        for (const PointMassTrack& t : look.design->point_masses) {
+            points.push_back(t.positions[static_cast<std::size_t>(j)]);
+            heaviest = std::max(heaviest, t.mass);
         }
-        const DesignLook com_look{nullptr, "", kLinkageColour, kSolid, true};
-        Series com = legend_only(com_look, Marker::CentreOfMass, "centre of mass");
-        com.line_width = 0.0;
-        com.marker_size = 4.5;
-        p.series.push_back(com);
-        p.legend_above = true;
-        // The links' lengths and the guides' offsets (signed: the point left of the guide's direction positive).
-        string dimensions;
-        for (const Pose::Bar& b : pose.bars) {
-            if (b.symbol.empty()) continue;
-            const double length = (pose.joints[static_cast<std::size_t>(b.a)].at - pose.joints[static_cast<std::size_t>(b.b)].at).norm();
-            dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(b.symbol) + " = " + significant(length) + " m";
+    const double l1 = pose.driven_length;
+    std::vector<Vector2d> padded;
+    for (const Vector2d& q : points)
+        for (const Vector2d& d : {Vector2d(0.12 * l1, 0.12 * l1), Vector2d(-0.12 * l1, -0.12 * l1)}) padded.push_back(q + d);
+    p.series.push_back(extent(padded));
+    for (const DesignLook& look : designs_of(s)) {
+        Series legend = legend_only(look, Marker::Circle, look.label);
+        legend.line_width = kDataLineWidth;
+        p.series.push_back(legend);
+    }
+    const DesignLook com_look{nullptr, "", kLinkageColour, kSolid, true};
+    Series com = legend_only(com_look, Marker::CentreOfMass, "centre of mass");
+    com.line_width = 0.0;
+    com.marker_size = 4.5;
+    p.series.push_back(com);
+    p.legend_above = true;
+    // The links' lengths and the guides' offsets (signed: the point left of the guide's direction positive).
+    string dimensions;
+    for (const Pose::Bar& b : pose.bars) {
+        if (b.symbol.empty()) continue;
+        const double length = (pose.joints[static_cast<std::size_t>(b.a)].at - pose.joints[static_cast<std::size_t>(b.b)].at).norm();
+        dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(b.symbol) + " = " + significant(length) + " m";
+    }
+    for (const Pose::Guide& g : pose.guides) {
+        if (g.offset_from < 0 || g.offset_symbol.empty()) continue;
+        const double offset = cross(g.direction, pose.joints[static_cast<std::size_t>(g.offset_from)].at - g.point);
+        dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(g.offset_symbol) +
+                      (std::abs(offset) < 1e-12 ? string(" = 0") : " = " + significant(offset) + " m");
+    }
+    p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass", dimensions};
+    p.keep_clear = linkage_points(pose);
+    for (const Vector2d& q : padded) p.keep_clear.emplace_back(q.x(), q.y());
+    for (const DesignLook& look : designs_of(s))
+        for (int l = 0; l < links; ++l) {
+            std::vector<Vector2d> corners;
+            for (const PointMassTrack& t : look.design->point_masses)
+                if (t.link == l) corners.push_back(t.positions[static_cast<std::size_t>(j)]);
+            if (corners.size() != 3) continue;
+            for (int c = 0; c < 3; ++c)
+                for (int k = 0; k <= 20; ++k) {
+                    const Vector2d q = corners[c] + (corners[(c + 1) % 3] - corners[c]) * (k / 20.0);
+                    p.keep_clear.emplace_back(q.x(), q.y());
+                }
         }
-        for (const Pose::Guide& g : pose.guides) {
-            if (g.offset_from < 0 || g.offset_symbol.empty()) continue;
-            const double offset = cross(g.direction, pose.joints[static_cast<std::size_t>(g.offset_from)].at - g.point);
-            dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(g.offset_symbol) +
-                          (std::abs(offset) < 1e-12 ? string(" = 0") : " = " + significant(offset) + " m");
-        }
-        p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass", dimensions};
-        p.keep_clear = linkage_points(pose);
-        for (const Vector2d& q : padded) p.keep_clear.emplace_back(q.x(), q.y());
-        for (const DesignLook& look : designs_of(s))
+    const std::vector<DesignLook> looks = designs_of(s);
+    const int j_pose = j;
+    p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
+    p.overlay = [=](cairo_t* cr, const Frame& f) {
+        label_joints(cr, f, pose, style);
+        const double radius_per_sqrt_kg = 3.0 / std::sqrt(std::max(heaviest, 1e-12));  // the heaviest: 6 pt across
+        for (const DesignLook& look : looks) {
+            const DesignSolution& d = *look.design;
+            // Triangles, one per designed link, then the discs.
             for (int l = 0; l < links; ++l) {
                 std::vector<Vector2d> corners;
-                for (const PointMassTrack& t : look.design->point_masses)
-                    if (t.link == l) corners.push_back(t.positions[static_cast<std::size_t>(j)]);
+                for (const PointMassTrack& t : d.point_masses)
+                    if (t.link == l) corners.push_back(t.positions[static_cast<std::size_t>(j_pose)]);
                 if (corners.size() != 3) continue;
-                for (int c = 0; c < 3; ++c)
-                    for (int k = 0; k <= 20; ++k) {
-                        const Vector2d q = corners[c] + (corners[(c + 1) % 3] - corners[c]) * (k / 20.0);
-                        p.keep_clear.emplace_back(q.x(), q.y());
-                    }
+                cairo_move_to(cr, f.px(corners[0].x()), f.py(corners[0].y()));
+                for (int c = 1; c <= 3; ++c) cairo_line_to(cr, f.px(corners[c % 3].x()), f.py(corners[c % 3].y()));
+                set_colour(cr, look.colour);
+                set_dash(cr, look.dash);
+                cairo_set_line_width(cr, kDataLineWidth * 0.8);
+                cairo_stroke(cr);
+                set_dash(cr, kSolid);
             }
-        const std::vector<DesignLook> looks = designs_of(s);
-        const int j_pose = j;
-        p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
-        p.overlay = [=](cairo_t* cr, const Frame& f) {
-            label_joints(cr, f, pose, style);
-            const double radius_per_sqrt_kg = 3.0 / std::sqrt(std::max(heaviest, 1e-12));  // the heaviest: 6 pt across
-            for (const DesignLook& look : looks) {
-                const DesignSolution& d = *look.design;
-                // Triangles, one per designed link, then the discs.
-                for (int l = 0; l < links; ++l) {
-                    std::vector<Vector2d> corners;
-                    for (const PointMassTrack& t : d.point_masses)
-                        if (t.link == l) corners.push_back(t.positions[static_cast<std::size_t>(j_pose)]);
-                    if (corners.size() != 3) continue;
-                    cairo_move_to(cr, f.px(corners[0].x()), f.py(corners[0].y()));
-                    for (int c = 1; c <= 3; ++c) cairo_line_to(cr, f.px(corners[c % 3].x()), f.py(corners[c % 3].y()));
-                    set_colour(cr, look.colour);
-                    set_dash(cr, look.dash);
-                    cairo_set_line_width(cr, kDataLineWidth * 0.8);
-                    cairo_stroke(cr);
-                    set_dash(cr, kSolid);
-                }
-                for (const PointMassTrack& t : d.point_masses) {
-                    const Vector2d& q = t.positions[static_cast<std::size_t>(j_pose)];
-                    const double r = radius_per_sqrt_kg * std::sqrt(t.mass);
-                    cairo_new_sub_path(cr);
-                    cairo_arc(cr, f.px(q.x()), f.py(q.y()), r, 0, 2 * std::numbers::pi);
-                    set_colour(cr, look.filled ? look.colour : kBackgroundColour);
-                    cairo_fill_preserve(cr);
-                    set_colour(cr, look.colour);
-                    cairo_set_line_width(cr, 0.7);
-                    cairo_stroke(cr);
-                }
-                for (const LinkCentre& c : link_centres(d, links, j_pose))
-                    draw_marker(cr, Marker::CentreOfMass, f.px(c.position.x()), f.py(c.position.y()), 4.5, look.colour, true);
+            for (const PointMassTrack& t : d.point_masses) {
+                const Vector2d& q = t.positions[static_cast<std::size_t>(j_pose)];
+                const double r = radius_per_sqrt_kg * std::sqrt(t.mass);
+                cairo_new_sub_path(cr);
+                cairo_arc(cr, f.px(q.x()), f.py(q.y()), r, 0, 2 * std::numbers::pi);
+                set_colour(cr, look.filled ? look.colour : kBackgroundColour);
+                cairo_fill_preserve(cr);
+                set_colour(cr, look.colour);
+                cairo_set_line_width(cr, 0.7);
+                cairo_stroke(cr);
             }
-            // The links' names on them; the offset as a dimension normal to the slide when there is one.
-            for (const Pose::Bar& b : pose.bars)
-                if (!b.symbol.empty())
-                    label_link(cr, f, pose.joints[static_cast<std::size_t>(b.a)].at, pose.joints[static_cast<std::size_t>(b.b)].at,
-                               symbol_markup(b.symbol), style);
-            for (const Pose::Guide& g : pose.guides) {
-                if (g.offset_from < 0) continue;
-                const Vector2d& from = pose.joints[static_cast<std::size_t>(g.offset_from)].at;
-                const Vector2d foot = g.point + g.direction * g.direction.dot(from - g.point);
-                if ((foot - from).norm() * f.scale_x() > 6.0)
-                    dimension(cr, f, foot, from, 14.0, symbol_markup(g.offset_symbol), style);
-            }
-        };
-        const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
-        figures.push_back(single_panel("mechanism", "The linkage with both designs' equimomental point masses", narrow,
-                                       height, std::move(p), style));
-    }
+            for (const LinkCentre& c : link_centres(d, links, j_pose))
+                draw_marker(cr, Marker::CentreOfMass, f.px(c.position.x()), f.py(c.position.y()), 4.5, look.colour, true);
+        }
+        // The links' names on them; the offset as a dimension normal to the slide when there is one.
+        for (const Pose::Bar& b : pose.bars)
+            if (!b.symbol.empty())
+                label_link(cr, f, pose.joints[static_cast<std::size_t>(b.a)].at, pose.joints[static_cast<std::size_t>(b.b)].at,
+                           symbol_markup(b.symbol), style);
+        for (const Pose::Guide& g : pose.guides) {
+            if (g.offset_from < 0) continue;
+            const Vector2d& from = pose.joints[static_cast<std::size_t>(g.offset_from)].at;
+            const Vector2d foot = g.point + g.direction * g.direction.dot(from - g.point);
+            if ((foot - from).norm() * f.scale_x() > 6.0)
+                dimension(cr, f, foot, from, 14.0, symbol_markup(g.offset_symbol), style);
+        }
+    };
+    const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);
+    figures.push_back(single_panel("mechanism", "The linkage with both designs' equimomental point masses", narrow,
+                                   height, std::move(p), style));
     return figures;
 }
 
