@@ -1,7 +1,6 @@
 // The four-bar as an instance of the linkage model: ground with pivots O and D, a crank OB driven by the motor
 // at O, a coupler BC and a rocker DC, all three designed; couplings O, B, C, D (revolute) and M (the motor):
 // 9 unknowns for three moving bodies.
-#include <numbers>
 
 #include "kinematics.hpp"
 #include "model.hpp"
@@ -15,22 +14,22 @@ enum Point { kO = 0, kB = 1, kC = 2, kD = 3 };
 
 std::vector<Parameter> parameters_of(const Mechanism& mechanism) {
     const FourBar& f = mechanism.four_bar();
-    return {
+    std::vector<Parameter> rows = {
         {"crank_length_m", "l_1", "crank length", "m", {f.crank_length}},
         {"coupler_length_m", "l_2", "coupler length", "m", {f.coupler_length}},
         {"rocker_length_m", "l_3", "rocker length", "m", {f.rocker_length}},
         {"ground_length_m", "l_0", "ground link length |OD|", "m", {f.ground_length()}, true},
         {"crank_pivot_m", "O", "crank pivot", "m", {f.crank_pivot.x(), f.crank_pivot.y()}},
         {"rocker_pivot_m", "D", "rocker pivot", "m", {f.rocker_pivot.x(), f.rocker_pivot.y()}},
-        {"speed_rpm", "n", "crank speed", "rpm", {mechanism.speed_rpm}},
-        {"omega_rad_per_s", "omega", "crank angular speed", "rad/s", {mechanism.omega()}, true},
+    };
+    for (Parameter& p : speed_parameters(mechanism)) rows.push_back(std::move(p));
+    rows.insert(rows.end(), {
         {"crank_mass_kg", "m_1", "crank mass", "kg", {f.crank_mass}},
         {"coupler_mass_kg", "m_2", "coupler mass", "kg", {f.coupler_mass}},
         {"rocker_mass_kg", "m_3", "rocker mass", "kg", {f.rocker_mass}},
-        {"total_mass_kg", "m", "total moving mass (Eq. 6-7)", "kg", {mechanism.total_mass()}, true},
-        {"triangle_orientation_deg", "gamma", "orientation of the point-mass triangles", "deg",
-         {mechanism.triangle_orientation * 180.0 / std::numbers::pi}},
-    };
+    });
+    for (Parameter& p : total_mass_and_triangle_parameters(mechanism)) rows.push_back(std::move(p));
+    return rows;
 }
 
 // The sweep in q, then every point's motion. Pi1 and Pi2 are the rocker's angular velocity over omega and

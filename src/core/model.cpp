@@ -1,5 +1,6 @@
 #include "model.hpp"
 
+#include <numbers>
 #include <stdexcept>
 
 namespace equibal {
@@ -19,6 +20,17 @@ Screw body_inertial_screw(const LinkageModel& model, const KinematicData& data, 
     const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
     if (b.designed()) return inertial_screw(body_point_masses(model, body, z), body_motion(model, data, j, body));
     return point_mass_inertial_screw(b, data, j);
+}
+
+std::vector<Parameter> speed_parameters(const Mechanism& mechanism) {
+    return {{"speed_rpm", "n", "crank speed", "rpm", {mechanism.speed_rpm}},
+            {"omega_rad_per_s", "omega", "crank angular speed", "rad/s", {mechanism.omega()}, true}};
+}
+
+std::vector<Parameter> total_mass_and_triangle_parameters(const Mechanism& mechanism) {
+    return {{"total_mass_kg", "m", "total moving mass (Eq. 6-7)", "kg", {mechanism.total_mass()}, true},
+            {"triangle_orientation_deg", "gamma", "orientation of the point-mass triangles", "deg",
+             {mechanism.triangle_orientation * 180.0 / std::numbers::pi}}};
 }
 
 std::vector<DesignVariable> design_variables(const LinkageModel& model) {

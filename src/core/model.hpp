@@ -115,6 +115,11 @@ inline Screw point_mass_inertial_screw(const BodyModel& body, const KinematicDat
 // A designed body's inertia at design z: its block (r, xC, yC) of z with its mass.
 LinkInertia body_inertia(const BodyModel& body, const DesignVector& z);
 
+// Table 1's rows that every linkage has: the speed (n, omega), after its geometry; the total moving mass and
+// the triangles' orientation, after its masses. A linkage's `parameters` function puts its own rows around them.
+std::vector<Parameter> speed_parameters(const Mechanism& mechanism);
+std::vector<Parameter> total_mass_and_triangle_parameters(const Mechanism& mechanism);
+
 // The design variables of a model's designed bodies, in the order of their blocks: (r_i, xC_i, yC_i) for
 // the i-th designed body, with its name, unit and role.
 std::vector<DesignVariable> design_variables(const LinkageModel& model);

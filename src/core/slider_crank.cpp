@@ -1,6 +1,5 @@
 // The slider-crank of Fig. 2 as an instance of the linkage model: ground, crank OB, coupler BC and a slider
 // at C on a straight guide; couplings O, B, C (revolute), P (the slide) and M (the motor at O).
-#include <numbers>
 
 #include "kinematics.hpp"
 #include "model.hpp"
@@ -16,7 +15,7 @@ std::vector<Parameter> parameters_of(const Mechanism& mechanism) {
     const SliderCrank& m = mechanism.slider_crank();
     const Vector2d u = m.slide_unit();
     const double offset = cross(u, m.crank_pivot - m.slider_line_point);
-    return {
+    std::vector<Parameter> rows = {
         {"crank_length_m", "l_1", "crank length", "m", {m.crank_length}},
         {"coupler_length_m", "l_2", "coupler length", "m", {m.coupler_length}},
         {"crank_pivot_m", "O", "crank pivot", "m", {m.crank_pivot.x(), m.crank_pivot.y()}},
@@ -24,15 +23,15 @@ std::vector<Parameter> parameters_of(const Mechanism& mechanism) {
         {"slider_line_direction", "u_AC", "slide line direction", "1",
          {m.slider_line_direction.x(), m.slider_line_direction.y()}},
         {"slide_offset_m", "e", "offset of O from the slide line (left of u_AC positive)", "m", {offset}, true},
-        {"speed_rpm", "n", "crank speed", "rpm", {mechanism.speed_rpm}},
-        {"omega_rad_per_s", "omega", "crank angular speed", "rad/s", {mechanism.omega()}, true},
+    };
+    for (Parameter& p : speed_parameters(mechanism)) rows.push_back(std::move(p));
+    rows.insert(rows.end(), {
         {"crank_mass_kg", "m_1", "crank mass", "kg", {m.crank_mass}},
         {"coupler_mass_kg", "m_2", "coupler mass", "kg", {m.coupler_mass}},
         {"slider_mass_kg", "m_3", "slider mass", "kg", {m.slider_mass}},
-        {"total_mass_kg", "m", "total moving mass (Eq. 6-7)", "kg", {mechanism.total_mass()}, true},
-        {"triangle_orientation_deg", "gamma", "orientation of the point-mass triangles", "deg",
-         {mechanism.triangle_orientation * 180.0 / std::numbers::pi}},
-    };
+    });
+    for (Parameter& p : total_mass_and_triangle_parameters(mechanism)) rows.push_back(std::move(p));
+    return rows;
 }
 
 // The sweep in q, then every point's motion; Pi1 and Pi2 along the slide, Pi3 of the coupler, x = |OC|.
