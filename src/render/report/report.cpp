@@ -83,6 +83,13 @@ string minus_sign(string s) {
 }
 
 // Numbers of inputs as they were given: up to ten significant digits, no trailing zeros.
+// A small count as a word ("six"), a larger one in digits.
+string count_in_words(std::size_t n) {
+    static const char* const kWords[] = {"no",    "one",  "two", "three", "four", "five",  "six",
+                                         "seven", "eight", "nine", "ten",  "eleven", "twelve"};
+    return n < std::size(kWords) ? kWords[n] : std::to_string(n);
+}
+
 string input_number(double v) { return minus_sign(fmt::format("{:.10g}", v == 0.0 ? 0.0 : v)); }
 
 string unit_text(const string& unit) {
@@ -1084,10 +1091,15 @@ Report build_report(const ReportInputs& in) {
     r.method = {"method", "The method in brief", method_text(s)};
 
     r.design = {"design", "Design variables (Table 2)", {}};
+    // The counts from the description: six variables and two links for a slider-crank, nine and three for a
+    // four-bar.
+    std::size_t designed_links = 0;
+    for (const Link& link : s.links) designed_links += link.design_block >= 0 ? 1 : 0;
     r.design.text.push_back(paragraph(
-        Rich().text("The six variables of Eq. 1 set the two links' inertia; their bounds and initial guess are the "
-                    "inputs, in the form of the paper's Table 2. The optimiser (its record is Table 6) moves only the "
-                    "variables that have an effect.")));
+        Rich().text("The " + count_in_words(s.design.size()) + " variables of Eq. 1 set the " +
+                    count_in_words(designed_links) +
+                    " links' inertia; their bounds and initial guess are the inputs, in the form of the paper's "
+                    "Table 2. The optimiser (its record is Table 6) moves only the variables that have an effect.")));
     r.design_table = design_table(s, in.paper_case);
 
     r.shaking = {"shaking", "Shaking torque and force", shaking_text(s, in.paper_case)};
