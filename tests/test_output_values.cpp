@@ -71,7 +71,8 @@ const Input kInputs[] = {{"paper", std::nullopt, "the paper"},
                          {"offset.toml", std::nullopt, "offset, nu = 0.5"},
                          {"offset.toml", 1.0, "offset, nu = 1"},
                          {"offset.toml", 0.0, "offset, nu = 0"},
-                         {"heavy_slider.toml", std::nullopt, "heavy slider"}};
+                         {"heavy_slider.toml", std::nullopt, "heavy slider"},
+                         {"four_bar.toml", std::nullopt, "four-bar"}};
 
 // ---------------------------------------------------------------------------------------------------------
 // Expected values, from results.json's curves alone.
@@ -112,7 +113,8 @@ double rounding_limit(const Case& c, bool moment) {
     for (const Parameter& p : c.solution.parameters) {
         if (p.key == "total_mass_kg") m = p.values[0];
         if (p.key == "omega_rad_per_s") omega = p.values[0];
-        if (p.key == "crank_length_m" || p.key == "coupler_length_m") length = std::max(length, p.values[0]);
+        if (!p.derived && p.unit == "m" && p.values.size() == 1 && p.key.find("_length_m") != std::string::npos)
+            length = std::max(length, p.values[0]);
     }
     return 1e-9 * m * length * omega * omega * (moment ? length : 1.0);
 }

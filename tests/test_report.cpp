@@ -1,12 +1,16 @@
 // The reports' content and writers, in-process: escaping, formulas, number formats, what the paper's
 // case's report says, report.html against its approval file, the templates' use of braces, the embedded
 // fonts against the installed files, and report.pdf read back with poppler's tools.
+#include <cmath>
+#include <numbers>
 #include <regex>
 #include <set>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <pango/pango.h>
 
+#include "io/results.hpp"
 #include "render/figures/figures.hpp"
 #include "render/report/report.hpp"
 #include "render/report/report_html.hpp"
@@ -358,4 +362,151 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
 
     const test::ProgramRun images = folder.shell("pdfimages -list r.pdf");
     CHECK(count(images.out, "\n") == 2 + 4);  // a header of two lines, the four key frames: no figure rasterised
+}
+
+namespace {
+
+// The four-bar example, solved once, with its front and the file's text; and its tables' numbers read back.
+struct FourBarCase {
+    std::string text;
+    Solution solution;
+    std::vector<ParetoPoint> front;
+};
+const FourBarCase& four_bar_case() {
+    static const FourBarCase c = [] {
+        FourBarCase f;
+        const fs::path path = fs::path(EQUIBAL_SOURCE_DIR) / "examples" / "four_bar.toml";
+        f.text = read_bytes(path);
+        const Problem problem = io::read_problem(path);
+        const PreparedProblem prepared = prepare(problem);
+        f.solution = describe(prepared, balance(prepared, problem.settings.nu));
+        f.front = pareto_front(prepared, 11);
+        return f;
+    }();
+    return c;
+}
+
+ReportInputs four_bar_inputs() {
+    const FourBarCase& c = four_bar_case();
+    ReportInputs in;
+    in.solution = &c.solution;
+    in.front = &c.front;
+    in.input_label = "examples/four_bar.toml";
+    in.input_text = c.text;
+    in.paper_case = false;
+    in.version = EQUIBAL_VERSION;
+    in.animation = AnimationInfo{72, 24.0, 1280, 720};
+    return in;
+}
+
+// The numbers of a cell's text ("(0.3, 0)", "−0.080000000000000", "31.41592654"), the real minus read as one.
+std::vector<double> numbers_in(const Rich& cell) {
+    std::string text = plain_of_markup(cell.pango());
+    for (std::size_t at = text.find("\u2212"); at != std::string::npos; at = text.find("\u2212")) text.replace(at, 3, "-");
+    std::vector<double> out;
+    static const std::regex number(R"(-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?)");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), number); it != std::sregex_iterator(); ++it)
+        out.push_back(std::stod(it->str()));
+    return out;
+}
+
+// A number or a one-line array of numbers of the mechanism file, read from its text here (not by io's
+// reader): `key = value` in `[section]`.
+std::vector<double> file_numbers(const std::string& text, const std::string& section, const std::string& key) {
+    const std::size_t start = text.find("\n[" + section + "]");
+    REQUIRE(start != std::string::npos);
+    const std::string body = text.substr(start + 1, text.find("\n[", start + 1) - start);
+    std::smatch m;
+    if (!std::regex_search(body, m, std::regex("\n" + key + R"re( *= *([^#\n]*))re"))) return {};
+    std::vector<double> out;
+    const std::string value = m[1];
+    static const std::regex number(R"re(-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?)re");
+    for (auto it = std::sregex_iterator(value.begin(), value.end(), number); it != std::sregex_iterator(); ++it)
+        out.push_back(std::stod(it->str()));
+    return out;
+}
+double file_number(const std::string& text, const std::string& section, const std::string& key, double fallback = 0.0) {
+    const std::vector<double> v = file_numbers(text, section, key);
+    return v.empty() ? fallback : v.at(0);
+}
+
+}  // namespace
+
+TEST_CASE("four-bar report by value: Table 1 and Table 2 cell by cell from its file", "[report][four-bar]") {
+    const FourBarCase& c = four_bar_case();
+    const std::string& f = c.text;
+    const Report r = build_report(four_bar_inputs());
+    // Table 1: the file's inputs, and what follows from them computed here.
+    const std::vector<double> O = file_numbers(f, "mechanism", "crank_pivot"), D = file_numbers(f, "mechanism", "rocker_pivot");
+    const double rpm = file_number(f, "mechanism", "speed_rpm");
+    const double m1 = file_number(f, "mass", "crank"), m2 = file_number(f, "mass", "coupler"), m3 = file_number(f, "mass", "rocker");
+    struct Row {
+        const char* symbol;  // as its formula reads in plain text
+        std::vector<double> values;
+        const char* unit;
+    };
+    const std::vector<Row> expected = {
+        {"l_{1}", {file_number(f, "mechanism", "crank_length")}, "m"},
+        {"l_{2}", {file_number(f, "mechanism", "coupler_length")}, "m"},
+        {"l_{3}", {file_number(f, "mechanism", "rocker_length")}, "m"},
+        {"l_{0}", {std::hypot(D[0] - O[0], D[1] - O[1])}, "m"},
+        {"O", O, "m"},
+        {"D", D, "m"},
+        {"n", {rpm}, "rpm"},
+        {"\U0001D714", {rpm * 2.0 * std::numbers::pi / 60.0}, "rad/s"},
+        {"m_{1}", {m1}, "kg"},
+        {"m_{2}", {m2}, "kg"},
+        {"m_{3}", {m3}, "kg"},
+        {"m", {m1 + m2 + m3}, "kg"},
+        {"\U0001D6FE", {file_number(f, "mechanism", "triangle_orientation_deg")}, "deg"},
+    };
+    REQUIRE(r.parameters.rows.size() == expected.size());
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+        const std::vector<Rich>& cells = r.parameters.rows[k].cells;
+        INFO("Table 1 row " << k << ": " << plain_of_markup(cells.at(0).pango()));
+        REQUIRE(cells.size() == 4);
+        CHECK(plain_of_markup(cells[0].pango()) == expected[k].symbol);
+        const std::vector<double> values = numbers_in(cells[2]);
+        REQUIRE(values.size() == expected[k].values.size());
+        for (std::size_t i = 0; i < values.size(); ++i) CHECK(values[i] == Approx(expected[k].values[i]).epsilon(1e-9));
+        CHECK(plain_of_markup(cells[3].pango()) == expected[k].unit);
+    }
+    // Table 2: per variable its bounds and z0 from the file, the optimum results.json writes, its unit.
+    const std::vector<double> lower = file_numbers(f, "design", "lower"), upper = file_numbers(f, "design", "upper"),
+                              initial = file_numbers(f, "design", "initial");
+    const nlohmann::json results = nlohmann::json::parse(io::results_json(c.solution));
+    const std::vector<double> optimum = results["balanced"]["z"].get<std::vector<double>>();
+    const std::vector<std::string> names = results["design_variables"].get<std::vector<std::string>>();
+    REQUIRE(names.size() == 9);
+    REQUIRE(r.design_table.rows.size() == names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::vector<Rich>& cells = r.design_table.rows[i].cells;
+        INFO("Table 2 row of " << names[i]);
+        REQUIRE(cells.size() == 6);
+        // r1 as r_1 and xC3 as x_{C_3}: its letters in order.
+        const std::string symbol = std::regex_replace(plain_of_markup(cells[0].pango()), std::regex("[_{}]"), "");
+        CHECK(symbol == names[i]);
+        for (std::size_t col = 1; col <= 4; ++col) REQUIRE(numbers_in(cells[col]).size() == 1);
+        CHECK(numbers_in(cells[1])[0] == Approx(lower[i]).margin(1e-15));
+        CHECK(numbers_in(cells[2])[0] == Approx(upper[i]).margin(1e-15));
+        CHECK(numbers_in(cells[3])[0] == Approx(initial[i]).margin(1e-15));
+        CHECK(numbers_in(cells[4])[0] == Approx(optimum[i]).margin(1e-15));
+        // An asterisk where, and only where, results.json says the variable has no effect.
+        bool no_effect = false;
+        for (const auto& n : results["no_effect"]) no_effect = no_effect || n == names[i];
+        CHECK((plain_of_markup(cells[4].pango()).find('*') != std::string::npos) == no_effect);
+        CHECK(r.design_table.rows[i].emphasis == no_effect);
+        CHECK(plain_of_markup(cells[5].pango()) == "[m]");
+    }
+}
+
+TEST_CASE("report.html: the four-bar's against its approval file (times and version normalised)",
+          "[report][approval][four-bar]") {
+    const Report r = build_report(four_bar_inputs());
+    const AnimationMedia media{"MP4 bytes", "PNG bytes"};
+    const std::string html = normalised(report_html(r, placeholder_assets(r, &media)));
+    const test::Approval approval =
+        test::check_approval(html, fs::path(EQUIBAL_SOURCE_DIR) / "tests" / "approval" / "four_bar_report.html");
+    if (!approval.approved) FAIL(approval.message());
+    CHECK_FALSE(fs::exists(approval.received_file));
 }

@@ -13,6 +13,7 @@
 #include "core/summary.hpp"
 #include "io/mechanism_file.hpp"
 #include "io/results.hpp"
+#include "examples.hpp"
 
 using namespace equibal;
 
@@ -128,4 +129,123 @@ TEST_CASE("summary: the paper's case, every series against the curves of results
     double power = 0.0;
     for (double tau : curves["balanced"]["motor_torque"].get<std::vector<double>>()) power = std::max(power, tau * s.omega);
     CHECK(s.summary.peak_power_balanced == Approx(power));
+}
+
+namespace {
+
+// Largest |value|, and the RMS over the distinct poses (the last state is the first pose again), by hand.
+std::pair<double, double> peak_and_rms(const std::vector<double>& v) {
+    double peak = 0.0, sum = 0.0;
+    for (double x : v) peak = std::max(peak, std::fabs(x));
+    for (std::size_t k = 0; k + 1 < v.size(); ++k) sum += v[k] * v[k];
+    return {peak, std::sqrt(sum / static_cast<double>(v.size() - 1))};
+}
+
+// A written change (percent and trend) is the one from `initial` to `balanced`, a value at most `limit`
+// being rounding: both rounding is unchanged (0), from rounding a rise with no ratio (null), a fall to a
+// non-zero value below 100 %, and below 0.01 % unchanged, as it prints.
+void check_change(const nlohmann::json& percent, const nlohmann::json& trend, double initial, double balanced,
+                  double limit) {
+    if (initial <= limit && balanced <= limit) {
+        CHECK(percent.get<double>() == 0.0);
+        CHECK(trend == "unchanged");
+        return;
+    }
+    if (initial <= limit) {
+        CHECK(percent.is_null());
+        CHECK(trend == "rise");
+        return;
+    }
+    const double expected = 100.0 * (balanced / initial - 1.0);
+    CHECK(percent.get<double>() == Approx(expected).epsilon(1e-10).margin(1e-12));
+    if (balanced != 0.0) CHECK(percent.get<double>() > -100.0);
+    CHECK(trend == (std::fabs(expected) < 0.01 ? "unchanged" : expected < 0 ? "fall" : "rise"));
+}
+
+}  // namespace
+
+TEST_CASE("summary: every number of results.json's summary recomputed from its curves, for every example",
+          "[core][summary]") {
+    for (const auto& example : test::solved_examples()) {
+        INFO(example.file);
+        const Solution& s = example.solution;
+        const nlohmann::json j = nlohmann::json::parse(io::results_json(s));
+        const auto& curves = j["curves"];
+        auto curve = [&](const char* design, const std::string& key) {
+            return curves[design][key].get<std::vector<double>>();
+        };
+        // The rounding limits: 1e-9 of m L omega^2 for a force and of m L^2 omega^2 for a moment, L the
+        // longest link.
+        double longest = 0.0;
+        for (const Link& l : s.links) longest = std::max(longest, l.length);
+        const double force_limit = 1e-9 * s.total_mass * longest * s.omega * s.omega, torque_limit = force_limit * longest;
+        // Every series of the summary, per design, by hand from the curves: the shaking screw's components,
+        // |F_sh|, the motor's torque and every joint's load.
+        struct Expected {
+            std::string name;
+            const nlohmann::json* written;
+            std::vector<double> initial, balanced;
+            double limit;
+        };
+        std::vector<Expected> series;
+        for (const char* key : {"torque", "force_x", "force_y", "motor_torque"})
+            series.push_back({key, &j["summary"][key], curve("initial", key), curve("balanced", key),
+                              std::string(key) == "force_x" || std::string(key) == "force_y" ? force_limit : torque_limit});
+        auto magnitude = [&](const char* design) {
+            std::vector<double> fx = curve(design, "force_x"), fy = curve(design, "force_y"), out;
+            for (std::size_t i = 0; i < fx.size(); ++i) out.push_back(std::hypot(fx[i], fy[i]));
+            return out;
+        };
+        series.push_back({"force", &j["summary"]["force"], magnitude("initial"), magnitude("balanced"), force_limit});
+        REQUIRE(j["summary"]["joints"].size() == s.joints.size());
+        for (const JointInfo& joint : s.joints) {
+            auto load = [&](const char* design) {
+                const auto& c = curves[design]["joints"][joint.name];
+                std::vector<double> out;
+                for (std::size_t i = 0; i < c.begin()->size(); ++i) {
+                    if (joint.kind == "motor") out.push_back(c["torque"][i].get<double>());
+                    else if (joint.kind == "revolute") out.push_back(std::hypot(c["fx"][i].get<double>(), c["fy"][i].get<double>()));
+                    else out.push_back(std::fabs(c["normal_force"][i].get<double>()));
+                }
+                return out;
+            };
+            REQUIRE(j["summary"]["joints"].contains(joint.name));
+            series.push_back({"joint " + joint.name, &j["summary"]["joints"][joint.name], load("initial"), load("balanced"),
+                              joint.kind == "motor" ? torque_limit : force_limit});
+        }
+        for (const Expected& e : series) {
+            INFO(e.name);
+            const nlohmann::json& w = *e.written;
+            const auto [peak0, rms0] = peak_and_rms(e.initial);
+            const auto [peak1, rms1] = peak_and_rms(e.balanced);
+            CHECK(w["initial"]["peak"].get<double>() == Approx(peak0).epsilon(1e-14));
+            CHECK(w["balanced"]["peak"].get<double>() == Approx(peak1).epsilon(1e-14));
+            CHECK(w["initial"]["rms"].get<double>() == Approx(rms0).epsilon(1e-12));
+            CHECK(w["balanced"]["rms"].get<double>() == Approx(rms1).epsilon(1e-12));
+            CHECK(w["rounding_below"].get<double>() == Approx(e.limit).epsilon(1e-12));
+            check_change(w["peak_change_percent"], w["peak_trend"], peak0, peak1, e.limit);
+            check_change(w["rms_change_percent"], w["rms_trend"], rms0, rms1, e.limit);
+        }
+        // Each design's peaks and RMS of the shaking screw, and the reductions of the peaks.
+        for (const char* key : {"torque", "force_x", "force_y"}) {
+            INFO(key);
+            const double limit = std::string(key) == "torque" ? torque_limit : force_limit;
+            const auto [peak0, rms0] = peak_and_rms(curve("initial", key));
+            const auto [peak1, rms1] = peak_and_rms(curve("balanced", key));
+            CHECK(j["initial"]["peak"][key].get<double>() == Approx(peak0).epsilon(1e-14));
+            CHECK(j["balanced"]["peak"][key].get<double>() == Approx(peak1).epsilon(1e-14));
+            CHECK(j["initial"]["rms"][key].get<double>() == Approx(rms0).epsilon(1e-12));
+            CHECK(j["balanced"]["rms"][key].get<double>() == Approx(rms1).epsilon(1e-12));
+            const nlohmann::json& reduction = j["reduction_percent"][key];
+            if (peak0 <= limit && peak1 > limit) CHECK(reduction.is_null());
+            else if (peak0 <= limit) CHECK(reduction.get<double>() == 0.0);
+            else CHECK(reduction.get<double>() == Approx(100.0 * (1.0 - peak1 / peak0)).epsilon(1e-10).margin(1e-12));
+        }
+        // The motor's largest delivered power, max(tau omega, 0).
+        for (const char* design : {"initial", "balanced"}) {
+            double power = 0.0;
+            for (double tau : curve(design, "motor_torque")) power = std::max(power, tau * s.omega);
+            CHECK(j["summary"]["peak_delivered_power_w"][design].get<double>() == Approx(power).epsilon(1e-14));
+        }
+    }
 }
