@@ -316,95 +316,93 @@ bool is_marker_of(const SvgMark& m, const Colour& colour) {
     return m.kind == SvgMark::Kind::Marker && m.fill && same_colour(*m.fill, colour);
 }
 
+// Runs `check(solution, drawn, state)` on figure `name` of every example, drawn at two poses.
+template <class Check>
+void at_every_example_and_two_poses(const std::string& name, Check check) {
+    for (const auto& example : solved_examples()) {
+        for (double pose : {60.0, 215.0}) {
+            INFO(example.file << " at " << pose << " degrees");
+            FigureOptions options;
+            options.pose_deg = pose;
+            const DrawnFigure drawn = draw_figure(example.solution, name, options);
+            const std::size_t j = drawn_state(example.solution, drawn.plot);
+            CHECK(std::fabs(example.solution.crank_angle_deg[j] - pose) <= 0.5);
+            check_joints(example.solution, drawn, j);
+            check(example.solution, drawn, j);
+        }
+    }
+}
+
 }  // namespace
 
 TEST_CASE("figures' marks: every point mass, link centre of mass, joint and ground pivot of mechanism.* where "
           "the geometry puts it, disc areas in proportion to mass, for every example",
           "[figures][marks]") {
-    for (const auto& example : solved_examples()) {
-        const Solution& s = example.solution;
-        for (double pose : {60.0, 215.0}) {
-            INFO(example.file << " at " << pose << " degrees");
-            FigureOptions options;
-            options.pose_deg = pose;
-            const DrawnFigure drawn = draw_figure(s, "mechanism", options);
-            const std::size_t j = drawn_state(s, drawn.plot);
-            CHECK(std::fabs(s.crank_angle_deg[j] - pose) <= 0.5);
-            const Frame& f = drawn.plot.frame;
-            check_joints(s, drawn, j);
-            std::vector<double> area_per_kg;  // radius^2 / mass of every disc
-            for (const DesignStyle& style : design_styles(s)) {
-                INFO(style.design->label);
-                const DesignSolution& d = *style.design;
-                check_point_masses_are_the_geometry(s, d, j);
-                // Each point mass has its own disc where it is, and there are no others.
-                std::vector<const SvgMark*> discs;
-                for (const SvgMark& m : drawn.marks)
-                    if (is_disc_of(m, style)) discs.push_back(&m);
-                CHECK(discs.size() == d.point_masses.size());
-                std::vector<bool> used(discs.size(), false);
-                for (const PointMassTrack& t : d.point_masses) {
-                    const Vector2d at = on_page(f, t.positions[j]);
-                    std::size_t found = discs.size();
-                    for (std::size_t k = 0; k < discs.size() && found == discs.size(); ++k)
-                        if (!used[k] && (discs[k]->centre - at).norm() < kHalfPixel) found = k;
-                    INFO("a point mass of " << s.links[static_cast<std::size_t>(t.link)].name << " at (" << at.x() << ", "
-                                            << at.y() << ") pt");
-                    REQUIRE(found < discs.size());
-                    used[found] = true;
-                    area_per_kg.push_back(discs[found]->radius * discs[found]->radius / t.mass);
-                }
-                // Each designed link's centre of mass marked where its (xC, yC) puts it.
-                std::vector<const SvgMark*> markers;
-                for (const SvgMark& m : drawn.marks)
-                    if (is_marker_of(m, style.colour)) markers.push_back(&m);
-                int designed = 0;
-                for (const LinkPlace& place : link_places(s, d, j)) {
-                    if (!place.designed) continue;
-                    ++designed;
-                    INFO("centre of mass of " << s.links[static_cast<std::size_t>(place.link)].name);
-                    const Vector2d at = on_page(f, place.centre);
-                    CHECK(std::count_if(markers.begin(), markers.end(), [&](const SvgMark* m) {
-                              return (m->centre - at).norm() < kHalfPixel;
-                          }) >= 1);
-                }
-                CHECK(markers.size() == static_cast<std::size_t>(designed));
+    at_every_example_and_two_poses("mechanism", [](const Solution& s, const DrawnFigure& drawn, std::size_t j) {
+        const Frame& f = drawn.plot.frame;
+        std::vector<double> area_per_kg;  // radius^2 / mass of every disc
+        for (const DesignStyle& style : design_styles(s)) {
+            INFO(style.design->label);
+            const DesignSolution& d = *style.design;
+            check_point_masses_are_the_geometry(s, d, j);
+            // Each point mass has its own disc where it is, and there are no others.
+            std::vector<const SvgMark*> discs;
+            for (const SvgMark& m : drawn.marks)
+                if (is_disc_of(m, style)) discs.push_back(&m);
+            CHECK(discs.size() == d.point_masses.size());
+            std::vector<bool> used(discs.size(), false);
+            for (const PointMassTrack& t : d.point_masses) {
+                const Vector2d at = on_page(f, t.positions[j]);
+                std::size_t found = discs.size();
+                for (std::size_t k = 0; k < discs.size() && found == discs.size(); ++k)
+                    if (!used[k] && (discs[k]->centre - at).norm() < kHalfPixel) found = k;
+                INFO("a point mass of " << s.links[static_cast<std::size_t>(t.link)].name << " at (" << at.x() << ", "
+                                        << at.y() << ") pt");
+                REQUIRE(found < discs.size());
+                used[found] = true;
+                area_per_kg.push_back(discs[found]->radius * discs[found]->radius / t.mass);
             }
-            // Disc area in proportion to mass, the same proportion for every disc of both designs: radius /
-            // sqrt(mass) the same to 1 % (a few hundredths of a point; the radii are read off the ends of
-            // Cairo's Bezier arcs).
-            REQUIRE_FALSE(area_per_kg.empty());
-            const auto [least, most] = std::minmax_element(area_per_kg.begin(), area_per_kg.end());
-            CHECK(std::sqrt(*most / *least) - 1.0 < 0.01);
-            REQUIRE(drawn.plot.notes.size() >= 1);
-            CHECK(drawn.plot.notes[0].find("disc area \u221D mass") != std::string::npos);
+            // Each designed link's centre of mass marked where its (xC, yC) puts it.
+            std::vector<const SvgMark*> markers;
+            for (const SvgMark& m : drawn.marks)
+                if (is_marker_of(m, style.colour)) markers.push_back(&m);
+            int designed = 0;
+            for (const LinkPlace& place : link_places(s, d, j)) {
+                if (!place.designed) continue;
+                ++designed;
+                INFO("centre of mass of " << s.links[static_cast<std::size_t>(place.link)].name);
+                const Vector2d at = on_page(f, place.centre);
+                CHECK(std::count_if(markers.begin(), markers.end(), [&](const SvgMark* m) {
+                          return (m->centre - at).norm() < kHalfPixel;
+                      }) >= 1);
+            }
+            CHECK(markers.size() == static_cast<std::size_t>(designed));
         }
-    }
+        // Disc area in proportion to mass, the same proportion for every disc of both designs: radius /
+        // sqrt(mass) the same to 1 % (a few hundredths of a point; the radii are read off the ends of
+        // Cairo's Bezier arcs).
+        REQUIRE_FALSE(area_per_kg.empty());
+        const auto [least, most] = std::minmax_element(area_per_kg.begin(), area_per_kg.end());
+        CHECK(std::sqrt(*most / *least) - 1.0 < 0.01);
+        REQUIRE(drawn.plot.notes.size() >= 1);
+        CHECK(drawn.plot.notes[0].find("disc area \u221D mass") != std::string::npos);
+    });
 }
 
 TEST_CASE("figures' marks: the mechanism's centre of mass of centre_of_mass.* where the links' masses put it, "
           "over the linkage's joints and pivots, for every example",
           "[figures][marks]") {
-    for (const auto& example : solved_examples()) {
-        const Solution& s = example.solution;
-        for (double pose : {60.0, 215.0}) {
-            INFO(example.file << " at " << pose << " degrees");
-            FigureOptions options;
-            options.pose_deg = pose;
-            const DrawnFigure drawn = draw_figure(s, "centre_of_mass", options);
-            const std::size_t j = drawn_state(s, drawn.plot);
-            check_joints(s, drawn, j);
-            for (const DesignStyle& style : design_styles(s)) {
-                INFO(style.design->label);
-                const Vector2d at = on_page(drawn.plot.frame, mechanism_centre(link_places(s, *style.design, j)));
-                std::vector<const SvgMark*> markers;
-                for (const SvgMark& m : drawn.marks)
-                    if (is_marker_of(m, style.colour)) markers.push_back(&m);
-                REQUIRE(markers.size() == 1);
-                CHECK((markers[0]->centre - at).norm() < kHalfPixel);
-            }
+    at_every_example_and_two_poses("centre_of_mass", [](const Solution& s, const DrawnFigure& drawn, std::size_t j) {
+        for (const DesignStyle& style : design_styles(s)) {
+            INFO(style.design->label);
+            const Vector2d at = on_page(drawn.plot.frame, mechanism_centre(link_places(s, *style.design, j)));
+            std::vector<const SvgMark*> markers;
+            for (const SvgMark& m : drawn.marks)
+                if (is_marker_of(m, style.colour)) markers.push_back(&m);
+            REQUIRE(markers.size() == 1);
+            CHECK((markers[0]->centre - at).norm() < kHalfPixel);
         }
-    }
+    });
 }
 
 namespace {
