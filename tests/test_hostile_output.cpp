@@ -251,7 +251,11 @@ TEST_CASE("concurrent long and short animations into one folder never leave a mi
         const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
         REQUIRE(fd >= 0);
         ::flock(fd, LOCK_SH);
-        if (fs::exists(folder / "animation.mp4")) {
+        // Each commit exchanges the folder with its next generation (issue 21): the lock holds the folder
+        // still only while the path names the folder locked.
+        struct stat locked {}, named{};
+        const bool current = ::fstat(fd, &locked) == 0 && ::stat(folder.c_str(), &named) == 0 && locked.st_ino == named.st_ino;
+        if (current && fs::exists(folder / "animation.mp4")) {
             const std::string mp4 = read_text(folder / "animation.mp4");
             int frames = 0;
             bool same = true;

@@ -4,7 +4,9 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <random>
 #include <set>
@@ -16,6 +18,7 @@
 #include <pthread.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/xattr.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -30,6 +33,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::string_view kStagingPrefix = ".equibal-staging-";
+// The next generation of the folder, beside it in its parent while the commit exchanges the two, and the
+// earlier one there after the exchange, until it is removed: kNextPrefix and the staging folder's 16 hex digits.
+constexpr std::string_view kNextPrefix = ".equibal-next-";
 
 // A file descriptor, closed on every path out (the flock on it goes with it).
 class Descriptor {
@@ -69,6 +75,22 @@ bool same_file(int fd, const fs::path& path) {
     struct stat a {
     }, b{};
     return ::fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+// The real parent of the folder open as `folder` (symlinks and "." resolved), where an exchanging commit puts
+// the next generation beside it; invalid for "/" or where the path no longer names that folder. `base` gets
+// the folder's name in it.
+Descriptor open_parent_of(int folder, const fs::path& path, std::string* base = nullptr) {
+    std::error_code ec;
+    const fs::path real = fs::canonical(path, ec);
+    if (ec || !real.has_relative_path()) return Descriptor();
+    Descriptor parent = open_folder(real.parent_path());
+    struct stat in_parent {}, itself{};
+    if (!parent || ::fstatat(parent.get(), real.filename().c_str(), &in_parent, AT_SYMLINK_NOFOLLOW) != 0 ||
+        ::fstat(folder, &itself) != 0 || in_parent.st_dev != itself.st_dev || in_parent.st_ino != itself.st_ino)
+        return Descriptor();
+    if (base) *base = real.filename().string();
+    return parent;
 }
 
 bool exists_no_follow(const fs::path& path) {
@@ -123,9 +145,9 @@ bool is_old_temporary(const std::string& name) {
            std::all_of(hex.begin(), hex.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
 }
 
-// Each name of a transaction is a relative path of plain components.
-void check_name(std::string_view name) {
-    bool plain = !name.empty() && name.front() != '/' && name.back() != '/' && !name.starts_with(kStagingPrefix);
+// A relative path of plain components: no "." or "..", no control character (a journal line holds it).
+bool has_plain_components(std::string_view name) {
+    bool plain = !name.empty() && name.front() != '/' && name.back() != '/';
     for (std::size_t begin = 0; plain && begin <= name.size();) {
         const std::size_t end = std::min(name.find('/', begin), name.size());
         const std::string_view part = name.substr(begin, end - begin);
@@ -135,7 +157,13 @@ void check_name(std::string_view name) {
         });
         begin = end + 1;
     }
-    if (!plain) throw OutputError(fmt::format("cannot write \"{}\": not a plain relative file name", escaped(name)));
+    return plain;
+}
+
+// Each name of a transaction is a relative path of plain components.
+void check_name(std::string_view name) {
+    if (!has_plain_components(name) || name.starts_with(kStagingPrefix))
+        throw OutputError(fmt::format("cannot write \"{}\": not a plain relative file name", escaped(name)));
 }
 
 void write_file(const fs::path& path, std::string_view content) {
@@ -154,10 +182,10 @@ void write_file(const fs::path& path, std::string_view content) {
 // was not written by this program (or by an older one, whose journals named files only) and is left alone.
 constexpr std::string_view kJournalHeader = "equibal journal 2";
 
-// The staging folders this program makes: kStagingPrefix and 16 lowercase hex digits, nothing else.
-bool is_generated_staging_name(std::string_view name) {
-    if (!name.starts_with(kStagingPrefix) || name.size() != kStagingPrefix.size() + 16) return false;
-    const std::string_view hex = name.substr(kStagingPrefix.size());
+// The folders this program makes: the prefix (kStagingPrefix, kNextPrefix) and 16 lowercase hex digits.
+bool is_generated_name(std::string_view name, std::string_view prefix) {
+    if (!name.starts_with(prefix) || name.size() != prefix.size() + 16) return false;
+    const std::string_view hex = name.substr(prefix.size());
     return std::all_of(hex.begin(), hex.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
 }
 
@@ -196,43 +224,56 @@ ino_t regular_inode(int root, std::string_view name) {
     return s.st_ino;
 }
 
-// Removes the folder `name` inside the folder open as `at` and everything in it, never following a symlink
-// (one inside is removed itself, not what it points to). Best effort: what cannot be removed stays.
-void remove_tree_at(int at, const std::string& name) {
-    const int fd = ::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) {
-        ::unlinkat(at, name.c_str(), 0);  // a file or a symlink: itself only
-        return;
-    }
-    DIR* dir = ::fdopendir(fd);
-    if (dir == nullptr) {
-        ::close(fd);
-        return;
-    }
+// The names in the folder open as `folder` ("." and ".." aside).
+std::vector<std::string> entries_of(int folder) {
     std::vector<std::string> entries;
+    const int copy = ::fcntl(folder, F_DUPFD_CLOEXEC, 0);
+    DIR* dir = copy < 0 ? nullptr : ::fdopendir(copy);
+    if (dir == nullptr) {
+        if (copy >= 0) ::close(copy);
+        return entries;
+    }
+    ::rewinddir(dir);  // the duplicate shares the position of `folder`
     while (const dirent* e = ::readdir(dir)) {
         const std::string_view entry = e->d_name;
         if (entry != "." && entry != "..") entries.emplace_back(entry);
     }
-    for (const std::string& entry : entries) {
-        struct stat s {};
-        if (::fstatat(::dirfd(dir), entry.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(s.st_mode))
-            remove_tree_at(::dirfd(dir), entry);
-        else
-            ::unlinkat(::dirfd(dir), entry.c_str(), 0);
-    }
     ::closedir(dir);
+    return entries;
+}
+
+void remove_tree_at(int at, const std::string& name);
+
+// Removes everything inside the folder open as `folder`, never following a symlink (one inside is removed
+// itself, not what it points to). Best effort: what cannot be removed stays.
+void remove_contents(int folder) {
+    for (const std::string& entry : entries_of(folder)) {
+        struct stat s {};
+        if (::fstatat(folder, entry.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(s.st_mode))
+            remove_tree_at(folder, entry);
+        else
+            ::unlinkat(folder, entry.c_str(), 0);
+    }
+}
+
+// Removes the folder `name` inside the folder open as `at` and everything in it (a file or a symlink there:
+// itself only).
+void remove_tree_at(int at, const std::string& name) {
+    const Descriptor fd(::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+    if (!fd) {
+        ::unlinkat(at, name.c_str(), 0);
+        return;
+    }
+    remove_contents(fd.get());
     ::unlinkat(at, name.c_str(), AT_REMOVEDIR);
 }
 
-void remove_tree(const fs::path& path) {
-    const Descriptor parent = open_folder(path.parent_path().empty() ? fs::path(".") : path.parent_path());
-    if (parent) remove_tree_at(parent.get(), path.filename().string());
-}
-
-// One line of a journal: a file the commit wrote (R) or removed as stale (D), with the inode numbers that
-// let a roll-back tell the commit's own files from anything else: `written` is the staged file renamed into
-// place (0 for D), `previous` the old file linked into previous/ (0 where there was none).
+// One line of a journal, with the inode numbers that let a roll-back tell the commit's own files from
+// anything else. The renaming commit (the fallback) writes R and D lines: a file the commit wrote (R) or
+// removed as stale (D); `written` is the staged file renamed into place (0 for D), `previous` the old file
+// linked into previous/ (0 where there was none). The exchanging commit writes M and X lines: a folder it
+// moved from the folder into the next generation (M, `written` its inode), and the generation beside the
+// folder in its parent that a roll-back removes (X, `written` its inode).
 struct JournalEntry {
     char kind = 0;
     unsigned long long written = 0, previous = 0;
@@ -289,12 +330,15 @@ bool read_journal(int staging, std::vector<JournalEntry>& entries, std::string& 
         JournalEntry e;
         int consumed = 0;
         if (std::sscanf(line.c_str(), "%c %llu %llu %n", &e.kind, &e.written, &e.previous, &consumed) != 3 ||
-            consumed <= 0 || (e.kind != 'R' && e.kind != 'D')) {
+            consumed <= 0 || std::string_view("RDMX").find(e.kind) == std::string_view::npos) {
             why = fmt::format("its journal has a line that is not an entry (\"{}\")", escaped(line));
             return false;
         }
         e.name = line.substr(static_cast<std::size_t>(consumed));
-        if (!is_plain_name(e.name) || e.name.starts_with(".")) {
+        const bool valid = e.kind == 'X'   ? is_generated_name(e.name, kNextPrefix)
+                           : e.kind == 'M' ? has_plain_components(e.name)
+                                           : is_plain_name(e.name) && !e.name.starts_with(".");
+        if (!valid) {
             why = fmt::format("its journal names \"{}\", not a file this program writes in the folder", escaped(e.name));
             return false;
         }
@@ -308,12 +352,47 @@ bool read_journal(int staging, std::vector<JournalEntry>& entries, std::string& 
 // only where the folder holds the very file (same inode) that the commit renamed in, and an old file is
 // restored only from previous/ with the inode the journal recorded. Every path stays inside the folder:
 // names are plain relative names checked as when they were written, and no symlink is followed.
-bool roll_back_abandoned(int folder, int staging, std::string& why) {
+//
+// An exchanging commit's journal (M and X) is undone by moving the folders it took into the next generation
+// back, each only where that generation holds the folder of the recorded inode and the folder has nothing of
+// that name, and by removing the generation beside the folder (`parent`: the folder's parent, open) when it
+// is a real folder of this user with the recorded inode and a generated name. Killed before the exchange,
+// the folder is the earlier one and that generation the unfinished next one; after it, the folder is the
+// new one and the generation the earlier one (its journal is in a staging folder of the new one).
+void roll_back_exchange(int folder, int staging, int parent, const std::vector<JournalEntry>& entries) {
+    const auto next = std::find_if(entries.begin(), entries.end(), [](const JournalEntry& e) { return e.kind == 'X'; });
+    if (next == entries.end()) return;
+    const auto folder_of_inode = [](int at, const std::string& name, unsigned long long inode) {
+        Descriptor fd(::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+        struct stat s {};
+        if (fd && (::fstat(fd.get(), &s) != 0 || s.st_ino != inode || s.st_uid != ::geteuid())) fd.reset();
+        return fd;
+    };
+    // Not yet moved beside the folder, the next generation is the staging folder's files/.
+    Descriptor generation = folder_of_inode(staging, "files", next->written);
+    const bool beside = !generation && parent >= 0;
+    if (beside) generation = folder_of_inode(parent, next->name, next->written);
+    if (!generation) return;
+    for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
+        if (it->kind != 'M') continue;
+        const Descriptor from = open_parent_no_follow(generation.get(), it->name), to = open_parent_no_follow(folder, it->name);
+        const std::string base = leaf(it->name);
+        struct stat s {};
+        if (!from || !to || ::fstatat(to.get(), base.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0) continue;
+        if (::fstatat(from.get(), base.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(s.st_mode) && s.st_ino == it->written)
+            ::renameat(from.get(), base.c_str(), to.get(), base.c_str());
+    }
+    if (beside) remove_tree_at(parent, next->name);
+}
+
+bool roll_back_abandoned(int folder, int staging, int parent, std::string& why) {
     std::vector<JournalEntry> entries;
     if (!read_journal(staging, entries, why)) return false;
+    roll_back_exchange(folder, staging, parent, entries);
     const Descriptor previous(::openat(staging, "previous", O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
     for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
         const JournalEntry& e = *it;
+        if (e.kind != 'R' && e.kind != 'D') continue;
         const ino_t target = regular_inode(folder, e.name);
         const bool restorable = e.previous != 0 && previous && regular_inode(previous.get(), e.name) == e.previous;
         const Descriptor target_parent = open_parent_no_follow(folder, e.name);
@@ -344,6 +423,7 @@ bool roll_back_abandoned(int folder, int staging, std::string& why) {
 void recover_abandoned(const fs::path& folder) {
     const Descriptor folder_fd = open_folder(folder);
     if (!folder_fd) return;
+    const Descriptor parent = open_parent_of(folder_fd.get(), folder);
     std::error_code ec;
     std::vector<std::string> abandoned, temporaries;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
@@ -363,7 +443,7 @@ void recover_abandoned(const fs::path& folder) {
                          escaped_path((folder / name).string()), why));
     };
     for (const std::string& name : abandoned) {
-        if (!is_generated_staging_name(name)) {
+        if (!is_generated_name(name, kStagingPrefix)) {
             leave(name, "not a name equibal gives its staging folders");
             continue;
         }
@@ -379,7 +459,7 @@ void recover_abandoned(const fs::path& folder) {
         }
         if (::flock(fd.get(), LOCK_EX | LOCK_NB) != 0) continue;  // its owner is alive
         std::string why;
-        if (!roll_back_abandoned(folder_fd.get(), fd.get(), why)) {
+        if (!roll_back_abandoned(folder_fd.get(), fd.get(), parent.get(), why)) {
             leave(name, why);
             continue;
         }
@@ -388,13 +468,20 @@ void recover_abandoned(const fs::path& folder) {
     for (const std::string& t : temporaries) ::unlinkat(folder_fd.get(), t.c_str(), 0);
 }
 
-// The folder's lock: an exclusive flock on the output folder itself, held while the object lives.
+// The folder's lock: an exclusive flock on the output folder itself, held while the object lives. An
+// exchanging commit replaces the folder by another one at the same path, so a lock taken on the folder that
+// the path named before it is retaken on the one it names now.
 Descriptor lock_folder(const fs::path& folder) {
-    Descriptor fd = open_folder(folder);
-    if (!fd) fail("open the output folder", folder, errno);
-    while (::flock(fd.get(), LOCK_EX) != 0)
-        if (errno != EINTR) fail("lock the output folder", folder, errno);
-    return fd;
+    for (int attempt = 0;; ++attempt) {
+        Descriptor fd = open_folder(folder);
+        if (!fd) fail("open the output folder", folder, errno);
+        while (::flock(fd.get(), LOCK_EX) != 0)
+            if (errno != EINTR) fail("lock the output folder", folder, errno);
+        if (same_file(fd.get(), folder)) return fd;
+        if (attempt == 1000)
+            throw OutputError(fmt::format("cannot lock the output folder {}: it keeps being replaced",
+                                          escaped_path(folder.string())));
+    }
 }
 
 // Blocks the signals that end a process by default while a commit runs; they arrive once it is done.
@@ -417,10 +504,14 @@ private:
 }  // namespace
 
 struct OutputTransaction::Staging {
-    fs::path path;                             // <folder>/.equibal-staging-<random>
+    std::string name;                          // .equibal-staging-<random>, in the output folder
+    // The way to it: /proc/self/fd/<lock> where /proc is mounted, so that this process still reaches it when
+    // another run's exchanging commit has moved it into the folder's next generation (the same path, then a
+    // folder of another inode); else <folder>/<name>, and a staging write at that very moment fails cleanly.
+    fs::path path;
     Descriptor lock;                           // held while this transaction lives: the staging folder is in use
+    ino_t inode = 0;                           // the staging folder's
     std::vector<fs::path> made_folders;        // the output folder and its parents, where this transaction made them
-    std::vector<std::string> made_subfolders;  // inside the staging folder's files/, already made
 };
 
 OutputTransaction::OutputTransaction(fs::path folder) : folder_(std::move(folder)) {
@@ -429,15 +520,27 @@ OutputTransaction::OutputTransaction(fs::path folder) : folder_(std::move(folder
 
 OutputTransaction::~OutputTransaction() {
     if (!staging_) return;
-    if (!committed_) remove_tree(staging_->path);
+    if (!committed_) remove_staging();
     staging_->lock.reset();
     if (!committed_) remove_made_folders(staging_->made_folders);
+}
+
+// Its contents through the descriptor, wherever another run's commit moved it; the folder itself by its name
+// in the output folder, when it is there.
+void OutputTransaction::remove_staging() {
+    remove_contents(staging_->lock.get());
+    const Descriptor folder = open_folder(folder_);
+    struct stat s {};
+    if (folder && ::fstatat(folder.get(), staging_->name.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0 &&
+        s.st_ino == staging_->inode)
+        ::unlinkat(folder.get(), staging_->name.c_str(), AT_REMOVEDIR);
 }
 
 void OutputTransaction::ensure_staging() {
     if (staging_) return;
     auto staging = std::make_unique<Staging>();
-    // A concurrent run that fails may remove a folder it made between our mkdir and our lock: try again.
+    // A concurrent run that fails may remove a folder it made between our mkdir and our lock, and one that
+    // commits replaces the folder by its next generation: try again.
     for (int attempt = 0;; ++attempt) {
         std::error_code ec;
         if (fs::exists(fs::symlink_status(folder_, ec)) && !fs::is_directory(fs::status(folder_, ec)))
@@ -453,21 +556,28 @@ void OutputTransaction::ensure_staging() {
         while (::flock(folder_lock.get(), LOCK_EX) != 0)
             if (errno != EINTR) fail("lock the output folder", folder_, errno);
         if (!same_file(folder_lock.get(), folder_)) {
-            if (attempt < 20) continue;
+            if (attempt < 1000) continue;
             throw OutputError(fmt::format("cannot lock the output folder {}: it keeps being replaced",
                                           escaped_path(folder_.string())));
         }
         // Made and locked under the folder's lock, so that no other run can take it for abandoned meanwhile.
         recover_abandoned(folder_);
-        staging->path = folder_ / random_name();
-        if (::mkdir(staging->path.c_str(), 0700) != 0) fail("create the staging folder", staging->path, errno);
-        staging->lock = open_folder(staging->path);
+        staging->name = random_name();
+        const fs::path in_folder = folder_ / staging->name;
+        if (::mkdirat(folder_lock.get(), staging->name.c_str(), 0700) != 0)
+            fail("create the staging folder", in_folder, errno);
+        staging->lock = Descriptor(
+            ::openat(folder_lock.get(), staging->name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+        struct stat s {};
         if (!staging->lock || ::flock(staging->lock.get(), LOCK_EX | LOCK_NB) != 0 ||
-            ::mkdir((staging->path / "files").c_str(), 0700) != 0) {
+            ::mkdirat(staging->lock.get(), "files", 0700) != 0 || ::fstat(staging->lock.get(), &s) != 0) {
             const int error = errno;
-            remove_tree(staging->path);
-            fail("create the staging folder", staging->path, error);
+            remove_tree_at(folder_lock.get(), staging->name);
+            fail("create the staging folder", in_folder, error);
         }
+        staging->inode = s.st_ino;
+        const fs::path through_descriptor = fmt::format("/proc/self/fd/{}", staging->lock.get());
+        staging->path = same_file(staging->lock.get(), through_descriptor) ? through_descriptor : in_folder;
         break;
     }
     staging_ = std::move(staging);
@@ -549,6 +659,203 @@ unsigned long long inode_of(const fs::path& path) {
     return static_cast<unsigned long long>(s.st_ino);
 }
 
+// Test hooks (tests/test_atomic_commit.cpp, tests/measure_commit_kills.sh). EQUIBAL_TEST_COMMIT_PAUSE_US: the
+// commit sleeps that long after each of its steps, so that a test can kill it between any two.
+// EQUIBAL_TEST_COMMIT_FALLBACK=1: the commit renames file by file, as where the exchange is not possible.
+void pause_between_steps() {
+    const char* value = std::getenv("EQUIBAL_TEST_COMMIT_PAUSE_US");
+    const long pause = value ? std::atol(value) : 0L;
+    if (pause > 0) ::usleep(static_cast<useconds_t>(pause));
+}
+
+bool exchange_disabled() {
+    const char* value = std::getenv("EQUIBAL_TEST_COMMIT_FALLBACK");
+    return value != nullptr && std::string_view(value) == "1";
+}
+
+Descriptor open_subfolder(int at, const std::string& name) {
+    return Descriptor(::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+}
+
+// Whether this process works in the folder or below it: after an exchange it would work in the earlier one.
+bool works_inside(const fs::path& folder) {
+    std::error_code ec, ec_cwd;
+    const fs::path real = fs::canonical(folder, ec), cwd = fs::current_path(ec_cwd);
+    if (ec || ec_cwd) return true;
+    return std::mismatch(real.begin(), real.end(), cwd.begin(), cwd.end()).first == real.end();
+}
+
+// Gives the next generation's folder `to` the group and mode of the folder `from` it replaces; false where
+// it could not be the same folder to its users: another owner, or attributes (ACLs, labels) it would lose.
+bool copy_attributes(int from, int to) {
+    struct stat a {}, b{};
+    if (::fstat(from, &a) != 0 || ::fstat(to, &b) != 0 || a.st_uid != ::geteuid()) return false;
+    const ssize_t attributes = ::flistxattr(from, nullptr, 0);
+    if (attributes > 0 || (attributes < 0 && errno != ENOTSUP)) return false;
+    if (a.st_gid != b.st_gid && ::fchown(to, static_cast<uid_t>(-1), a.st_gid) != 0) return false;
+    return ::fchmod(to, a.st_mode & 07777) == 0;
+}
+
+// The commit that any reader sees as one step (issue 21): the staging folder's files/, which holds the staged
+// files, becomes the folder's next generation. Every entry of the folder that the commit neither replaces nor
+// removes goes into it (files and symlinks hard-linked, folders moved, the subfolders it writes into merged
+// the same way); it is moved beside the folder, into the folder's parent, and exchanged with the folder by
+// one renameat2(RENAME_EXCHANGE): at every instant the folder's path names either the earlier generation
+// or the next one, whole. What another process puts into the earlier folder while the commit runs is moved
+// into the new one after the exchange, and the earlier generation is removed.
+//
+// run() returns false, with the folder as it was, where this is not possible: no renameat2 exchange on this
+// file system or kernel, a parent that does not take the generation (not writable, sticky, another file
+// system), the folder "/", a mount point, not this user's or carrying extended attributes, a file of it that
+// cannot be hard-linked, or this process working inside it. The caller then renames file by file.
+class ExchangingCommit {
+public:
+    ExchangingCommit(const fs::path& folder, int folder_fd, const fs::path& staging, std::string_view staging_name,
+                     ino_t staging_inode, const std::vector<std::string>& names, const std::vector<std::string>& removed)
+        : folder_(folder),
+          folder_fd_(folder_fd),
+          staging_(staging),
+          next_name_(std::string(kNextPrefix) + std::string(staging_name.substr(kStagingPrefix.size()))),
+          staging_inode_(staging_inode) {
+        skipped_.insert(names.begin(), names.end());
+        skipped_.insert(removed.begin(), removed.end());
+    }
+
+    bool run() {
+        std::string base;
+        parent_ = open_parent_of(folder_fd_, folder_, &base);
+        parent_path_ = fs::path(folder_).parent_path();
+        if (!parent_ || works_inside(folder_)) return false;
+        const fs::path files = staging_ / "files";
+        generation_ = Descriptor(::open(files.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+        // Locked like the folder it becomes, so that no other run commits into it before this one is done.
+        struct stat earlier {}, next{};
+        if (!generation_ || ::flock(generation_.get(), LOCK_EX | LOCK_NB) != 0 || ::fstat(folder_fd_, &earlier) != 0 ||
+            ::fstat(generation_.get(), &next) != 0 || !carry(folder_fd_, generation_.get(), ""))
+            return false;
+        // Journals for a run killed from here on (roll_back_exchange): in the staging folder, read while the
+        // folder is the earlier one; in a staging folder of the next generation, read once it is the folder.
+        const std::string& name = next_name_;
+        const std::string marker = random_name();
+        std::string journal = fmt::format("{}\n", kJournalHeader);
+        for (const Move& m : moves_) journal += fmt::format("M {} 0 {}\n", m.inode, m.name);
+        try {
+            if (::mkdirat(generation_.get(), marker.c_str(), 0700) != 0) return false;
+            write_file(files / marker / "journal",
+                       fmt::format("{}\nX {} 0 {}\n", kJournalHeader, static_cast<unsigned long long>(earlier.st_ino), name));
+            write_file(staging_ / "journal.new",
+                       journal + fmt::format("X {} 0 {}\n", static_cast<unsigned long long>(next.st_ino), name));
+        } catch (const OutputError&) {
+            return false;
+        }
+        if (::rename((staging_ / "journal.new").c_str(), (staging_ / "journal").c_str()) != 0) {
+            ::unlink((staging_ / "journal.new").c_str());
+            return false;
+        }
+        pause_between_steps();
+        const auto give_up = [&] {
+            undo_moves();
+            ::unlink((staging_ / "journal").c_str());
+            return false;
+        };
+        for (; moved_ < moves_.size(); ++moved_)
+            if (!move(folder_fd_, generation_.get(), moves_[moved_].name)) return give_up();
+        pause_between_steps();
+        if (::renameat(AT_FDCWD, files.c_str(), parent_.get(), name.c_str()) != 0) return give_up();
+        pause_between_steps();
+        if (::renameat2(parent_.get(), name.c_str(), parent_.get(), base.c_str(), RENAME_EXCHANGE) != 0) {
+            if (::renameat(parent_.get(), name.c_str(), AT_FDCWD, files.c_str()) == 0) return give_up();
+            const int error = errno;
+            undo_moves();  // the next generation cannot go back into the staging folder: the commit fails
+            remove_tree_at(parent_.get(), name);
+            fail("move back into the staging folder", parent_path_ / name, error);
+        }
+        // The commit point: the folder is the next generation.
+        pause_between_steps();
+        take_late_arrivals(folder_fd_, generation_.get(), "");
+        remove_tree_at(parent_.get(), name);  // the earlier generation, and the staging folder in it
+        pause_between_steps();
+        remove_tree_at(generation_.get(), marker);
+        return true;
+    }
+
+private:
+    struct Move {
+        std::string name;
+        unsigned long long inode;
+    };
+
+    // Completes the generation folder `to` with what the folder `from` (at `prefix` below the output folder)
+    // keeps; false where it cannot.
+    bool carry(int from, int to, const std::string& prefix) {
+        if (!copy_attributes(from, to)) return false;
+        for (const std::string& entry : entries_of(from)) {
+            const std::string name = prefix + entry;
+            struct stat s {}, t{};
+            if (::fstatat(from, entry.c_str(), &s, AT_SYMLINK_NOFOLLOW) != 0) continue;  // gone meanwhile
+            if ((prefix.empty() && s.st_ino == staging_inode_) || skipped_.count(name)) continue;
+            if (!S_ISDIR(s.st_mode)) {
+                // Fails for a file of another user under fs.protected_hardlinks, for instance.
+                if (::linkat(from, entry.c_str(), to, entry.c_str(), 0) != 0) return false;
+                linked_[name] = s.st_ino;
+            } else if (::fstatat(to, entry.c_str(), &t, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(t.st_mode)) {
+                const Descriptor a = open_subfolder(from, entry), b = open_subfolder(to, entry);  // written into
+                if (!a || !b || !carry(a.get(), b.get(), name + "/")) return false;
+                merged_.insert(name);
+            } else {
+                if (!has_plain_components(name)) return false;  // a journal line could not name it
+                moves_.push_back({name, static_cast<unsigned long long>(s.st_ino)});
+            }
+        }
+        return true;
+    }
+
+    static bool move(int from_root, int to_root, const std::string& name) {
+        const Descriptor from = open_parent_no_follow(from_root, name), to = open_parent_no_follow(to_root, name);
+        const std::string base = leaf(name);
+        return from && to && ::renameat(from.get(), base.c_str(), to.get(), base.c_str()) == 0;
+    }
+
+    void undo_moves() {
+        for (; moved_ > 0; --moved_) move(generation_.get(), folder_fd_, moves_[moved_ - 1].name);
+    }
+
+    // After the exchange, `from` in the earlier generation and `to` in the new one: what another process put
+    // into the folder while the commit ran (a file other than the one linked, a folder not moved) goes into
+    // the new one, where it has nothing of that name but what the commit linked from the earlier folder.
+    void take_late_arrivals(int from, int to, const std::string& prefix) {
+        for (const std::string& entry : entries_of(from)) {
+            const std::string name = prefix + entry;
+            struct stat s {}, t{};
+            if (::fstatat(from, entry.c_str(), &s, AT_SYMLINK_NOFOLLOW) != 0) continue;
+            if ((prefix.empty() && s.st_ino == staging_inode_) || skipped_.count(name)) continue;
+            if (merged_.count(name)) {
+                const Descriptor a = open_subfolder(from, entry), b = open_subfolder(to, entry);
+                if (a && b) take_late_arrivals(a.get(), b.get(), name + "/");
+                continue;
+            }
+            const auto linked = linked_.find(name);
+            if (linked != linked_.end() && linked->second == s.st_ino) continue;  // carried
+            const bool free = ::fstatat(to, entry.c_str(), &t, AT_SYMLINK_NOFOLLOW) != 0;
+            if (free || (linked != linked_.end() && t.st_ino == linked->second && !S_ISDIR(t.st_mode)))
+                ::renameat(from, entry.c_str(), to, entry.c_str());
+        }
+    }
+
+    const fs::path& folder_;
+    const int folder_fd_;
+    const fs::path& staging_;
+    const std::string next_name_;  // the generation's name beside the folder
+    const ino_t staging_inode_;
+    std::set<std::string> skipped_;             // the names the commit replaces or removes
+    std::map<std::string, ino_t> linked_;       // files linked from the folder, by name: their inodes
+    std::set<std::string> merged_;              // subfolders the commit writes into
+    std::vector<Move> moves_;                   // folders to move from the folder into the generation
+    std::size_t moved_ = 0;
+    Descriptor parent_, generation_;
+    fs::path parent_path_;  // for messages
+};
+
 }  // namespace
 
 void OutputTransaction::commit() {
@@ -623,17 +930,29 @@ void OutputTransaction::commit() {
                 fail("remove", target, errno);
             journal += fmt::format("D 0 {} {}\n", inode_of(previous / name), name);
         }
-        // The journal lets the next run undo this commit if the process is killed during the renames.
+        if (!exchange_disabled() && ExchangingCommit(folder_, folder_lock.get(), staging_->path, staging_->name,
+                                                     staging_->inode, names_, removed)
+                                        .run()) {
+            committed_ = true;
+            removed_ = std::move(removed);
+            return;
+        }
+        // The fallback, file by file: each rename is atomic, the set is not (a reader may see old and new files
+        // together until the last rename, and a run killed meanwhile leaves them so until the next run in the
+        // folder rolls its commit back). The journal lets that run undo it.
         write_file(staging_->path / "journal.new", journal);
         if (::rename((staging_->path / "journal.new").c_str(), (staging_->path / "journal").c_str()) != 0)
             fail("write", staging_->path / "journal", errno);
+        pause_between_steps();
         for (; renamed < names_.size(); ++renamed) {
             const fs::path target = folder_ / names_[renamed];
             if (::rename((files / names_[renamed]).c_str(), target.c_str()) != 0) fail("replace", target, errno);
+            pause_between_steps();
         }
         for (; unlinked < removed.size(); ++unlinked) {
             const fs::path target = folder_ / removed[unlinked];
             if (::unlink(target.c_str()) != 0) fail("remove", target, errno);
+            pause_between_steps();
         }
     } catch (...) {
         undo();
@@ -644,7 +963,7 @@ void OutputTransaction::commit() {
     ::unlink((staging_->path / "journal").c_str());
     committed_ = true;
     removed_ = std::move(removed);
-    remove_tree(staging_->path);
+    remove_staging();
 }
 
 }  // namespace equibal::io
