@@ -62,7 +62,7 @@ for ((k = 1; in_commit < kills && k <= 3 * kills; ++k)); do
     }
     until started || ! kill -0 $pid 2> /dev/null; do :; done
     # The pauses after the journal: one per file renamed file by file; five for the exchange.
-    steps=$(echo "$files" | wc -l)
+    steps=$(find "$dir/ref_a" -type f | wc -l)
     [ "${EQUIBAL_TEST_COMMIT_FALLBACK:-0}" = 1 ] || steps=5
     delay=$(((RANDOM * 32768 + RANDOM) % (steps * pause)))
     sleep "$((delay / 1000000)).$(printf %06d $((delay % 1000000)))"

@@ -126,11 +126,11 @@ KillResult kill_commits(const fs::path& folder, int wanted, bool fallback, bool 
     ::setenv("EQUIBAL_TEST_COMMIT_PAUSE_US", "3000", 1);
     ::setenv("EQUIBAL_TEST_COMMIT_FALLBACK", fallback ? "1" : "0", 1);
     const fs::path scratch = folder.parent_path().parent_path(), stop = scratch / "stop", counts = scratch / "counts";
-    const pid_t reader = fork();
+    const pid_t test = ::getpid(), reader = fork();
     REQUIRE(reader >= 0);
     if (reader == 0) {
         int looks = 0, mixed = 0;
-        while (::access(stop.c_str(), F_OK) != 0) {
+        while (::access(stop.c_str(), F_OK) != 0 && ::getppid() == test) {  // or the test stopped on a failure
             const Look l = look(folder);
             if (!l.valid) continue;
             ++looks;
@@ -210,8 +210,9 @@ TEST_CASE("kill -9 at the commit leaves every folder all-old or all-new to a rea
     INFO(r.kills << " kills, " << r.in_commit << " in the commit, " << r.not_whole << " not whole after the kill; "
                  << r.reader_looks << " looks by the reader, " << r.reader_mixed << " mixed; the user's folder beside "
                  << r.user_folder_beside << " times");
-    WARN(fmt::format("exchange: {} kills, {} in the commit, {} left a mix; the reader looked {} times, saw {} mixes",
-                     r.kills, r.in_commit, r.not_whole, r.reader_looks, r.reader_mixed));
+    WARN(fmt::format("exchange: {} kills, {} in the commit, {} left a mix, {} left the user's folder in the next "
+                     "generation; the reader looked {} times, saw {} mixes",
+                     r.kills, r.in_commit, r.not_whole, r.user_folder_beside, r.reader_looks, r.reader_mixed));
     CHECK(r.in_commit >= 30);
     CHECK(r.not_whole == 0);
     CHECK(r.reader_looks > 100);

@@ -705,7 +705,7 @@ bool copy_attributes(int from, int to) {
 // into the new one after the exchange, and the earlier generation is removed.
 //
 // run() returns false, with the folder as it was, where this is not possible: no renameat2 exchange on this
-// file system or kernel, a parent that does not take the generation (not writable, sticky, another file
+// file system or kernel, a parent that does not take the generation (not writable, another file
 // system), the folder "/", a mount point, not this user's or carrying extended attributes, a file of it that
 // cannot be hard-linked, or this process working inside it. The caller then renames file by file.
 class ExchangingCommit {

@@ -30,7 +30,7 @@
 //   is retaken on the folder that the path names. A file another process put into the folder during the
 //   commit is moved into the new generation after the exchange.
 // - the fallback, where that is not possible (no RENAME_EXCHANGE on this file system or kernel, a parent
-//   folder that this user cannot write or that is sticky, the folder "/", a mount point, of another user or
+//   folder that this user cannot write, the folder "/", a mount point, a folder of another user or one
 //   with extended attributes or ACLs, a file in it that cannot be hard-linked, or this process working
 //   inside it): writes a journal, renames the staged files into place one by one (each rename atomic, the
 //   set not: a reader may see old and new files together meanwhile) and removes the journal; on a failure
