@@ -56,7 +56,7 @@ for ((k = 1; in_commit < kills && k <= 3 * kills; ++k)); do
     started() {
         local journal
         for journal in "$dir"/out/.equibal-staging-*/journal; do
-            [[ $left_before == *" $(dirname "$journal") "* ]] || return 0
+            [[ $left_before == *" ${journal%/journal} "* ]] || return 0
         done
         return 1
     }
