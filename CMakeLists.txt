@@ -26,12 +26,12 @@ endfunction()
 # The description of a solved problem (and the problem's inputs): the one thing of core that writers and
 # renderers see. Its include root holds copies of these headers only, so that src/io and src/render cannot
 # include the solver's kinematics, dynamics or Davies headers even by mistake (docs/design.md).
-set(EQUIBAL_DESCRIPTION_HEADERS mechanism.hpp planar.hpp values.hpp summary.hpp solution.hpp)
+set(EQUIBAL_DESCRIPTION_HEADERS mechanism.hpp planar.hpp planar_linkage.hpp values.hpp summary.hpp solution.hpp)
 set(EQUIBAL_DESCRIPTION_ROOT ${CMAKE_BINARY_DIR}/description)
 foreach(header ${EQUIBAL_DESCRIPTION_HEADERS})
   configure_file(src/core/${header} ${EQUIBAL_DESCRIPTION_ROOT}/core/${header} COPYONLY)
 endforeach()
-add_library(equibal_description src/core/mechanism.cpp src/core/solution.cpp src/core/summary.cpp)
+add_library(equibal_description src/core/mechanism.cpp src/core/planar_linkage.cpp src/core/solution.cpp src/core/summary.cpp)
 target_include_directories(equibal_description PUBLIC ${EQUIBAL_DESCRIPTION_ROOT})
 target_link_libraries(equibal_description PUBLIC Eigen3::Eigen)
 equibal_target_defaults(equibal_description)
@@ -44,6 +44,7 @@ add_library(equibal_core
   src/core/model.cpp
   src/core/slider_crank.cpp
   src/core/four_bar.cpp
+  src/core/planar_model.cpp
   src/core/dynamics.cpp
   src/core/objective.cpp
   src/core/optimize.cpp
@@ -154,7 +155,7 @@ include(Catch)
 # so each of its test cases starts in milliseconds and `ctest -L core` is the fast subset (README).
 # equibal-tests: everything else (figures, animation, reports, the command line end to end).
 set(EQUIBAL_CORE_TEST_NAMES kinematics dynamics equimomental objective optimize global io robust_io
-                            robust_optimize solution summary four_bar_reference four_bar)
+                            robust_optimize solution summary four_bar_reference four_bar planar)
 list(TRANSFORM EQUIBAL_CORE_TEST_NAMES PREPEND ${CMAKE_SOURCE_DIR}/tests/test_ OUTPUT_VARIABLE EQUIBAL_CORE_TEST_SOURCES)
 list(TRANSFORM EQUIBAL_CORE_TEST_SOURCES APPEND .cpp)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)

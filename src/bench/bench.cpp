@@ -92,6 +92,25 @@ void BM_Optimize_FourBar(benchmark::State& state) {
 }
 BENCHMARK(BM_Optimize_FourBar)->Unit(benchmark::kMicrosecond);
 
+// examples/stephenson_six_bar.toml (issue 23): five designed links, fifteen design variables, seven revolute
+// joints, by the planar path. Its kinematics and shaking model (the generic Newton sweep, the regressor),
+// then everything `equibal solve` computes, beside BM_Optimize_Paper.
+void BM_KinematicsShakingModel_SixBar(benchmark::State& state) {
+    const Problem problem = io::read_problem(EQUIBAL_SOURCE_DIR "/examples/stephenson_six_bar.toml");
+    const LinkageModel m = linkage_model(problem.mechanism);
+    for (auto _ : state) {
+        const KinematicData data = kinematics(m, problem.settings.states);
+        benchmark::DoNotOptimize(shaking_model(m, data));
+    }
+}
+BENCHMARK(BM_KinematicsShakingModel_SixBar)->Unit(benchmark::kMicrosecond);
+
+void BM_Optimize_SixBar(benchmark::State& state) {
+    const Problem problem = io::read_problem(EQUIBAL_SOURCE_DIR "/examples/stephenson_six_bar.toml");
+    for (auto _ : state) benchmark::DoNotOptimize(balance(problem));
+}
+BENCHMARK(BM_Optimize_SixBar)->Unit(benchmark::kMicrosecond);
+
 // What `equibal plot` draws for the paper's case: the ten figures, each as PDF, SVG and PNG (300 dpi), on
 // two threads (the argument), the solve aside. The issue's goal: under 1 s with both cores.
 void BM_Figures_Paper(benchmark::State& state) {

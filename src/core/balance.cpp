@@ -32,8 +32,9 @@ Peaks reductions(const std::array<Change, 3>& c) { return {c[0].reduction(), c[1
 
 }  // namespace
 
-PreparedProblem prepare(const Problem& problem) {
-    LinkageModel linkage = linkage_model(problem.mechanism);
+PreparedProblem prepare(const Problem& problem) { return prepare(problem, linkage_model(problem.mechanism)); }
+
+PreparedProblem prepare(const Problem& problem, LinkageModel linkage) {
     KinematicData data = kinematics(linkage, problem.settings.states);
     ShakingModel regressor = shaking_model(linkage, data);
     return {problem, std::move(linkage), std::move(data), std::move(regressor)};

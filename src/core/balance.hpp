@@ -48,6 +48,8 @@ struct PreparedProblem {
     ShakingModel regressor;   // the loads as linear functions of the inertial parameters
 };
 PreparedProblem prepare(const Problem& problem);
+// The same with a model given (the tests give a preset's model its planar path's kinematics).
+PreparedProblem prepare(const Problem& problem, LinkageModel linkage);
 
 BalancingResult balance(const PreparedProblem& prepared, double nu);
 BalancingResult balance(const Problem& problem);

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include "planar.hpp"
+#include "planar_linkage.hpp"
 
 namespace equibal {
 
@@ -37,7 +38,7 @@ struct NetworkPose {
     std::span<const Vector2d> directions;
 };
 
-inline constexpr int kMaxNetworkRows = 24;  // 8 moving bodies; the storage below never allocates
+inline constexpr int kMaxNetworkRows = 3 * kMaxMovingBodies;  // the storage below never allocates
 using NetworkMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxNetworkRows, kMaxNetworkRows>;
 using UnitScrews = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 2>;
 using GroundLoadMap = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxNetworkRows>;

@@ -216,8 +216,10 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
         for (int j = 0; j < n; ++j) point.positions.push_back(data.position_of(j, static_cast<int>(k)));
         s.points.push_back(std::move(point));
     }
+    // The guides fixed to the ground. A slide on a moving link has no fixed line to draw; its loads are in
+    // s.joints like every other joint's.
     for (const GuideModel& g : model.guides)
-        s.guides.push_back({g.name, model.bodies[static_cast<std::size_t>(g.body)].name, g.point, g.direction,
+        if (g.carrier == 0) s.guides.push_back({g.name, model.bodies[static_cast<std::size_t>(g.body)].name, g.point, g.direction,
                             g.offset_from >= 0 ? model.points[static_cast<std::size_t>(g.offset_from)].name : "",
                             g.offset_symbol});
     s.joints = joints_of(model);

@@ -5,7 +5,9 @@
 namespace equibal {
 
 NetworkPose network_pose(const LinkageModel& model, const KinematicData& data, int j) {
-    return {std::span<const Vector2d>(data.positions(j), data.point_count), model.directions};
+    const std::span<const Vector2d> directions =
+        data.slide_count > 0 ? data.directions(j) : std::span<const Vector2d>(model.directions);
+    return {std::span<const Vector2d>(data.positions(j), data.point_count), directions};
 }
 
 Loads loads_direct(const LinkageModel& model, const KinematicData& data, int j, const DesignVector& z) {
@@ -46,20 +48,27 @@ Screw ShakingModel::shaking(int j, const InertialParameters& pi) const {
 }
 
 ShakingModel shaking_model(const LinkageModel& model, const KinematicData& data) {
-    if (model.network.cuts() != kRegressorCuts)
-        throw std::logic_error("the regressor's Davies solve is built for " + std::to_string(kRegressorCuts) +
-                               " moving bodies; this linkage has " + std::to_string(model.network.cuts()));
-    ShakingModel out{{}, data.crank_angle, data.characteristic_length, {}, model.motor_unknown, FixedDirectionSolver<kRegressorCuts>(model.network, model.directions)};
-    for (int cut = 0; cut < kRegressorCuts; ++cut) out.design_block[cut] = model.bodies[cut + 1].design_block;
+    const int cuts = model.network.cuts();
+    ShakingModel out;
+    out.crank_angle = data.crank_angle;
+    out.characteristic_length = data.characteristic_length;
+    out.cuts = cuts;
+    out.motor_unknown = model.motor_unknown;
+    out.network = model.network;
+    out.fixed_directions = model.directions;
+    // The fast solve eliminates the force rows once: right only while no slide direction moves.
+    if (cuts == kRegressorCuts && model.slides_on_ground) out.fast.emplace(model.network, model.directions);
+    for (int cut = 0; cut < cuts; ++cut) out.design_block.push_back(model.bodies[static_cast<std::size_t>(cut + 1)].design_block);
     const int n = model.design_size();
     out.states.resize(static_cast<std::size_t>(data.size()));
+    out.known0.resize(static_cast<std::size_t>(data.size()) * cuts);
     for (int j = 0; j < data.size(); ++j) {
         StateRegressor& r = out.states[static_cast<std::size_t>(j)];
         r.shaking.setZero(3, n);
         r.shaking0.setZero();
-        for (int body = 1; body <= kRegressorCuts; ++body) {
-            const BodyModel& b = model.bodies[body];
-            Screw& e = r.known0[body - 1];
+        for (int body = 1; body <= cuts; ++body) {
+            const BodyModel& b = model.bodies[static_cast<std::size_t>(body)];
+            Screw& e = out.known0[static_cast<std::size_t>(j) * cuts + body - 1];
             if (b.designed()) {
                 // Eq. 2 as W [m; pi]: the first column goes with the fixed mass, the rest with pi.
                 const Eigen::Matrix<double, 3, 4> W = inertial_screw_regressor(body_motion(model, data, j, body));

@@ -80,30 +80,29 @@ LinkageWords words_of(const Mechanism& mechanism) {
 
 }  // namespace
 
+PlanarLinkage four_bar_as_planar(const FourBar& f) {
+    // The pose at crank angle 0 in the linkage's assembly.
+    const FourBarLinkage::Coordinates q = FourBarLinkage(f).initial_guess(0.0);
+    PlanarLinkage l;
+    l.points = {{"O", f.crank_pivot, true}, {"B", FourBarLinkage::B(q), false}, {"C", FourBarLinkage::C(q), false},
+                {"D", f.rocker_pivot, true}};
+    l.links = {{"crank", {kO, kB}, f.crank_mass}, {"coupler", {kB, kC}, f.coupler_mass}, {"rocker", {kD, kC}, f.rocker_mass}};
+    l.driver = kCrank - 1;
+    l.reference_points = {kO, kD};
+    return l;
+}
+
 LinkageModel four_bar_model(const Mechanism& mechanism) {
     const FourBar& f = mechanism.four_bar();
-    LinkageModel model;
+    // As the slider-crank: the planar model, then the preset's lengths, words, Table 1 and compiled sweep.
+    LinkageModel model = planar_linkage_model(four_bar_as_planar(f), mechanism);
     model.kind = "four-bar";
-    model.points = {{"O", true}, {"B", false}, {"C", false}, {"D", true}};
-    model.bodies = {{"ground", 0.0, {}, 0.0, -1, ""},
-                    {"crank", f.crank_mass, {kO, kB}, f.crank_length, 0, "l_1"},
-                    {"coupler", f.coupler_mass, {kB, kC}, f.coupler_length, 3, "l_2"},
-                    {"rocker", f.rocker_mass, {kD, kC}, f.rocker_length, 6, "l_3"}};
-    model.network = CouplingNetwork(4, {
-        {"O", CouplingKind::Revolute, kGround, kCrank, kO},
-        {"B", CouplingKind::Revolute, kCrank, kCoupler, kB},
-        {"C", CouplingKind::Revolute, kCoupler, kRocker, kC},
-        {"D", CouplingKind::Revolute, kGround, kRocker, kD},
-        {"M", CouplingKind::Couple, kGround, kCrank},
-    });
-    model.motor_unknown = model.network.first_unknown(model.network.coupling_index("M"));
-    model.characteristic_points = {kO, kD};
+    const double lengths[] = {f.crank_length, f.coupler_length, f.rocker_length};
+    for (int body = kCrank; body <= kRocker; ++body) {
+        model.bodies[static_cast<std::size_t>(body)].length = lengths[body - 1];
+        model.bodies[static_cast<std::size_t>(body)].length_symbol = "l_" + std::to_string(body);
+    }
     model.design_length = f.coupler_length;
-    model.design = design_variables(model);
-    model.omega = mechanism.omega();
-    model.total_mass = mechanism.total_mass();
-    model.triangle_orientation = mechanism.triangle_orientation;
-    model.mechanism = mechanism;
     model.kinematics = four_bar_kinematics;
     model.parameters = parameters_of;
     model.words = words_of;

@@ -9,6 +9,7 @@ namespace equibal {
 double Mechanism::omega() const { return speed_rpm * 2.0 * std::numbers::pi / 60.0; }
 
 double Mechanism::total_mass() const {
+    if (is_planar()) return planar().total_mass();
     if (is_four_bar()) {
         const FourBar& f = four_bar();
         return f.crank_mass + f.coupler_mass + f.rocker_mass;
@@ -17,7 +18,10 @@ double Mechanism::total_mass() const {
     return s.crank_mass + s.coupler_mass + s.slider_mass;
 }
 
-int design_size(const Mechanism& mechanism) { return mechanism.is_four_bar() ? 9 : 6; }
+int design_size(const Mechanism& mechanism) {
+    if (mechanism.is_planar()) return 3 * mechanism.planar().designed_links();
+    return mechanism.is_four_bar() ? 9 : 6;
+}
 
 std::string design_variable_name(int i) {
     static constexpr const char* kSymbols[] = {"r", "xC", "yC"};

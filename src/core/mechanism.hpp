@@ -9,13 +9,15 @@
 #include <Eigen/Core>
 
 #include "planar.hpp"
+#include "planar_linkage.hpp"
 
 namespace equibal {
 
 // Each designed link has three design variables (r, xC, yC) (Eq. 1); z holds them link after link. Its size
-// comes from the linkage (6 for the slider-crank, 9 for the four-bar); its capacity is fixed, so that the
-// optimiser's loop never allocates. Five designed links leave room for a six-bar.
-inline constexpr int kMaxDesignedLinks = 5;
+// comes from the linkage (6 for the slider-crank, 9 for the four-bar, 15 for a six-bar); its capacity is
+// fixed, so that the optimiser's loop never allocates. A linkage with more designed links is refused by the
+// input reader (io/mechanism_file.cpp).
+inline constexpr int kMaxDesignedLinks = 8;
 inline constexpr int kMaxDesignSize = 3 * kMaxDesignedLinks;
 using DesignVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDesignSize, 1>;
 
@@ -72,7 +74,8 @@ double toggle_margin(const FourBar& linkage);
 
 struct Mechanism {
     std::string name = "paper";
-    std::variant<SliderCrank, FourBar> linkage;  // the paper's slider-crank unless the input says otherwise
+    // The paper's slider-crank unless the input says otherwise; a PlanarLinkage is any linkage as data.
+    std::variant<SliderCrank, FourBar, PlanarLinkage> linkage;
     double speed_rpm = 500.0;                   // constant crank speed [rpm]
     // Orientation of each point-mass triangle in its link frame [rad]. Free: no result depends on it (Sec. 2).
     double triangle_orientation = 0.0;
@@ -85,6 +88,9 @@ struct Mechanism {
     FourBar& four_bar() { return std::get<FourBar>(linkage); }
     const FourBar& four_bar() const { return std::get<FourBar>(linkage); }
     bool is_four_bar() const { return std::holds_alternative<FourBar>(linkage); }
+    PlanarLinkage& planar() { return std::get<PlanarLinkage>(linkage); }
+    const PlanarLinkage& planar() const { return std::get<PlanarLinkage>(linkage); }
+    bool is_planar() const { return std::holds_alternative<PlanarLinkage>(linkage); }
 };
 
 // The number of design variables of a mechanism's linkage (three per designed link) and the name of z(i):

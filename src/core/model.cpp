@@ -52,9 +52,17 @@ std::vector<DesignVariable> design_variables(const LinkageModel& model) {
 
 LinkageModel slider_crank_model(const Mechanism& mechanism);
 LinkageModel four_bar_model(const Mechanism& mechanism);
+PlanarLinkage slider_crank_as_planar(const SliderCrank& linkage);
+PlanarLinkage four_bar_as_planar(const FourBar& linkage);
 
 LinkageModel linkage_model(const Mechanism& mechanism) {
+    if (mechanism.is_planar()) return planar_linkage_model(mechanism.planar(), mechanism);
     return mechanism.is_four_bar() ? four_bar_model(mechanism) : slider_crank_model(mechanism);
+}
+
+PlanarLinkage preset_as_planar(const Mechanism& mechanism) {
+    if (mechanism.is_planar()) return mechanism.planar();
+    return mechanism.is_four_bar() ? four_bar_as_planar(mechanism.four_bar()) : slider_crank_as_planar(mechanism.slider_crank());
 }
 
 }  // namespace equibal

@@ -5,6 +5,7 @@
 // instance of it: core/slider_crank.cpp and core/four_bar.cpp each build one and solve its position analysis.
 // After the kinematics (KinematicData below) nothing sees the generalised coordinates q.
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "davies.hpp"
 #include "equimomental.hpp"
 #include "mechanism.hpp"
+#include "planar_linkage.hpp"
 #include "solution.hpp"
 #include "values.hpp"
 
@@ -36,12 +38,14 @@ struct BodyModel {
     bool designed() const { return design_block >= 0; }
 };
 
-// A straight guide fixed to the ground, along which a body's point slides.
+// A straight line along which a body's point slides: fixed to the ground, or carried by a moving body.
 struct GuideModel {
     std::string name;   // "slide"
     int body = -1;      // the body that slides along it
-    Vector2d point;     // a point of the line [m]
-    Vector2d direction; // unit
+    Vector2d point;     // a point of the line at the drawn pose [m]
+    Vector2d direction; // unit, at the drawn pose
+    int carrier = 0;    // the body that carries the line: 0, the ground, or a moving body
+    std::array<int, 2> line_points{-1, -1};  // the carrier's two points through which the line runs, or -1
     int offset_from = -1;       // the fixed point whose distance from the line the figures dimension
     std::string offset_symbol;  // "e"
 };
@@ -53,7 +57,8 @@ struct LinkageModel {
     std::vector<BodyModel> bodies;    // [0] is the ground; cut k of Davies' network is around body k + 1
     std::vector<PointModel> points;
     std::vector<GuideModel> guides;
-    std::vector<Vector2d> directions;  // the guides' directions: what the network's slides refer to by index
+    std::vector<Vector2d> directions;  // the guides' directions at the drawn pose (KinematicData has them per state)
+    bool slides_on_ground = true;      // every guide fixed to the ground: the network's slide directions never move
     CouplingNetwork network;          // the couplings between the bodies, named as the outputs name joints
     int motor_unknown = -1;           // index of the motor's torque on the driven body among the unknowns
     std::array<int, 2> characteristic_points{};  // x of Eq. 6-7 is the distance between these two points
@@ -63,6 +68,7 @@ struct LinkageModel {
     double total_mass = 0.0;          // m of Eq. 6-7 [kg]
     double triangle_orientation = 0.0;  // of every equimomental triangle in its link frame [rad]
     Mechanism mechanism;              // the input it was built from: the geometry its functions below read
+    PlanarLinkage planar;             // the linkage as points, links and slides: what the planar path solves
     // The linkage's own functions: its position analysis (Eq. 3-4) over one turn in `states` crank angles,
     // its inputs as Table 1 and results.json list them, and its words for the reports. Plain function
     // pointers, and the text built only when a solution is described: the model is built on every solve.
@@ -75,6 +81,15 @@ struct LinkageModel {
 
 // The model of a mechanism's linkage, built from the input once.
 LinkageModel linkage_model(const Mechanism& mechanism);
+// The model of a linkage given as points, links and slides (core/planar_model.cpp): its bodies, points,
+// guides, Davies' network from its joints, its design variables, and its position analysis by the planar
+// path. The presets build theirs with it and then keep their own words, Table 1 and compiled kinematics.
+LinkageModel planar_linkage_model(const PlanarLinkage& linkage, const Mechanism& mechanism);
+// A mechanism's linkage as points, links and slides: a preset's translation (its pose at crank angle 0), or the
+// file's own.
+PlanarLinkage preset_as_planar(const Mechanism& mechanism);
+// The planar path's position analysis of any model that holds its PlanarLinkage.
+KinematicData planar_kinematics(const LinkageModel& model, int states);
 
 // Every point's position, velocity and acceleration at every state, and the kinematic groups Pi1..Pi3 of
 // Sec. 3.1: the output of the position analysis, and all that later stages know of the motion.
@@ -85,9 +100,14 @@ struct KinematicData {
     std::vector<Vector2d> position, velocity, acceleration;  // [state * point_count + point]
     std::vector<DimensionlessState> kinematic_groups;        // Pi1..Pi3 per state (Pi4 = Pi5 = 0)
     std::vector<double> characteristic_length;               // x_j of Eq. 6-7 [m]
+    int slide_count = 0;
+    std::vector<Vector2d> direction;                         // each slide's unit direction [state * slide_count + slide]
 
     int size() const { return static_cast<int>(crank_angle.size()); }
     const Vector2d* positions(int j) const { return position.data() + static_cast<std::size_t>(j) * point_count; }
+    std::span<const Vector2d> directions(int j) const {
+        return {direction.data() + static_cast<std::size_t>(j) * slide_count, static_cast<std::size_t>(slide_count)};
+    }
     const Vector2d& position_of(int j, int point) const { return positions(j)[point]; }
     const Vector2d& acceleration_of(int j, int point) const {
         return acceleration[static_cast<std::size_t>(j) * point_count + point];

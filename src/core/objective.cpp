@@ -42,7 +42,7 @@ template <int N>
 ObjectiveForm collapse(const ShakingModel& model, int n, double nu, const Scales& s) {
     using Square = Eigen::Matrix<double, N, N, 0, (N > 0 ? N : kMaxDesignSize), (N > 0 ? N : kMaxDesignSize)>;
     using Column = Eigen::Matrix<double, N, 1, 0, (N > 0 ? N : kMaxDesignSize), 1>;
-    using Regressor = Eigen::Matrix<double, 3, N, 0, 3, (N > 0 ? N : 3 * kRegressorCuts)>;
+    using Regressor = Eigen::Matrix<double, 3, N, 0, 3, (N > 0 ? N : kMaxDesignSize)>;
     Square H = Square::Zero(n, n);
     Column g = Column::Zero(n);
     double c = 0.0;

@@ -80,32 +80,33 @@ LinkageWords words_of(const Mechanism&) {
 
 }  // namespace
 
+PlanarLinkage slider_crank_as_planar(const SliderCrank& m) {
+    // The pose at crank angle 0, the slider ahead of B: the assembly the compiled sweep keeps.
+    const SliderCrankLinkage::Coordinates q = SliderCrankLinkage(m).initial_guess(0.0);
+    PlanarLinkage l;
+    l.points = {{"O", m.crank_pivot, true}, {"B", SliderCrankLinkage::B(q), false}, {"C", SliderCrankLinkage::C(q), false}};
+    l.links = {{"crank", {kO, kB}, m.crank_mass}, {"coupler", {kB, kC}, m.coupler_mass}, {"slider", {kC}, m.slider_mass}};
+    l.slides = {{"P", kSlider - 1, kGroundBody, {-1, -1}, m.slider_line_point, m.slide_unit()}};
+    l.driver = kCrank - 1;
+    l.reference_points = {kO, kC};
+    return l;
+}
+
 LinkageModel slider_crank_model(const Mechanism& mechanism) {
     const SliderCrank& m = mechanism.slider_crank();
-    LinkageModel model;
+    // The planar model of its points, links and slide; then the preset's own lengths (as given, not as
+    // recomputed from the pose), words, Table 1 and its compiled position analysis, which gives the planar
+    // path's motion to rounding (tests/test_planar.cpp).
+    LinkageModel model = planar_linkage_model(slider_crank_as_planar(m), mechanism);
     model.kind = "slider-crank";
-    model.points = {{"O", true}, {"B", false}, {"C", false}};
-    model.bodies = {{"ground", 0.0, {}, 0.0, -1, ""},
-                    {"crank", m.crank_mass, {kO, kB}, m.crank_length, 0, "l_1"},
-                    {"coupler", m.coupler_mass, {kB, kC}, m.coupler_length, 3, "l_2"},
-                    {"slider", m.slider_mass, {kC}, 0.0, -1, ""}};
-    model.guides = {{"slide", kSlider, m.slider_line_point, m.slide_unit(), kO, "e"}};
-    model.directions = {m.slide_unit()};
-    model.network = CouplingNetwork(4, {
-        {"O", CouplingKind::Revolute, kGround, kCrank, kO},
-        {"B", CouplingKind::Revolute, kCrank, kCoupler, kB},
-        {"C", CouplingKind::Revolute, kCoupler, kSlider, kC},
-        {"P", CouplingKind::Prismatic, kGround, kSlider, kC, 0},
-        {"M", CouplingKind::Couple, kGround, kCrank},
-    });
-    model.motor_unknown = model.network.first_unknown(model.network.coupling_index("M"));
-    model.characteristic_points = {kO, kC};
+    model.bodies[kCrank].length = m.crank_length;
+    model.bodies[kCrank].length_symbol = "l_1";
+    model.bodies[kCoupler].length = m.coupler_length;
+    model.bodies[kCoupler].length_symbol = "l_2";
+    model.guides[0].name = "slide";
+    model.guides[0].offset_from = kO;
+    model.guides[0].offset_symbol = "e";
     model.design_length = m.coupler_length;
-    model.design = design_variables(model);
-    model.omega = mechanism.omega();
-    model.total_mass = mechanism.total_mass();
-    model.triangle_orientation = mechanism.triangle_orientation;
-    model.mechanism = mechanism;
     model.kinematics = slider_crank_kinematics;
     model.parameters = parameters_of;
     model.words = words_of;

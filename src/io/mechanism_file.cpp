@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include <fcntl.h>
@@ -37,8 +38,10 @@ constexpr std::string_view kFourBarKeys[] = {"linkage",        "crank_pivot",   
                                              "coupler_length", "rocker_length", "assembly",     "speed_rpm",
                                              "triangle_orientation_deg"};
 constexpr std::string_view kFourBarMassKeys[] = {"crank", "coupler", "rocker"};
+constexpr std::string_view kPlanarKeys[] = {"linkage", "speed_rpm", "driver", "ground", "triangle_orientation_deg", "points"};
 constexpr std::string_view kDesignKeys[] = {"initial", "lower", "upper"};
 constexpr std::string_view kBalancingKeys[] = {"nu", "states"};
+constexpr std::string_view kPlanarBalancingKeys[] = {"nu", "states", "reference_length"};
 
 struct TableSchema {
     std::string_view name;
@@ -52,6 +55,12 @@ constexpr TableSchema kFourBarTables[] = {{"mechanism", kFourBarKeys},
                                           {"mass", kFourBarMassKeys},
                                           {"design", kDesignKeys},
                                           {"balancing", kBalancingKeys}};
+// [[link]] and [[slide]] are arrays of tables: their keys are checked as they are read.
+constexpr TableSchema kPlanarTables[] = {{"mechanism", kPlanarKeys},
+                                         {"link", {}},
+                                         {"slide", {}},
+                                         {"design", kDesignKeys},
+                                         {"balancing", kPlanarBalancingKeys}};
 
 // A linkage the format knows: its value of mechanism.linkage and its tables.
 struct LinkageSchema {
@@ -60,6 +69,7 @@ struct LinkageSchema {
 };
 constexpr LinkageSchema kSliderCrankSchema{"slider_crank", kSliderCrankTables};
 constexpr LinkageSchema kFourBarSchema{"four_bar", kFourBarTables};
+constexpr LinkageSchema kPlanarSchema{"planar", kPlanarTables};
 constexpr std::string_view kRootValueKeys[] = {"name"};
 
 std::string full_key(std::string_view table, std::string_view leaf) {
@@ -333,10 +343,10 @@ const LinkageSchema& read_linkage(const Reader& reader, const toml::table& root)
     const toml::node* node = t ? t->get("linkage") : nullptr;
     if (!node) return kSliderCrankSchema;
     const auto* text = node->as_string();
-    for (const LinkageSchema* schema : {&kSliderCrankSchema, &kFourBarSchema})
+    for (const LinkageSchema* schema : {&kSliderCrankSchema, &kFourBarSchema, &kPlanarSchema})
         if (text && text->get() == schema->name) return *schema;
     reader.fail(node, "mechanism.linkage",
-                fmt::format("must be \"slider_crank\" or \"four_bar\", got {}", describe(*node)));
+                fmt::format("must be \"slider_crank\", \"four_bar\" or \"planar\", got {}", describe(*node)));
 }
 
 // speed_rpm and triangle_orientation_deg: the keys every linkage has.
@@ -495,6 +505,260 @@ void read_four_bar(const Reader& reader, const toml::table& root, Mechanism& mec
                                 margin, lengths, kToggleMargin));
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// A linkage given by its points, links and slides (mechanism.linkage = "planar"; core/planar_linkage.hpp).
+
+// The name of a point, link or the ground in a planar file: a string naming something of `names`.
+int named(const Reader& reader, const toml::node* node, std::string_view key, const std::vector<std::string>& names,
+          std::string_view what) {
+    const auto* text = node ? node->as_string() : nullptr;
+    if (!text) reader.fail(node, key, fmt::format("must be the name of a {} (a string), got {}", what, node ? describe(*node) : "nothing"));
+    const auto at = std::find(names.begin(), names.end(), text->get());
+    if (at == names.end()) reader.fail(node, key, fmt::format("names no {}: \"{}\"", what, escaped(text->get())));
+    return static_cast<int>(at - names.begin());
+}
+
+// An array of names of `names`, each at most once.
+std::vector<int> named_list(const Reader& reader, const toml::node* node, std::string_view key,
+                            const std::vector<std::string>& names, std::string_view what) {
+    const toml::array* array = node ? node->as_array() : nullptr;
+    if (!array || array->empty())
+        reader.fail(node, key, fmt::format("must be an array of {} names, got {}", what, node ? describe(*node) : "nothing"));
+    std::vector<int> out;
+    for (std::size_t i = 0; i < array->size(); ++i) {
+        const std::string element = fmt::format("{}[{}]", key, i);
+        const int k = named(reader, array->get(i), element, names, what);
+        if (std::find(out.begin(), out.end(), k) != out.end())
+            reader.fail(array->get(i), element, fmt::format("repeats the {} \"{}\"", what, escaped(names[static_cast<std::size_t>(k)])));
+        out.push_back(k);
+    }
+    return out;
+}
+
+constexpr std::string_view kPlanarLinkKeys[] = {"name", "points", "mass"};
+constexpr std::string_view kPlanarSlideKeys[] = {"block", "along", "line"};
+
+// The tables of an array of tables [[link]] or [[slide]], each with only the keys of its schema.
+std::vector<const toml::table*> table_array(const Reader& reader, const toml::table& root, std::string_view name,
+                                            std::span<const std::string_view> keys, bool required) {
+    const toml::node* node = root.get(name);
+    if (!node) {
+        if (required) reader.fail(static_cast<const toml::node*>(nullptr), name, fmt::format("missing required array of tables [[{}]]", name));
+        return {};
+    }
+    const toml::array* array = node->as_array();
+    if (!array || !array->is_array_of_tables())
+        reader.fail(node, name, fmt::format("must be an array of tables [[{}]], got {}", name, describe(*node)));
+    std::vector<const toml::table*> tables;
+    for (std::size_t i = 0; i < array->size(); ++i) {
+        const toml::table* t = array->get(i)->as_table();
+        for (auto&& [key, value] : *t) {
+            (void)value;
+            if (std::find(keys.begin(), keys.end(), key.str()) == keys.end())
+                reader.fail(&key.source(), fmt::format("{}[{}].{}", name, i, escaped(key.str())),
+                            fmt::format("unknown key (a [[{}]] has {})", name, fmt::join(keys, ", ")));
+        }
+        tables.push_back(t);
+    }
+    return tables;
+}
+
+double planar_length_scale(const PlanarLinkage& l) {
+    double scale = 0.0;
+    for (const PlanarPoint& a : l.points)
+        for (const PlanarPoint& b : l.points) scale = std::max(scale, (a.position - b.position).norm());
+    return scale;
+}
+
+void read_planar(const Reader& reader, const toml::table& root, Problem& problem) {
+    Mechanism& mechanism = problem.mechanism;
+    const toml::table* t = reader.table(root, "mechanism", true);
+    read_speed_and_orientation(reader, t, mechanism);
+    PlanarLinkage& l = mechanism.linkage.emplace<PlanarLinkage>();
+
+    // [mechanism.points], in the order they are written.
+    const toml::node* points_node = reader.entry(t, "mechanism", "points", true);
+    const toml::table* points = points_node->as_table();
+    if (!points || points->empty())
+        reader.fail(points_node, "mechanism.points", fmt::format("must be a table of named points, got {}", describe(*points_node)));
+    std::vector<std::pair<const toml::key*, const toml::node*>> written;
+    for (auto&& [key, value] : *points) written.push_back({&key, &value});
+    std::stable_sort(written.begin(), written.end(), [](const auto& a, const auto& b) {
+        return a.first->source().begin.line < b.first->source().begin.line ||
+               (a.first->source().begin.line == b.first->source().begin.line && a.first->source().begin.column < b.first->source().begin.column);
+    });
+    std::vector<std::string> point_names;
+    for (const auto& [key, value] : written) {
+        const std::string name(key->str());
+        if (name == "ground") reader.fail(&key->source(), "mechanism.points.ground", "\"ground\" names the base, not a point");
+        const std::string k = "mechanism.points." + escaped(name);
+        const DesignVector xy = reader.numbers(*value, k, 2, [&](int i) { return fmt::format("{}[{}]", k, i); });
+        for (int i = 0; i < 2; ++i)
+            if (!(std::abs(xy(i)) <= kMaxLength))
+                reader.fail(Reader::element(value, i), fmt::format("{}[{}]", k, i),
+                            fmt::format("must be within {:g} m of the origin, got {}", kMaxLength, xy(i)));
+        l.points.push_back({name, Vector2d(xy(0), xy(1)), false});
+        point_names.push_back(name);
+    }
+    const double scale = planar_length_scale(l);
+    const double coincident = 1e-12 * std::max(scale, kMinLength);
+
+    const toml::node* ground_node = reader.entry(t, "mechanism", "ground", true);
+    for (int p : named_list(reader, ground_node, "mechanism.ground", point_names, "point")) l.points[static_cast<std::size_t>(p)].ground = true;
+
+    // [[link]]: names unique, points named, masses.
+    std::vector<std::string> link_names;
+    const std::vector<const toml::table*> links = table_array(reader, root, "link", kPlanarLinkKeys, true);
+    std::vector<const toml::node*> mass_nodes;
+    for (std::size_t i = 0; i < links.size(); ++i) {
+        const std::string at = fmt::format("link[{}]", i);
+        const toml::node* name_node = reader.entry(links[i], at, "name", true);
+        const auto* name = name_node->as_string();
+        if (!name || name->get().empty())
+            reader.fail(name_node, at + ".name", fmt::format("must be a non-empty string, got {}", describe(*name_node)));
+        if (name->get() == "ground") reader.fail(name_node, at + ".name", "\"ground\" names the base, not a moving link");
+        if (std::find(link_names.begin(), link_names.end(), name->get()) != link_names.end())
+            reader.fail(name_node, at + ".name", fmt::format("repeats the link name \"{}\"", escaped(name->get())));
+        link_names.push_back(name->get());
+        PlanarLink link{name->get(), named_list(reader, reader.entry(links[i], at, "points", true), at + ".points", point_names, "point"), 0.0};
+        const Read<double> mass = reader.number(links[i], at, "mass", std::nullopt);
+        reader.check(mass.node, at + ".mass", negative(mass.value));
+        if (mass.value != 0.0) reader.check(mass.node, at + ".mass", outside(mass.value, kMinMass, kMaxMass, "kg"));
+        link.mass = mass.value;
+        mass_nodes.push_back(mass.node);
+        if (link.designed() && (l.points[static_cast<std::size_t>(link.points[1])].position -
+                                l.points[static_cast<std::size_t>(link.points[0])].position).norm() <= coincident)
+            reader.fail(links[i]->get("points"), at + ".points",
+                        fmt::format("its first two points {} and {} coincide, so its frame has no x axis",
+                                    point_names[static_cast<std::size_t>(link.points[0])], point_names[static_cast<std::size_t>(link.points[1])]));
+        l.links.push_back(std::move(link));
+    }
+    std::vector<std::string> carrier_names = {"ground"};
+    carrier_names.insert(carrier_names.end(), link_names.begin(), link_names.end());
+
+    // [[slide]]: a block on a line of the ground or of a link.
+    const std::vector<const toml::table*> slides = table_array(reader, root, "slide", kPlanarSlideKeys, false);
+    for (std::size_t i = 0; i < slides.size(); ++i) {
+        const std::string at = fmt::format("slide[{}]", i);
+        PlanarSlide s;
+        const toml::node* block_node = reader.entry(slides[i], at, "block", true);
+        s.block = named(reader, block_node, at + ".block", link_names, "link");
+        if (l.slide_of_block(s.block) >= 0)
+            reader.fail(block_node, at + ".block", fmt::format("the link \"{}\" is already the block of a slide", escaped(link_names[static_cast<std::size_t>(s.block)])));
+        const toml::node* along_node = reader.entry(slides[i], at, "along", true);
+        s.along = named(reader, along_node, at + ".along", carrier_names, "link (or \"ground\")") - 1;
+        if (s.along == s.block) reader.fail(along_node, at + ".along", "a block cannot slide along itself");
+        if (s.along != kGroundBody && !l.links[static_cast<std::size_t>(s.along)].designed())
+            reader.fail(along_node, at + ".along", "a link with one point carries no line");
+        const toml::node* line_node = reader.entry(slides[i], at, "line", true);
+        const std::vector<int> line = named_list(reader, line_node, at + ".line", point_names, "point");
+        if (line.size() != 2) reader.fail(line_node, at + ".line", fmt::format("must name exactly 2 points, got {}", line.size()));
+        for (int k = 0; k < 2; ++k) {
+            const int p = line[static_cast<std::size_t>(k)];
+            const bool on = s.along == kGroundBody ? l.points[static_cast<std::size_t>(p)].ground
+                                                   : std::ranges::find(l.links[static_cast<std::size_t>(s.along)].points, p) !=
+                                                         l.links[static_cast<std::size_t>(s.along)].points.end();
+            if (!on)
+                reader.fail(Reader::element(line_node, k), fmt::format("{}.line[{}]", at, k),
+                            fmt::format("{} is not a point of {}", point_names[static_cast<std::size_t>(p)],
+                                        s.along == kGroundBody ? std::string("the ground (mechanism.ground)") : "the link \"" + link_names[static_cast<std::size_t>(s.along)] + "\""));
+        }
+        s.line = {line[0], line[1]};
+        const Vector2d e0 = l.points[static_cast<std::size_t>(line[0])].position, e1 = l.points[static_cast<std::size_t>(line[1])].position;
+        if (!((e1 - e0).norm() > coincident))
+            reader.fail(line_node, at + ".line",
+                        fmt::format("the line runs through two coincident points ({} and {} both at [{}, {}])", point_names[static_cast<std::size_t>(line[0])],
+                                    point_names[static_cast<std::size_t>(line[1])], e0.x(), e0.y()));
+        s.line_point = e0;
+        s.line_direction = (e1 - e0).normalized();
+        const int P = l.links[static_cast<std::size_t>(s.block)].points[0];
+        const double off = cross(s.line_direction, l.points[static_cast<std::size_t>(P)].position - e0);
+        if (!(std::abs(off) <= 1e-9 * std::max(scale, kMinLength)))
+            reader.fail(block_node, at + ".block",
+                        fmt::format("the block's first point {} is {:g} m off its line {}{} at the drawn pose", point_names[static_cast<std::size_t>(P)], off,
+                                    point_names[static_cast<std::size_t>(line[0])], point_names[static_cast<std::size_t>(line[1])]));
+        s.name = "P_" + link_names[static_cast<std::size_t>(s.block)];
+        l.slides.push_back(s);
+    }
+
+    // Every point on a body; a one-point link is a block; masses.
+    for (std::size_t p = 0; p < l.points.size(); ++p) {
+        const bool in_link = std::ranges::any_of(l.links, [&](const PlanarLink& k) { return std::ranges::find(k.points, static_cast<int>(p)) != k.points.end(); });
+        if (!in_link && !l.points[p].ground)
+            reader.fail(&written[p].first->source(), "mechanism.points." + escaped(l.points[p].name),
+                        "is in no link and not on the ground (mechanism.ground)");
+    }
+    for (std::size_t i = 0; i < l.links.size(); ++i) {
+        const std::string at = fmt::format("link[{}]", i);
+        if (!l.links[i].designed() && l.slide_of_block(static_cast<int>(i)) < 0)
+            reader.fail(links[i]->get("points"), at + ".points",
+                        fmt::format("the link \"{}\" has one point but is the block of no [[slide]]", escaped(link_names[i])));
+        if (l.links[i].designed()) reader.check(mass_nodes[i], at + ".mass", not_positive(l.links[i].mass));
+    }
+
+    const toml::node* driver_node = reader.entry(t, "mechanism", "driver", true);
+    l.driver = named(reader, driver_node, "mechanism.driver", link_names, "link");
+    const PlanarLink& driver = l.links[static_cast<std::size_t>(l.driver)];
+    if (!driver.designed()) reader.fail(driver_node, "mechanism.driver", "the driven link needs two points (a pivot and a crank pin)");
+    if (!l.points[static_cast<std::size_t>(driver.points[0])].ground)
+        reader.fail(driver_node, "mechanism.driver",
+                    fmt::format("the motor turns the {} about its first point {}, which must be a ground point", escaped(driver.name),
+                                point_names[static_cast<std::size_t>(driver.points[0])]));
+    if (!(mechanism.total_mass() > 0.0)) reader.fail(mass_nodes.front(), "link[0].mass", "the moving links' total mass must be positive");
+
+    const int designed = l.designed_links();
+    if (designed > kMaxDesignedLinks)
+        reader.fail(root.get("link"), "link",
+                    fmt::format("{} links with two or more points; at most {} can be designed", designed, kMaxDesignedLinks));
+    if (static_cast<int>(l.links.size()) > kMaxMovingBodies)
+        reader.fail(root.get("link"), "link", fmt::format("{} moving links; at most {} are supported", l.links.size(), kMaxMovingBodies));
+    const int n = static_cast<int>(l.links.size()), pairs = planar_revolute_pairs(l), slides_count = static_cast<int>(l.slides.size());
+    const int mobility = planar_mobility(l);
+    if (mobility != 1)
+        reader.fail(t, "mechanism",
+                    fmt::format("the linkage must have mobility one, got 3 n - 2 (revolute pairs + slides) = 3 * {} - 2 ({} + {}) = {}",
+                                n, pairs, slides_count, mobility));
+    if (const std::optional<std::string> why = planar_pose_problem(l)) reader.fail(t, "mechanism", *why);
+
+    // x of Eq. 6-7: [balancing].reference_length, else the first two ground points.
+    const toml::table* balancing = root["balancing"].as_table();
+    if (const toml::node* ref = balancing ? balancing->get("reference_length") : nullptr) {
+        const std::vector<int> two = named_list(reader, ref, "balancing.reference_length", point_names, "point");
+        if (two.size() != 2) reader.fail(ref, "balancing.reference_length", fmt::format("must name exactly 2 points, got {}", two.size()));
+        l.reference_points = {two[0], two[1]};
+    } else {
+        std::vector<int> ground;
+        for (std::size_t p = 0; p < l.points.size(); ++p)
+            if (l.points[p].ground) ground.push_back(static_cast<int>(p));
+        if (ground.size() < 2)
+            reader.fail(ground_node, "mechanism.ground",
+                        "names one ground point: give balancing.reference_length, the two points whose distance is x of Eq. 6-7");
+        l.reference_points = {ground[0], ground[1]};
+    }
+    if (!((l.points[static_cast<std::size_t>(l.reference_points[0])].position - l.points[static_cast<std::size_t>(l.reference_points[1])].position).norm() > coincident))
+        reader.fail(balancing ? balancing->get("reference_length") : ground_node, "balancing.reference_length",
+                    "its two points coincide at the drawn pose, so x of Eq. 6-7 would be 0");
+
+    // The turn: no lock, no toggle, back to the drawn assembly.
+    if (const std::optional<PlanarTurnProblem> turn = planar_turn_problem(l)) {
+        switch (turn->kind) {
+            case PlanarTurnProblem::Kind::Locks:
+                reader.fail(driver_node, "mechanism.driver",
+                            fmt::format("the linkage locks at crank angle {:.4g} deg (near joint {}): the crank cannot turn fully",
+                                        turn->crank_angle_deg, turn->joint));
+            case PlanarTurnProblem::Kind::Toggle:
+                reader.fail(driver_node, "mechanism.driver",
+                            fmt::format("the linkage reaches a toggle at crank angle {:.4g} deg near joint {} (its constraints' "
+                                        "conditioning falls to {:.3g}; at least {:g} is needed for the loads to be computed exactly)",
+                                        turn->crank_angle_deg, turn->joint, turn->margin, kPlanarToggleMargin));
+            case PlanarTurnProblem::Kind::Returns:
+                reader.fail(driver_node, "mechanism.driver",
+                            "after a full turn of the crank the linkage is in another assembly than the drawn one: it passes a "
+                            "toggle within the turn");
+        }
+    }
+}
+
 // A designed link's mass: required, positive, in [kMinMass, kMaxMass].
 double read_link_mass(const Reader& reader, const toml::table* t, std::string_view leaf) {
     const std::string key = full_key("mass", leaf);
@@ -650,10 +914,22 @@ Problem parse_problem(std::string_view toml_text, const std::string& source, con
     const toml::table root = parse_toml(toml_text, source);
     const Reader reader(source);
     const LinkageSchema& schema = read_linkage(reader, root);
-    reader.reject_unknown_keys(root, schema, &schema == &kFourBarSchema ? kSliderCrankSchema : kFourBarSchema);
+    reader.reject_unknown_keys(root, schema, &schema == &kSliderCrankSchema ? kFourBarSchema : kSliderCrankSchema);
 
     Problem problem;
     problem.mechanism.name = read_name(reader, root, fallback_name);
+    if (&schema == &kPlanarSchema) {
+        read_planar(reader, root, problem);
+        double longest = 0.0;  // the design's length scale: the longest designed link
+        const PlanarLinkage& l = problem.mechanism.planar();
+        for (const PlanarLink& link : l.links)
+            if (link.designed())
+                longest = std::max(longest, (l.points[static_cast<std::size_t>(link.points[1])].position -
+                                             l.points[static_cast<std::size_t>(link.points[0])].position).norm());
+        read_design(reader, root, design_size(problem.mechanism), longest, problem.design);
+        read_balancing(reader, root, problem.settings);
+        return problem;
+    }
     if (&schema == &kFourBarSchema) read_four_bar(reader, root, problem.mechanism);
     else read_slider_crank(reader, root, problem.mechanism);
     read_mass(reader, root, problem.mechanism);
@@ -701,7 +977,7 @@ Problem paper_problem() { return parse_problem(kPaperToml, "paper.toml (embedded
 
 bool is_paper_case(const Problem& p) {
     const Problem paper = paper_problem();
-    if (p.mechanism.is_four_bar()) return false;
+    if (p.mechanism.is_four_bar() || p.mechanism.is_planar()) return false;
     const SliderCrank &a = p.mechanism.slider_crank(), &b = paper.mechanism.slider_crank();
     return a.crank_length == b.crank_length && a.coupler_length == b.coupler_length && a.crank_pivot == b.crank_pivot &&
            a.slider_line_point == b.slider_line_point && a.slide_unit().isApprox(b.slide_unit(), 1e-15) &&

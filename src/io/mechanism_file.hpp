@@ -42,6 +42,15 @@
 //   [design]                             # z = [r1, xC1, yC1, r2, xC2, yC2, r3, xC3, yC3]: 9 numbers each;
 //                                        #   frames crank O -> B, coupler B -> C, rocker D -> C
 //
+// Any planar linkage (mechanism.linkage = "planar"; README "Any planar linkage"): [mechanism] has speed_rpm,
+// driver, ground, triangle_orientation_deg and the table [mechanism.points] (name = [x, y] at one pose);
+// [[link]] tables (name, points, mass), [[slide]] tables (block, along, line), [design] with 3 numbers per
+// link of two or more points, and [balancing].reference_length (two point names). Refused, one line each:
+// a point in no link and not on the ground, a name naming nothing or repeated, a one-point link that is no
+// block, a driver not pivoted at a ground point, mobility other than one, constraints redundant or
+// inconsistent at the pose, a block off its line, a line through coincident points, a lock or a toggle within
+// the turn (kPlanarToggleMargin), more than kMaxDesignedLinks designed or kMaxMovingBodies moving links.
+//
 // Integers are accepted wherever a number is expected; NaN and infinities never are.
 #include <cstddef>
 #include <filesystem>
