@@ -98,7 +98,7 @@ constexpr const char* kMaxOutputHelp =
 
 CommandLine parse_command_line(int argc, const char* const* argv) {
     CommandLine cl;
-    CLI::App app{"equibal: dimensionally consistent dynamic balancing of slider-crank mechanisms"};
+    CLI::App app{"equibal: dimensionally consistent dynamic balancing of planar linkages (slider-cranks, four-bars, any linkage drawn as points, links and slides)"};
     app.set_version_flag("--version", std::string("equibal ") + EQUIBAL_VERSION);
     app.require_subcommand(1);
     Builder b;
