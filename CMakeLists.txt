@@ -76,6 +76,7 @@ add_library(equibal_render
   src/render/plot/plot.cpp
   src/render/figures/figure.cpp
   src/render/figures/figures.cpp
+  src/render/figures/label_placement.cpp
   src/render/figures/pgfplots.cpp)
 target_include_directories(equibal_render INTERFACE src)
 target_link_libraries(equibal_render PUBLIC equibal_description PkgConfig::CAIRO_PANGO PRIVATE Threads::Threads)

@@ -155,9 +155,10 @@ TEST_CASE("solve prints Table 2, the objective, the peaks and the optimizer", "[
     };
     CHECK_THAT(line_starting("Variable"), Contains("lower") && Contains("upper") && Contains("z0") &&
                                               Contains("optimum") && Contains("units"));
-    CHECK_THAT(line_starting("r1 "), Contains("0.082151536086865") && Contains("(no effect: kept at z0)"));
-    CHECK_THAT(line_starting("xC1 "), Contains("-0.250000000000000") && !Contains("no effect"));
-    CHECK_THAT(line_starting("r2 "), Contains("0.630007166350541") && Contains("0.18906"));
+    // Nine significant digits, as Table 2 of the report: never more than 12 digits (issue 21).
+    CHECK_THAT(line_starting("r1 "), Contains(" 0.0821515361 ") && Contains("(no effect: kept at z0)"));
+    CHECK_THAT(line_starting("xC1 "), Contains(" -0.25 ") && !Contains("no effect"));
+    CHECK_THAT(line_starting("r2 "), Contains(" 0.630007166 ") && Contains(" 0.18906"));
     CHECK_THAT(line_starting("objective"), Contains("78.031 -> 3.34996"));
     CHECK_THAT(line_starting("  force x"), Contains("65.93 %"));
     CHECK_THAT(line_starting("  force y"), Contains("98.70 %"));

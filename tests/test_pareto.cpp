@@ -5,6 +5,7 @@
 // paper's case, examples/offset.toml and small made-up fronts.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <set>
 #include <string>
@@ -16,6 +17,7 @@
 #include "core/balance.hpp"
 #include "io/mechanism_file.hpp"
 #include "render/figures/figures.hpp"
+#include "render/figures/label_placement.hpp"
 #include "render/plot/handles.hpp"
 
 using namespace equibal;
@@ -86,6 +88,9 @@ void check_drawing(const std::vector<ParetoPoint>& front, const ParetoPoint& fil
                          printed(front[i].rms_torque_coefficient, largest5));
     };
     std::vector<int> label_of(front.size(), -1);
+    std::set<std::pair<std::string, std::string>> keys;
+    for (std::size_t i = 0; i < front.size(); ++i) keys.insert(key(i));
+    const bool every_point = keys.size() <= kMostLabels;
     for (std::size_t l = 0; l < d.labels.size(); ++l) {
         REQUIRE_FALSE(d.labels[l].points.empty());
         CHECK(d.labels[l].text.rfind(kNu + " = ", 0) == 0);
@@ -96,13 +101,25 @@ void check_drawing(const std::vector<ParetoPoint>& front, const ParetoPoint& fil
             CHECK(key(i) == key(d.labels[l].points.front()));
         }
     }
+    // Every optimum labelled when there are at most kMostLabels that print apart; otherwise a subset of
+    // that many at most, the two ends of the sweep and the file's optimum among them.
+    std::vector<std::size_t> labelled;
     for (std::size_t i = 0; i < front.size(); ++i) {
-        CHECK(label_of[i] >= 0);
+        if (every_point) CHECK(label_of[i] >= 0);
+        if (label_of[i] < 0) continue;
+        labelled.push_back(i);
         for (std::size_t k = i + 1; k < front.size(); ++k)
-            if (label_of[i] != label_of[k]) {
+            if (label_of[k] >= 0 && label_of[i] != label_of[k]) {
                 INFO("optima " << i << " and " << k);
                 CHECK(key(i) != key(k));
             }
+    }
+    if (!every_point) {
+        CHECK(d.labels.size() <= kMostLabels);
+        CHECK(d.labels.size() >= 3);
+        CHECK(label_of.front() >= 0);
+        CHECK(label_of.back() >= 0);
+        if (d.file_in_sweep) CHECK(label_of[d.file_index] >= 0);
     }
     // The file's optimum: ringed in the sweep when its nu is one of the sweep's, else its own point.
     std::optional<std::size_t> in_sweep;
@@ -202,4 +219,25 @@ TEST_CASE("pareto figure: optima share a label when both coefficients print alik
     const ParetoDrawing z = drawing_of(zeros, zeros[2]);
     check_drawing(zeros, zeros[2], z);
     CHECK(label_naming(z, 0).points == std::vector<std::size_t>{0, 1});
+}
+
+TEST_CASE("pareto figure: the four-bar's sweeps of 11, 101 and 1001 steps, round values of nu labelled beyond 12",
+          "[figures][pareto]") {
+    const Problem problem = io::read_problem((std::filesystem::path(EQUIBAL_SOURCE_DIR) / "examples" / "four_bar.toml").string());
+    const PreparedProblem prepared = prepare(problem);
+    for (const int steps : {11, 101, 1001}) {
+        INFO(steps << " steps");
+        const std::vector<ParetoPoint> front = pareto_front(prepared, steps);
+        const std::size_t file = static_cast<std::size_t>(steps / 2);  // nu = 0.5, the file's
+        REQUIRE(front[file].nu == Approx(0.5));
+        const ParetoDrawing d = drawing_of(front, front[file]);
+        check_drawing(front, front[file], d);
+        // Every optimum of this four-bar prints apart from the others: with 101 and 1001 steps, the labels
+        // are those of nu = 0, 0.1, ..., 1, as the 11 steps have them all.
+        REQUIRE(d.labels.size() == 11);
+        for (std::size_t k = 0; k < 11; ++k) {
+            REQUIRE(d.labels[k].points.size() == 1);
+            CHECK(front[d.labels[k].points.front()].nu == Approx(0.1 * static_cast<double>(k)).margin(1e-12));
+        }
+    }
 }

@@ -146,7 +146,8 @@ TEST_CASE("report content: what the paper's case's report says follows from its 
     REQUIRE(r.design_table.rows.size() == c.solution.design.size());
     for (std::size_t i = 0; i < c.solution.design.size(); ++i) {
         CHECK(r.design_table.rows[i].emphasis == c.solution.design[i].no_effect);
-        CHECK(r.design_table.rows[i].cells[4].pango().find(fixed(c.solution.balanced.z[i], 15)) != std::string::npos);
+        CHECK(r.design_table.rows[i].cells[4].pango().find(significant(c.solution.balanced.z[i], kDesignDigits).pango()) !=
+              std::string::npos);
     }
     REQUIRE(c.solution.design[0].no_effect);
     bool reason = false;
@@ -336,7 +337,7 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
     const test::ProgramRun text = folder.shell("pdftotext -layout r.pdf -");
     REQUIRE(text.exit_code == 0);
     for (std::size_t i = 0; i < c.solution.design.size(); ++i)
-        CHECK(text.out.find(fixed(c.solution.balanced.z[i], 15)) != std::string::npos);
+        CHECK(text.out.find(significant_parts(c.solution.balanced.z[i], kDesignDigits).mantissa) != std::string::npos);
     for (double reduction : {c.solution.summary.torque.peak_change.reduction(),
                              c.solution.summary.force_x.peak_change.reduction(),
                              c.solution.summary.force_y.peak_change.reduction()}) {
@@ -345,7 +346,7 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
         CHECK(std::regex_search(
             text.out, std::regex(std::regex_replace(number, std::regex(R"(\.)"), R"(\.)") + R"((\s|\xE2\x80\x89)?%)")));
     }
-    CHECK(text.out.find("0.590216198564465") != std::string::npos);  // the paper's column
+    CHECK(text.out.find("0.590216199") != std::string::npos);  // the paper's column, to Table 2's digits
 
     const test::ProgramRun outline = folder.shell("pdftohtml -xml -stdout -i -q r.pdf");
     REQUIRE(outline.exit_code == 0);

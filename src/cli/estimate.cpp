@@ -41,11 +41,17 @@ Estimate estimate_solve(int states, bool with_files) {
     return e;
 }
 
+// Each value of nu collapses Eq. 8 over the states and solves both designs' curves at every state: the
+// time is the states times the steps. Measured 2026-12-21 on examples/four_bar.toml (CPU time, user + sys;
+// the machine's load was 10 to 14, so wall times were 3 to 14 times longer): --states 100000 took 5.5 s at
+// 101 steps and 54 s at 1001; at 361 states 0.23 s and 0.38 s. The Pareto figure labels at most a dozen
+// optima, so it adds about a tenth of a millisecond a step; pareto.csv is 271 B a step, pareto.svg 390 B
+// and pareto.pdf 28 B a step over about 150 kB of figures.
 Estimate estimate_sweep(int states, int nu_steps) {
     Estimate e;
-    e.seconds = 0.3 + 2e-7 * static_cast<double>(states) * nu_steps + 5e-5 * states;
-    e.bytes = 300.0 * nu_steps + 150e3;
-    e.peak_bytes = 60e6 + 2e3 * states;
+    e.seconds = 0.3 + 5e-6 * states + nu_steps * (1e-4 + 5.4e-7 * static_cast<double>(states));
+    e.bytes = 150e3 + 690.0 * nu_steps;
+    e.peak_bytes = 55e6 + 900.0 * states;
     e.what = fmt::format("{} values of nu", nu_steps);
     return e;
 }

@@ -67,13 +67,15 @@ void print_written(const fs::path& folder, const std::vector<io::OutputFile>& fi
 // ---------------------------------------------------------------------------------------------------------
 // solve
 
-// The paper's Table 2: bounds, initial guess and optimum of every design variable, from the description.
+// The paper's Table 2: bounds, initial guess and optimum of every design variable, from the description,
+// to the report's digits.
 void print_design_table(const Solution& s) {
-    fmt::print("{:<9}{:>19}{:>19}{:>19}{:>19}  {}\n", "Variable", "lower", "upper", "z0", "optimum", "units");
+    auto value = [](double v) { return render::ascii(render::significant_text(v, render::kDesignDigits)); };
+    fmt::print("{:<9}{:>17}{:>17}{:>17}{:>17}  {}\n", "Variable", "lower", "upper", "z0", "optimum", "units");
     for (std::size_t i = 0; i < s.design.size(); ++i) {
         const DesignVariable& v = s.design[i];
-        fmt::print("{:<9}{:>19.15f}{:>19.15f}{:>19.15f}{:>19.15f}  [{}]{}\n", v.name, v.lower, v.upper, s.initial.z[i],
-                   s.balanced.z[i], v.unit, v.no_effect ? "  (no effect: kept at z0)" : "");
+        fmt::print("{:<9}{:>17}{:>17}{:>17}{:>17}  [{}]{}\n", v.name, value(v.lower), value(v.upper), value(s.initial.z[i]),
+                   value(s.balanced.z[i]), v.unit, v.no_effect ? "  (no effect: kept at z0)" : "");
     }
 }
 

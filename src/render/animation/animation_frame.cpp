@@ -1,7 +1,5 @@
 #include "animation_frame.hpp"
 
-#include "../plot/numbers.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -26,23 +24,9 @@ const string kVarphi(greek::kVarphi);
 const string kNu(greek::kNu);
 const string kNm = "N" + string(kThinSpace) + "m";
 
-// A number with a real minus sign.
-string number(double value, int decimals) {
-    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0"
-    string text = fmt::format("{:.{}f}", std::abs(value), decimals);
-    return value < 0 ? string(kMinus) + text : text;
-}
-
-// Enough decimals for three significant digits, none for large values.
-int decimals_for(double magnitude) {
-    if (magnitude >= 100) return 0;
-    if (magnitude >= 10) return 1;
-    return 2;
-}
-
 // A peak as the reports print it, with its relation: "= 134.6", or "≈ 0" when it is rounding (summary.hpp).
 string peak_text(const SeriesSummary& series, double peak) {
-    return series.rounding(peak) ? string("\u2248 0") : "= " + significant_text(peak, 4);
+    return series.rounding(peak) ? string("\u2248 0") : "= " + significant_markup(peak, 4);
 }
 
 // 1, 2 or 5 times a power of ten, the nearest at or below `value`.
@@ -53,11 +37,8 @@ double round_down_nice(double value) {
     return power;
 }
 
-// "500 N", "1 kN", "2.5 kN".
-string force_label(double newtons) {
-    if (newtons < 1000) return number(newtons, 0) + string(kThinSpace) + "N";
-    return number(newtons / 1000, std::fmod(newtons, 1000) == 0 ? 0 : 1) + string(kThinSpace) + "kN";
-}
+// A load as the frame prints it: three significant digits, a power of ten beyond 1e-3 ... 1e6, its unit.
+string load_text(double value, const string& unit) { return significant_markup(value, 3) + string(kThinSpace) + unit; }
 
 // The strip's panels: Fig. 3's, with short axis labels (the strip is short) and no legend or notes of their
 // own (the frame's legend names the designs).
@@ -100,6 +81,17 @@ FrameRenderer::FrameRenderer(const Solution& solution, const FrameSettings& sett
 }
 
 FrameRenderer::~FrameRenderer() = default;
+
+PixelBox FrameRenderer::pixel_box(double x, double y, const TextBox& box) const {
+    const double k = points_to_pixels_;
+    return {(x + box.left) * k, (y + box.top) * k, box.width * k, box.height * k};
+}
+
+std::vector<PixelBox> FrameRenderer::number_boxes() const {
+    std::vector<PixelBox> boxes = background_number_boxes_;
+    boxes.insert(boxes.end(), frame_number_boxes_.begin(), frame_number_boxes_.end());
+    return boxes;
+}
 
 void FrameRenderer::render_mechanism(int frame, std::uint32_t* pixels) {
     const Colour& b = kBackgroundColour;
@@ -147,7 +139,7 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
         title.h = HAlign::Centre;
         title.v = VAlign::Baseline;
         const string name = panel == kInitialPanel ? "Initial design <i>z</i>_{0}"
-                                                   : "Balanced design (" + kNu + " = " + number(s.nu, 2) + ")";
+                                                   : "Balanced design (" + kNu + " = " + significant_markup(s.nu, 3) + ")";
         draw_text(cr, name, centre, pt(scene_.title_band().bottom()) - 8, title);
         // The peaks of the summary, as the reports print them.
         auto peak = [panel](const SeriesSummary& q) { return panel == kInitialPanel ? q.initial.peak : q.balanced.peak; };
@@ -157,10 +149,13 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
         note.colour = kLinkageColour;
         note.h = HAlign::Centre;
         note.v = VAlign::Top;
-        draw_text(cr,
-                  "peak |<i>F</i>_{sh}| " + peak_text(s.summary.force, peak_force) + string(kThinSpace) + "N, peak |" + kTau +
-                      "_{sh}| " + peak_text(s.summary.torque, peak_torque) + string(kThinSpace) + kNm,
-                  centre, pt(scene_.title_band().bottom()) - 4, note);
+        const double note_y = pt(scene_.title_band().bottom()) - 4;
+        const TextBox peaks = draw_text(cr,
+                                        "peak |<i>F</i>_{sh}| " + peak_text(s.summary.force, peak_force) + string(kThinSpace) +
+                                            "N, peak |" + kTau + "_{sh}| " + peak_text(s.summary.torque, peak_torque) +
+                                            string(kThinSpace) + kNm,
+                                        centre, note_y, note);
+        background_number_boxes_.push_back(pixel_box(centre, note_y, peaks));
     }
     // A hairline between the panels.
     set_colour(cr, kGridColour);
@@ -182,9 +177,11 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
             double symbol_width;  // [pt]
             std::function<void(double x)> symbol;
             string label;
+            double label_width = 0;  // [pt], room kept for the label; 0: its own width
+            bool number = false;     // the label prints a load
         };
         std::vector<Item> items;
-        const double disc = pt(scene_.disc_radius(1.0));
+        const double disc = pt(scene_.disc_radius(scene_.heaviest_point_mass()));
         items.push_back({4 * disc + 3,
                          [&, disc](double x) {
                              set_colour(cr, kLinkageColour);
@@ -228,7 +225,14 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
                                  cairo_close_path(cr);
                                  cairo_fill(cr);
                              },
-                             "shaking force <i>F</i>_{sh} (" + force_label(newtons) + ")"});
+                             "shaking force <i>F</i>_{sh} (" + load_text(newtons, "N") + ")"});
+            // Room for the widest scale the label could print, so that nothing else in the legend moves
+            // with the unit of mass.
+            double widest = 0.0;
+            for (double sample : {500000.0, 5e-88, newtons})
+                widest = std::max(widest, measure_text(cr, "shaking force <i>F</i>_{sh} (" + load_text(sample, "N") + ")", text).width);
+            items.back().label_width = widest;
+            items.back().number = true;
         }
         const string pivot = s.points[static_cast<std::size_t>(scene_.pivot())].name;
         const double radius = pt(8 * u);
@@ -257,15 +261,20 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
         style.label_size = text.size;
         const Rect design_size = legend_size(cr, designs, true, style);
 
+        auto label_width = [&](const Item& item) {
+            return item.label_width > 0 ? item.label_width : measure_text(cr, item.label, text).width;
+        };
         double used = design_size.width;
-        for (const Item& item : items) used += item.symbol_width + 3 + measure_text(cr, item.label, text).width;
+        for (const Item& item : items) used += item.symbol_width + 3 + label_width(item);
         const double left = 10, right = pt(band.right()) - 10;
         const double gap = std::max(6.0, (right - left - used) / static_cast<double>(items.size()));
         double x = left;
         for (const Item& item : items) {
             item.symbol(x);
             x += item.symbol_width + 3;
-            x += draw_text(cr, item.label, x, y, text).width + gap;
+            const TextBox box = draw_text(cr, item.label, x, y, text);
+            if (item.number) background_number_boxes_.push_back(pixel_box(x, y, box));
+            x += label_width(item) + gap;
         }
         draw_legend(cr, designs, x - 4, y - 0.5 * design_size.height, true, style);
     }
@@ -286,12 +295,16 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
                        std::max(margins.bottom, m.bottom)};
         }
         strip_axes_.clear();
+        PlotRecorder recorder;  // where the axes set their powers of ten
         for (int c = 0; c < 3; ++c) strip_axes_.push_back(draw_plot(cr, plots[c], outer[c], PlotStyle{}, margins));
+        for (const DrawnPlot& drawn : recorder.plots())
+            for (const Rect& r : drawn.exponent_boxes) background_number_boxes_.push_back(pixel_box(r.x, r.y, {0, 0, r.width, r.height}));
     }
 }
 
 // The crank angle, each panel's current loads, the strip's cursor and current values.
 void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
+    frame_number_boxes_.clear();
     const double k = points_to_pixels_;
     auto pt = [k](double pixels) { return pixels / k; };
     const double angle = scene_.crank_angle_deg(frame);
@@ -303,7 +316,7 @@ void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
     big.h = HAlign::Right;
     draw_text(cr, kVarphi + " = ", centre, baseline, big);
     big.h = HAlign::Left;
-    draw_text(cr, number(angle, angle == std::round(angle) ? 0 : 1) + string(kDegree), centre, baseline, big);
+    draw_text(cr, fixed(angle, angle == std::round(angle) ? 0 : 1) + string(kDegree), centre, baseline, big);
 
     const string pivot = scene_.solution().points[static_cast<std::size_t>(scene_.pivot())].name;
     for (int panel : {kInitialPanel, kBalancedPanel}) {
@@ -313,12 +326,10 @@ void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
         text.size = kLabelSize;
         text.v = VAlign::Baseline;
         const double x = pt(box.x) + 10, y = pt(box.bottom()) - 6;
-        const double force = pose.force.norm();
-        draw_text(cr, "|<i>F</i>_{sh}| = " + number(force, 0) + string(kThinSpace) + "N", x, y - 11, text);
-        draw_text(cr,
-                  kTau + "_{" + pivot + "} = " + number(pose.moment, decimals_for(scene_.largest_moment())) +
-                      string(kThinSpace) + kNm,
-                  x, y, text);
+        const TextBox force = draw_text(cr, "|<i>F</i>_{sh}| = " + load_text(pose.force.norm(), "N"), x, y - 11, text);
+        const TextBox moment = draw_text(cr, kTau + "_{" + pivot + "} = " + load_text(pose.moment, kNm), x, y, text);
+        frame_number_boxes_.push_back(pixel_box(x, y - 11, force));
+        frame_number_boxes_.push_back(pixel_box(x, y, moment));
     }
 
     // The cursor through the strip at the current angle, a dot on each curve at its current value.

@@ -17,6 +17,7 @@
 #include "gl/shape_renderer.hpp"
 #include "../plot/handles.hpp"
 #include "../plot/plot.hpp"
+#include "../plot/text.hpp"
 
 namespace equibal::render {
 
@@ -51,7 +52,13 @@ public:
     // timing the two parts apart.
     void render_mechanism(int frame, std::uint32_t* pixels);
 
+    // Where the texts that print a load were set, in pixels: the background's (the peaks, the force
+    // arrow's scale, the strip's powers of ten) and the last rendered frame's. Nothing else in a frame
+    // changes with the unit of mass (issue 21).
+    std::vector<PixelBox> number_boxes() const;
+
 private:
+    PixelBox pixel_box(double x, double y, const TextBox& box) const;  // a text's box, points to pixels
     void draw_background_text(cairo_t* cr);
     void draw_frame_text(cairo_t* cr, int frame);
 
@@ -60,6 +67,7 @@ private:
     std::unique_ptr<gl::ShapeRenderer> shapes_;  // uses the context: declared after it, destroyed before
     double points_to_pixels_;  // the text's user space is points, as the figures'
     std::vector<render::Frame> strip_axes_;  // the strip's three panels, data to points
+    std::vector<PixelBox> background_number_boxes_, frame_number_boxes_;
 };
 
 }  // namespace equibal::render

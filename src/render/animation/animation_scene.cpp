@@ -155,7 +155,8 @@ DesignPose AnimationScene::pose(int panel, int frame) const {
 }
 
 float AnimationScene::disc_radius(double mass) const {
-    return static_cast<float>(4.5 * unit_ * std::sqrt(mass / std::max(heaviest_point_mass_, 1e-12)));
+    if (!(heaviest_point_mass_ > 0.0)) return 0.0f;
+    return static_cast<float>(4.5 * unit_ * std::sqrt(mass / heaviest_point_mass_));
 }
 
 gl::ShapeList AnimationScene::background_shapes() const {

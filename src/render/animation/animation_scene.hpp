@@ -80,8 +80,10 @@ public:
 
     DesignPose pose(int panel, int frame) const;
 
-    // The radius in pixels of a point mass's disc: area proportional to mass, the heaviest 9 units across.
+    // The radius in pixels of a point mass's disc: area proportional to mass, the heaviest 9 units across
+    // whatever the unit of mass (a massless point, such as a slider without mass, is no disc).
     float disc_radius(double mass) const;
+    double heaviest_point_mass() const { return heaviest_point_mass_; }  // over both designs [kg]
 
     // What does not move, drawn under every frame: the slide guide, the ground pivot, the crank's circle and
     // the centre of mass's locus, in both panels.

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <memory>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 
 #include "../plot/handles.hpp"
 #include "../plot/numbers.hpp"
 #include "../plot/text.hpp"
+#include "label_placement.hpp"
 
 namespace equibal::render {
 
@@ -31,26 +33,8 @@ constexpr double kPanelGap = 8.0;         // between the outer boxes of panels s
 constexpr double kLegendRowGap = 3.0;     // below a legend shared by a row of panels [pt]
 constexpr double kFigurePadding = 1.0;    // around everything, so no stroke is cut at the page's edge [pt]
 
-string number(double value, int decimals) {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, std::abs(value));
-    bool zero = true;
-    for (const char* c = buffer; *c != '\0'; ++c)
-        if (*c >= '1' && *c <= '9') zero = false;
-    return (value < 0 && !zero ? string(kMinus) : string()) + buffer;
-}
-
-// Three significant digits, at least, without an exponent: peaks of curves.
-string significant(double value) {
-    const double a = std::abs(value);
-    const int decimals = a == 0.0 ? 0 : std::clamp(2 - static_cast<int>(std::floor(std::log10(a))), 0, 6);
-    string text = number(value, decimals);
-    if (text.find('.') != string::npos) {  // 0.250 -> 0.25, 2.0 -> 2
-        while (text.back() == '0') text.pop_back();
-        if (text.back() == '.') text.pop_back();
-    }
-    return text;
-}
+// Lengths, nu and their like: three significant digits (numbers.hpp), a power of ten beyond 1e-3 ... 1e6.
+string significant(double value) { return significant_markup(value, 3); }
 
 // The change of a peak (from the summary), on two short lines so that the note fits a corner of a narrow
 // panel: "peak reduced" / "by 35.20 %", "peak increased" (in bold: balancing made it worse) / "by 12.01 %",
@@ -540,6 +524,7 @@ Plot fig3_panel(const Solution& s, int component) {
     Plot plot;
     plot.x = crank_angle_axis();
     plot.y.label = c.axis_label;
+    plot.y.any_magnitude = true;
     for (const DesignLook& look : designs_of(s))
         plot.series.push_back(curve(s.crank_angle_deg, shaking_component(*look.design, component), look));
     plot.notes = change_note(shaking_summary(s, component));
@@ -578,7 +563,7 @@ struct PoseAt {
 PoseAt pose_at(const Solution& s, const FigureOptions& options) {
     const int j = pose_index(s, options.pose_deg);
     return {j, pose_of(s, j), static_cast<int>(s.links.size()),
-            kVarphi + " = " + number(s.crank_angle_deg[static_cast<std::size_t>(j)], 0) + kDeg};
+            kVarphi + " = " + fixed(s.crank_angle_deg[static_cast<std::size_t>(j)], 0) + kDeg};
 }
 
 // Fig. 3: three panels in a row under one legend, and each panel alone for subfigures.
@@ -601,6 +586,7 @@ std::vector<Figure> motor_torque_figures(const Solution& s, const Layout& layout
     Plot p;
     p.x = crank_angle_axis();
     p.y.label = "Motor torque " + kTauSym + "_{m} [" + kNm + "]";
+    p.y.any_magnitude = true;
     for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, look.design->motor_torque, look));
     p.notes = change_note(s.summary.motor_torque);
     figures.push_back(single_panel("motor_torque", "Driving torque of the motor, initial and balanced", narrow,
@@ -616,6 +602,7 @@ std::vector<Figure> shaking_force_polar_figures(const Solution& s, const Layout&
     Plot p;
     p.x.label = "Shaking force <i>F</i>_{sh,<i>x</i>} [N]";
     p.y.label = "Shaking force <i>F</i>_{sh,<i>y</i>} [N]";
+    p.x.any_magnitude = p.y.any_magnitude = true;
     p.equal_scale = true;
     for (const DesignLook& look : designs_of(s)) {
         Series c = curve(shaking_component(*look.design, 1), shaking_component(*look.design, 2), look);
@@ -690,6 +677,7 @@ std::vector<Figure> joint_loads_figures(const Solution& s, const Layout& layout)
         p.x = crank_angle_axis();
         const string where = joint.kind == "prismatic" ? "slide " + joint.name : "joint " + joint.name;
         p.y.label = "Load at " + where + " [N]";
+        p.y.any_magnitude = true;
         p.y.include_zero = true;
         for (const DesignLook& look : designs_of(s))
             p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
@@ -814,7 +802,8 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
     p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
     p.overlay = [=](cairo_t* cr, const Frame& f) {
         label_joints(cr, f, pose, style);
-        const double radius_per_sqrt_kg = 3.0 / std::sqrt(std::max(heaviest, 1e-12));  // the heaviest: 6 pt across
+        // The heaviest 6 pt across, whatever the unit of mass (masses are > 0, a massless slider's disc is a dot).
+        const double radius_per_sqrt_mass = heaviest > 0.0 ? 3.0 / std::sqrt(heaviest) : 0.0;
         for (const DesignLook& look : looks) {
             const DesignSolution& d = *look.design;
             // Triangles, one per designed link, then the discs.
@@ -833,7 +822,7 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
             }
             for (const PointMassTrack& t : d.point_masses) {
                 const Vector2d& q = t.positions[static_cast<std::size_t>(j_pose)];
-                const double r = radius_per_sqrt_kg * std::sqrt(t.mass);
+                const double r = radius_per_sqrt_mass * std::sqrt(t.mass);
                 cairo_new_sub_path(cr);
                 cairo_arc(cr, f.px(q.x()), f.py(q.y()), r, 0, 2 * std::numbers::pi);
                 set_colour(cr, look.filled ? look.colour : kBackgroundColour);
@@ -912,17 +901,14 @@ std::vector<std::vector<std::size_t>> coinciding_groups(const std::vector<Pareto
     for (const ParetoPoint& q : front)
         largest4 = std::max(largest4, std::abs(q.rms_force_coefficient)),
         largest5 = std::max(largest5, std::abs(q.rms_torque_coefficient));
-    std::vector<std::pair<string, string>> keys;
-    for (const ParetoPoint& q : front)
-        keys.emplace_back(printed_coefficient(q.rms_force_coefficient, largest4),
-                          printed_coefficient(q.rms_torque_coefficient, largest5));
+    std::map<std::pair<string, string>, std::size_t> group_of;  // printed coefficients -> index in `groups`
     std::vector<std::vector<std::size_t>> groups;
-    std::vector<bool> taken(front.size(), false);
     for (std::size_t i = 0; i < front.size(); ++i) {
-        if (taken[i]) continue;
-        groups.push_back({});
-        for (std::size_t k = i; k < front.size(); ++k)
-            if (!taken[k] && keys[k] == keys[i]) groups.back().push_back(k), taken[k] = true;
+        const auto [it, added] = group_of.try_emplace({printed_coefficient(front[i].rms_force_coefficient, largest4),
+                                                       printed_coefficient(front[i].rms_torque_coefficient, largest5)},
+                                                      groups.size());
+        if (added) groups.emplace_back();
+        groups[it->second].push_back(i);
     }
     return groups;
 }
@@ -939,211 +925,6 @@ string group_label(const std::vector<ParetoPoint>& front, const std::vector<std:
         a = b + 1;
     }
     return text;
-}
-
-bool overlap(const Rect& a, const Rect& b, double gap) {
-    return a.x < b.right() + gap && b.x < a.right() + gap && a.y < b.bottom() + gap && b.y < a.bottom() + gap;
-}
-
-bool inside(const Rect& inner, const Rect& outer, double pad) {
-    return inner.x >= outer.x + pad && inner.right() <= outer.right() - pad && inner.y >= outer.y + pad &&
-           inner.bottom() <= outer.bottom() - pad;
-}
-
-struct Segment {
-    double x0, y0, x1, y1;
-};
-
-// Whether the segment crosses the rectangle (Liang-Barsky clipping).
-bool crosses(const Segment& s, const Rect& r) {
-    double t0 = 0.0, t1 = 1.0;
-    const double dx = s.x1 - s.x0, dy = s.y1 - s.y0;
-    const double p[4] = {-dx, dx, -dy, dy};
-    const double q[4] = {s.x0 - r.x, r.right() - s.x0, s.y0 - r.y, r.bottom() - s.y0};
-    for (int k = 0; k < 4; ++k) {
-        if (p[k] == 0.0) {
-            if (q[k] < 0.0) return false;
-        } else {
-            const double t = q[k] / p[k];
-            if (p[k] < 0.0) t0 = std::max(t0, t);
-            else t1 = std::min(t1, t);
-        }
-    }
-    return t0 <= t1;
-}
-
-bool segments_cross(const Segment& a, const Segment& b) {
-    auto side = [](double ax, double ay, double bx, double by, double cx, double cy) {
-        return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-    };
-    const double d1 = side(a.x0, a.y0, a.x1, a.y1, b.x0, b.y0), d2 = side(a.x0, a.y0, a.x1, a.y1, b.x1, b.y1);
-    const double d3 = side(b.x0, b.y0, b.x1, b.y1, a.x0, a.y0), d4 = side(b.x0, b.y0, b.x1, b.y1, a.x1, a.y1);
-    return d1 * d2 < 0.0 && d3 * d4 < 0.0;
-}
-
-// The point of `r` nearest to (x, y): where a leader line ends.
-std::pair<double, double> nearest_on(const Rect& r, double x, double y) {
-    return {std::clamp(x, r.x, r.right()), std::clamp(y, r.y, r.bottom())};
-}
-
-struct LabelSpot {
-    Rect box;
-    bool leader;
-};
-
-// Places each label (its size in `sizes`, its point at `anchors` with a marker of half-size `radius`) inside
-// `axes`, clear of every marker box, of the other labels and their leader lines, and off the curve where it
-// can. First each label beside its point (right, left, above, below, the diagonals), taken only where
-// nothing is in the way. Labels of points too close together for that are then set as a column beside
-// the group, in the points' order from the top so that their leader lines do not cross, at the nearest
-// place where the whole column is clear. A label that fits neither goes to the free place nearest its
-// point, with a leader.
-std::vector<LabelSpot> place_labels(const std::vector<std::pair<double, double>>& anchors,
-                                    const std::vector<std::pair<double, double>>& sizes, double radius,
-                                    const std::vector<Rect>& markers, const std::vector<Segment>& curve,
-                                    const Rect& axes) {
-    constexpr double kGap = 1.0;     // between a label and anything else [pt]
-    constexpr double kBeside = 2.0;  // between a label beside its point and the marker [pt]
-    constexpr double kNear = 8.0;    // markers this close to a point overlap its own: its leader may leave them
-    std::vector<LabelSpot> spots(anchors.size());
-    std::vector<bool> done(anchors.size(), false);
-    std::vector<Rect> placed;
-    std::vector<Segment> leaders;
-    auto leader_of = [&](std::size_t i, const Rect& box) {
-        const auto [ex, ey] = nearest_on(box, anchors[i].first, anchors[i].second);
-        return Segment{anchors[i].first, anchors[i].second, ex, ey};
-    };
-    // What a label at `box` (with a leader or not) would be in the way of, or have in its way.
-    auto conflicts_of = [&](std::size_t i, const Rect& box, bool leader) {
-        int n = inside(box, axes, 1.0) ? 0 : 1;
-        for (const Rect& m : markers) n += overlap(box, m, kGap);
-        for (const Rect& other : placed) n += overlap(box, other, kGap);
-        for (const Segment& l : leaders) n += crosses(l, box);
-        if (leader) {
-            const Segment line = leader_of(i, box);
-            for (const Rect& other : placed) n += crosses(line, other);
-            for (const Segment& l : leaders) n += segments_cross(line, l);
-            for (const Rect& m : markers) {
-                const double mx = m.x + 0.5 * m.width, my = m.y + 0.5 * m.height;
-                if (std::hypot(mx - anchors[i].first, my - anchors[i].second) > kNear) n += crosses(line, m);
-            }
-        }
-        return n;
-    };
-    auto on_curve = [&](const Rect& box) {
-        for (const Segment& c : curve)
-            if (crosses(c, box)) return true;
-        return false;
-    };
-    auto take = [&](std::size_t i, const Rect& box, bool leader) {
-        spots[i] = {box, leader};
-        done[i] = true;
-        placed.push_back(box);
-        if (leader) leaders.push_back(leader_of(i, box));
-    };
-
-    // From the top of the page down.
-    std::vector<std::size_t> order(anchors.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return anchors[a].second < anchors[b].second - 0.5; });
-
-    // 1. Beside the point, where nothing is in the way and it is off the curve, and where no other point
-    //    is so close that the label could be taken for its.
-    for (const std::size_t i : order) {
-        const auto [ax, ay] = anchors[i];
-        const auto [w, h] = sizes[i];
-        bool crowded = false;
-        for (std::size_t k = 0; k < anchors.size(); ++k)
-            crowded = crowded || (k != i && std::hypot(anchors[k].first - ax, anchors[k].second - ay) < 0.8 * h);
-        if (crowded) continue;
-        const double r = radius + kBeside, d = 0.7 * r;
-        const Rect beside[] = {{ax + r, ay - 0.5 * h, w, h},     {ax - r - w, ay - 0.5 * h, w, h},
-                               {ax - 0.5 * w, ay - r - h, w, h}, {ax - 0.5 * w, ay + r, w, h},
-                               {ax + d, ay - d - h, w, h},       {ax + d, ay + d, w, h},
-                               {ax - d - w, ay - d - h, w, h},   {ax - d - w, ay + d, w, h}};
-        for (const Rect& box : beside) {
-            if (conflicts_of(i, box, false) == 0 && !on_curve(box)) {
-                take(i, box, false);
-                break;
-            }
-        }
-    }
-
-    // 2. The rest in columns: runs of labels (top down) whose points are close together.
-    std::vector<std::vector<std::size_t>> runs;
-    for (const std::size_t i : order) {
-        if (done[i]) continue;
-        if (!runs.empty()) {
-            const std::size_t last = runs.back().back();
-            if (std::hypot(anchors[i].first - anchors[last].first, anchors[i].second - anchors[last].second) < 20.0) {
-                runs.back().push_back(i);
-                continue;
-            }
-        }
-        runs.push_back({i});
-    }
-    for (const std::vector<std::size_t>& run : runs) {
-        double row = 0.0, widest = 0.0, mean_y = 0.0, left = axes.right(), right = axes.x;
-        for (std::size_t i : run) {
-            row = std::max(row, sizes[i].second);
-            widest = std::max(widest, sizes[i].first);
-            mean_y += anchors[i].second / static_cast<double>(run.size());
-            left = std::min(left, anchors[i].first), right = std::max(right, anchors[i].first);
-        }
-        row += 1.0;  // a point between rows, so that a leader ends on its own label only
-        const double height = row * static_cast<double>(run.size());
-        double best_cost = std::numeric_limits<double>::infinity();
-        std::vector<Rect> best;
-        for (const int side : {1, -1}) {
-            for (double dx = radius + 6.0; dx < axes.width; dx += 4.0) {
-                // Labels flush against the column's inner edge: left-aligned on the right, right-aligned on the left.
-                const double edge = side > 0 ? right + dx : left - dx;
-                if (side > 0 ? edge + widest > axes.right() : edge - widest < axes.x) break;
-                for (double top = axes.y; top + height <= axes.bottom(); top += 0.5 * row) {
-                    std::vector<Rect> boxes;
-                    double cost = 0.0;
-                    for (std::size_t j = 0; j < run.size(); ++j) {
-                        const double w = sizes[run[j]].first, y = top + row * static_cast<double>(j);
-                        boxes.push_back({side > 0 ? edge : edge - w, y, w, sizes[run[j]].second});
-                        const Segment l = leader_of(run[j], boxes.back());
-                        cost += std::hypot(l.x1 - l.x0, l.y1 - l.y0);
-                    }
-                    cost += std::abs(top + 0.5 * height - mean_y) * 0.25 + (side > 0 ? 0.0 : 5.0);
-                    if (cost >= best_cost) continue;
-                    bool clear = true;
-                    for (std::size_t j = 0; j < run.size() && clear; ++j) {
-                        clear = conflicts_of(run[j], boxes[j], true) == 0 && !on_curve(boxes[j]);
-                        const Segment line = leader_of(run[j], boxes[j]);
-                        for (std::size_t k = 0; k < run.size() && clear; ++k)
-                            if (k != j) clear = !crosses(line, boxes[k]) && !segments_cross(line, leader_of(run[k], boxes[k]));
-                    }
-                    if (clear) best_cost = cost, best = boxes;
-                }
-            }
-        }
-        if (!best.empty())
-            for (std::size_t j = 0; j < run.size(); ++j) take(run[j], best[j], true);
-    }
-
-    // 3. Anything left: the free place nearest its point (fewest conflicts if none is free), with a leader.
-    for (const std::size_t i : order) {
-        if (done[i]) continue;
-        const auto [ax, ay] = anchors[i];
-        const auto [w, h] = sizes[i];
-        std::pair<int, double> best_score{std::numeric_limits<int>::max(), 0.0};
-        Rect best{ax + radius + kBeside, ay - 0.5 * h, w, h};
-        for (double y = axes.y; y + h <= axes.bottom(); y += 0.5 * h)
-            for (double x = axes.x; x + w <= axes.right(); x += 2.0) {
-                const Rect box{x, y, w, h};
-                const Segment l = leader_of(i, box);
-                const std::pair<int, double> score{conflicts_of(i, box, true) + (on_curve(box) ? 1 : 0),
-                                                   std::hypot(l.x1 - l.x0, l.y1 - l.y0)};
-                if (score < best_score) best_score = score, best = box;
-            }
-        take(i, best, true);
-    }
-    return spots;
 }
 
 }  // namespace
@@ -1219,24 +1000,41 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, const ParetoPoint& f
         for (std::size_t i = 1; i < front.size(); ++i)
             curve.push_back({f.px(front[i - 1].rms_force_coefficient), f.py(front[i - 1].rms_torque_coefficient),
                              f.px(front[i].rms_force_coefficient), f.py(front[i].rms_torque_coefficient)});
+        // Each group's point; a readable subset of them labelled when there are many: the file's point and
+        // the two ends of the sweep, then round values of nu.
+        std::vector<std::pair<double, double>> anchors;
+        for (const std::vector<std::size_t>& g : groups)
+            anchors.emplace_back(f.px(front[g.front()].rms_force_coefficient), f.py(front[g.front()].rms_torque_coefficient));
+        auto group_of = [&](std::size_t point) {
+            for (std::size_t k = 0; k < groups.size(); ++k)
+                if (std::find(groups[k].begin(), groups[k].end(), point) != groups[k].end()) return k;
+            return std::size_t{0};
+        };
+        std::vector<std::size_t> priority;
+        if (file_index) priority.push_back(group_of(*file_index));
+        for (std::size_t end : {std::size_t{0}, front.size() - 1})
+            if (const std::size_t k = group_of(end); std::find(priority.begin(), priority.end(), k) == priority.end())
+                priority.push_back(k);
+        std::vector<double> nus;
+        for (const std::vector<std::size_t>& g : groups) nus.push_back(front[g.front()].nu);
+        const std::vector<std::size_t> labelled = readable_subset(nus, priority);
         std::vector<string> labels;
-        std::vector<std::pair<double, double>> anchors, sizes;
+        std::vector<std::pair<double, double>> sizes;
         std::vector<TextBox> boxes;
-        for (const std::vector<std::size_t>& g : groups) {
-            labels.push_back(group_label(front, g));
-            const ParetoPoint& q = front[g.front()];
-            anchors.emplace_back(f.px(q.rms_force_coefficient), f.py(q.rms_torque_coefficient));
+        for (std::size_t k : labelled) {
+            labels.push_back(group_label(front, groups[k]));
             boxes.push_back(measure_text(cr, labels.back(), text));
             sizes.emplace_back(boxes.back().width, boxes.back().height);
         }
         // The ring is larger than the points: labels of its point keep clear of it like of any marker.
-        const std::vector<LabelSpot> spots = place_labels(anchors, sizes, 0.5 * 3.0 * 1.2 + 0.4, markers, curve, f.box);
+        const std::vector<LabelSpot> spots =
+            place_labels(anchors, labelled, sizes, 0.5 * 3.0 * 1.2 + 0.4, markers, curve, f.box);
         if (drawn) *drawn = ParetoDrawing{f, markers, {}, file_index.has_value(), file_index.value_or(0), mine.label};
-        for (std::size_t k = 0; k < groups.size(); ++k) {
-            const LabelSpot& s = spots[k];
+        for (std::size_t l = 0; l < labelled.size(); ++l) {
+            const LabelSpot& s = spots[l];
             if (s.leader) {
                 // From the marker's edge, so that the line does not cross the point it names.
-                const auto [ax, ay] = anchors[k];
+                const auto [ax, ay] = anchors[labelled[l]];
                 const auto [ex, ey] = nearest_on(s.box, ax, ay);
                 const double length = std::hypot(ex - ax, ey - ay), start = std::min(2.5, 0.5 * length);
                 set_colour(cr, kLinkageColour);
@@ -1246,8 +1044,8 @@ Figure pareto_figure(const std::vector<ParetoPoint>& front, const ParetoPoint& f
                 cairo_line_to(cr, ex, ey);
                 cairo_stroke(cr);
             }
-            draw_text(cr, labels[k], s.box.x - boxes[k].left, s.box.y - boxes[k].top, text);
-            if (drawn) drawn->labels.push_back({labels[k], groups[k], s.box, s.leader});
+            draw_text(cr, labels[l], s.box.x - boxes[l].left, s.box.y - boxes[l].top, text);
+            if (drawn) drawn->labels.push_back({labels[l], groups[labelled[l]], s.box, s.leader});
         }
     };
     return single_panel("pareto", "Force-moment trade-off of the balancing (Eq. 8 for nu from 0 to 1)", width,

@@ -40,7 +40,9 @@ SignificantParts significant_parts(double value, int digits) {
     if (magnitude >= 1e-3 && magnitude < 1e6) {
         // %g turns to an exponent once the integer part has more digits than the precision: keep them all.
         const int integer_digits = static_cast<int>(std::floor(std::log10(magnitude))) + 1;
-        return {with_minus_sign(fmt::format("{:.{}g}", value, std::max(digits, integer_digits))), 0};
+        const std::string plain = fmt::format("{:.{}g}", value, std::max(digits, integer_digits));
+        // Rounding up to 1e6 (999999.7) or, below 1e-3, still in %g's exponent range: as a power of ten.
+        if (plain.find('e') == std::string::npos) return {with_minus_sign(plain), 0};
     }
     int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
     std::string m = fmt::format("{:.{}g}", value / std::pow(10.0, exponent), std::max(digits - 4, 2));
@@ -54,6 +56,13 @@ SignificantParts significant_parts(double value, int digits) {
 std::string significant_text(double value, int digits) {
     const SignificantParts p = significant_parts(value, digits);
     return p.exponent == 0 ? p.mantissa : p.mantissa + "e" + with_minus_sign(std::to_string(p.exponent));
+}
+
+std::string power_of_ten_markup(int exponent) { return "\u00D710^{" + with_minus_sign(std::to_string(exponent)) + "}"; }
+
+std::string significant_markup(double value, int digits) {
+    const SignificantParts p = significant_parts(value, digits);
+    return p.exponent == 0 ? p.mantissa : p.mantissa + power_of_ten_markup(p.exponent);
 }
 
 std::string unsigned_percent(double percent) { return truncated_percent(percent) + std::string(kThinSpace) + "%"; }

@@ -26,8 +26,16 @@ struct SignificantParts {
     int exponent = 0;  // 0: no power of ten
 };
 SignificantParts significant_parts(double value, int digits = 6);
+// The design variables' digits (Table 2 and `equibal solve`'s table): nine significant, so that no
+// number has more than 12 digits (at most three zeros after the point before them, a power of ten beyond).
+inline constexpr int kDesignDigits = 9;
+
 // As plain text: "134.602", "1.99e−13".
 std::string significant_text(double value, int digits = 6);
+// As the text layer's markup (text.hpp), for the figures and the animation: "134.602", "1.99×10^{−13}".
+std::string significant_markup(double value, int digits = 6);
+// "×10^{−13}" (markup): the power of ten of significant_markup and of an axis's exponent.
+std::string power_of_ten_markup(int exponent);
 
 // "65.93 %" (thin space): the magnitude, truncated to two decimals.
 std::string unsigned_percent(double percent);

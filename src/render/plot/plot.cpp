@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "numbers.hpp"
 #include "text.hpp"
 
 namespace equibal::render {
@@ -64,6 +65,15 @@ void finish_labels(Ticks& t) {
     for (double v : t.values) largest = std::max(largest, std::abs(v));
     t.exponent = 0;
     if (largest >= 1e5 || (largest > 0.0 && largest < 1e-3)) t.exponent = static_cast<int>(std::floor(std::log10(largest)));
+    t.decimals = decimals_for(t.step / std::pow(10.0, t.exponent));
+}
+
+// An axis of any magnitude (AxisSpec::any_magnitude): labels 1 to 999 times 10^(3k). The nudge keeps a
+// largest tick of 1000 (or 0.999999999999 of it, after a unit of mass of 1e-3) on the same side.
+void engineering_labels(Ticks& t) {
+    double largest = 0.0;
+    for (double v : t.values) largest = std::max(largest, std::abs(v));
+    t.exponent = largest > 0.0 ? 3 * static_cast<int>(std::floor((std::log10(largest) + 1e-9) / 3.0)) : 0;
     t.decimals = decimals_for(t.step / std::pow(10.0, t.exponent));
 }
 
@@ -175,13 +185,18 @@ void data_range(const Plot& plot, bool along_x, double& lo, double& hi) {
     if (axis.include_zero) lo = std::min(lo, 0.0), hi = std::max(hi, 0.0);
 }
 
+Ticks labelled_for(const AxisSpec& axis, Ticks t) {
+    if (axis.any_magnitude) engineering_labels(t);
+    return t;
+}
+
 Ticks axis_ticks(const AxisSpec& axis, double lo, double hi, double length, double spacing, bool tight) {
     if (axis.fixed) {
-        if (axis.step > 0) return fixed_ticks(axis.min, axis.max, axis.step);
-        return nice_ticks_within(axis.min, axis.max, std::clamp(static_cast<int>(length / spacing), 2, 8));
+        if (axis.step > 0) return labelled_for(axis, fixed_ticks(axis.min, axis.max, axis.step));
+        return labelled_for(axis, nice_ticks_within(axis.min, axis.max, std::clamp(static_cast<int>(length / spacing), 2, 8)));
     }
     const int target = std::clamp(static_cast<int>(length / spacing), 2, 8);
-    return tight ? nice_ticks_within(lo, hi, target) : nice_ticks(lo, hi, target);
+    return labelled_for(axis, tight ? nice_ticks_within(lo, hi, target) : nice_ticks(lo, hi, target));
 }
 
 double widest_label(cairo_t* cr, const Ticks& t, double size) {
@@ -192,11 +207,6 @@ double widest_label(cairo_t* cr, const Ticks& t, double size) {
     return width;
 }
 
-std::string exponent_label(int exponent) {
-    std::string e = std::to_string(exponent);
-    if (exponent < 0) e = std::string(kMinus) + std::to_string(-exponent);
-    return "\u00D710^{" + e + "}";
-}
 
 // The layout of `plot` in `outer` with `headroom` above the data (fraction of the data range).
 Layout lay_out(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle& style, const Margins& fixed,
@@ -231,7 +241,7 @@ Layout lay_out(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle
     const double height_guess = outer.height - m.bottom - std::max(panel_height, tick_height) - legend_row;
     Ticks y_ticks = axis_ticks(plot.y, y_lo, y_hi, height_guess, kYTickSpacing, plot.equal_scale);
     // Above the axes: the panel label or the exponent, clear of the top tick label's upper half.
-    const double above = std::max(panel_height, y_ticks.exponent != 0 ? tick_height : 0.0);
+    const double above = std::max(panel_height, y_ticks.exponent != 0 || plot.y.any_magnitude ? tick_height : 0.0);
     m.top = fixed.top >= 0 ? fixed.top : legend_row + (above > 0 ? above + 0.5 * tick_height + 1.0 : 0.5 * tick_height + 1.0);
 
     // Horizontal margins: the y tick labels' width, then the x ticks across what is left.
@@ -244,7 +254,11 @@ Layout lay_out(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle
         m.right = fixed.right;
     } else {
         const double last = x_ticks.values.empty() ? 0.0 : measure_text(cr, tick_label(x_ticks.values.back(), x_ticks), tick_style).width;
-        m.right = std::max(0.5 * last + 1.0, x_ticks.exponent != 0 ? measure_text(cr, exponent_label(x_ticks.exponent), tick_style).width + 2.0 : 2.0);
+        // An axis of any magnitude keeps room for the widest power of ten it could print (two digits and a minus).
+        const double exponent_width =
+            std::max(x_ticks.exponent != 0 ? measure_text(cr, power_of_ten_markup(x_ticks.exponent), tick_style).width : 0.0,
+                     plot.x.any_magnitude ? measure_text(cr, power_of_ten_markup(-88), tick_style).width : 0.0);
+        m.right = std::max(0.5 * last + 1.0, exponent_width > 0.0 ? exponent_width + 2.0 : 2.0);
     }
 
     Frame& f = L.frame;
@@ -255,8 +269,8 @@ Layout lay_out(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle
         const double x_half = 0.5 * f.box.width / scale, y_half = 0.5 * f.box.height / scale;
         const double xc = 0.5 * (x_lo + x_hi), yc = 0.5 * (y_lo + y_hi);
         x_lo = xc - x_half, x_hi = xc + x_half, y_lo = yc - y_half, y_hi = yc + y_half;
-        x_ticks = nice_ticks_within(x_lo, x_hi, std::clamp(static_cast<int>(f.box.width / kXTickSpacing), 2, 8));
-        y_ticks = nice_ticks_within(y_lo, y_hi, std::clamp(static_cast<int>(f.box.height / kYTickSpacing), 2, 8));
+        x_ticks = labelled_for(plot.x, nice_ticks_within(x_lo, x_hi, std::clamp(static_cast<int>(f.box.width / kXTickSpacing), 2, 8)));
+        y_ticks = labelled_for(plot.y, nice_ticks_within(y_lo, y_hi, std::clamp(static_cast<int>(f.box.height / kYTickSpacing), 2, 8)));
         // Keep the ranges themselves (not the ticks') so the scales stay equal.
         x_ticks.lo = x_lo, x_ticks.hi = x_hi, y_ticks.lo = y_lo, y_ticks.hi = y_hi;
     }
@@ -345,7 +359,8 @@ void draw_box_background(cairo_t* cr, const Rect& r, bool framed) {
     cairo_new_path(cr);
 }
 
-void draw_axes(cairo_t* cr, const Plot& plot, const Layout& L, const Rect& outer, const PlotStyle& style) {
+// Returns where the powers of ten were set.
+std::vector<Rect> draw_axes(cairo_t* cr, const Plot& plot, const Layout& L, const Rect& outer, const PlotStyle& style) {
     const Frame& f = L.frame;
     TextStyle tick_style;
     tick_style.size = style.tick_label_size;
@@ -380,18 +395,16 @@ void draw_axes(cairo_t* cr, const Plot& plot, const Layout& L, const Rect& outer
     for (double v : L.y_ticks.values) draw_text(cr, tick_label(v, L.y_ticks), f.box.x - kTickLength - kTickLabelGap, f.py(v), tick_style);
 
     // Exponents: at the top of the y axis, at the right end of the x axis.
-    if (L.y_ticks.exponent != 0) {
+    std::vector<Rect> exponent_boxes;
+    auto exponent = [&](int power, double x, double y, HAlign h, VAlign v) {
         TextStyle e = tick_style;
-        e.h = HAlign::Left;
-        e.v = VAlign::Bottom;
-        draw_text(cr, exponent_label(L.y_ticks.exponent), f.box.x, f.box.y - 1.0, e);
-    }
-    if (L.x_ticks.exponent != 0) {
-        TextStyle e = tick_style;
-        e.h = HAlign::Right;
-        e.v = VAlign::Top;
-        draw_text(cr, exponent_label(L.x_ticks.exponent), f.box.right(), tick_bottom, e);
-    }
+        e.h = h;
+        e.v = v;
+        const TextBox b = draw_text(cr, power_of_ten_markup(power), x, y, e);
+        exponent_boxes.push_back({x + b.left, y + b.top, b.width, b.height});
+    };
+    if (L.y_ticks.exponent != 0) exponent(L.y_ticks.exponent, f.box.x, f.box.y - 1.0, HAlign::Left, VAlign::Bottom);
+    if (L.x_ticks.exponent != 0) exponent(L.x_ticks.exponent, f.box.right(), tick_bottom, HAlign::Right, VAlign::Top);
 
     TextStyle label_style;
     label_style.size = style.label_size;
@@ -413,6 +426,7 @@ void draw_axes(cairo_t* cr, const Plot& plot, const Layout& L, const Rect& outer
         const double tick_half = 0.5 * measure_text(cr, "0", tick_style).height;
         draw_text(cr, plot.panel_label, outer.x, f.box.y - tick_half - 1.0, panel);
     }
+    return exponent_boxes;
 }
 
 }  // namespace
@@ -684,7 +698,8 @@ Frame draw_plot(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyl
     }
     cairo_restore(cr);
 
-    draw_axes(cr, plot, L, outer, style);
+    const std::vector<Rect> exponent_boxes = draw_axes(cr, plot, L, outer, style);
+    if (drawn != nullptr) drawn->exponent_boxes = exponent_boxes;
     if (L.has_legend && plot.legend_above) {
         draw_legend(cr, legend_entries(plot.series), L.legend.x, L.legend.y, true, style, false);
     } else if (L.has_legend) {

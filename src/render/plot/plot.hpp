@@ -61,6 +61,11 @@ struct AxisSpec {
     bool fixed = false;
     double step = 0;          // > 0 with a fixed range: ticks every step
     bool include_zero = false; // the automatic range reaches zero
+    // A quantity in a unit of mass (a force, a torque): its magnitude is anything. Its ticks then print
+    // 1 to 999 times a power of ten that is a multiple of 3, and the layout keeps room for that power
+    // whether it shows or not, so that a linkage and the same one with every mass times 1000^k draw the
+    // same figure but for the power of ten (issue 21).
+    bool any_magnitude = false;
 };
 
 // A map from data to the page, as draw_plot laid the panel out.
@@ -141,6 +146,7 @@ struct DrawnPlot {
     Frame frame;
     Rect outer;                      // the rectangle the plot filled, labels included
     Ticks x_ticks, y_ticks;          // the ticks it drew (values, label format, exponent)
+    std::vector<Rect> exponent_boxes;  // where the axes' powers of ten are set (none without one)
     std::string panel_label, x_label, y_label;
     double panel_label_bottom = 0;   // [pt] the panel label's bottom edge (its left edge is outer.x)
     std::vector<DrawnSeries> series;

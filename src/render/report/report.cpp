@@ -85,6 +85,18 @@ string minus_sign(string s) {
 // Numbers of inputs as they were given: up to ten significant digits, no trailing zeros.
 string input_number(double v) { return minus_sign(fmt::format("{:.10g}", v == 0.0 ? 0.0 : v)); }
 
+Rich power_of_ten(const string& mantissa, int exponent) {
+    return Rich().math(M::row({M::mn(mantissa), M::mo("x"), M::sup(M::mn("10"), M::mn(std::to_string(exponent)))}));
+}
+
+// An input as input_number prints it, with a power of ten set as one (a mass of 1.64e-15 kg).
+Rich input_value(double v) {
+    const string text = fmt::format("{:.10g}", v == 0.0 ? 0.0 : v);
+    const auto e = text.find('e');
+    if (e == string::npos) return Rich().number(minus_sign(text));
+    return power_of_ten(minus_sign(text.substr(0, e)), std::stoi(text.substr(e + 1)));
+}
+
 string unit_text(const string& unit) {
     if (unit == "1") return "\u2013";
     if (unit == "N m") return "N\u2009m";
@@ -220,15 +232,21 @@ Table parameter_table(const Solution& s) {
     t.header = {Rich("Symbol"), Rich("Quantity"), Rich("Value"), Rich("Unit")};
     t.align = "llrl";
     for (const Parameter& p : s.parameters) {
-        string value;
+        // One number, or a point "(0.3, 0)" set as one number unless a coordinate needs a power of ten.
+        Rich value;
+        const bool plain = std::none_of(p.values.begin(), p.values.end(),
+                                        [](double v) { return input_number(v).find('e') != string::npos; });
         if (p.values.size() == 1) {
-            value = input_number(p.values[0]);
+            value = input_value(p.values[0]);
+        } else if (plain) {
+            string point = "(";
+            for (std::size_t i = 0; i < p.values.size(); ++i) point += (i ? ", " : "") + input_number(p.values[i]);
+            value.number(point + ")");
         } else {
-            value = "(";
-            for (std::size_t i = 0; i < p.values.size(); ++i) value += (i ? ", " : "") + input_number(p.values[i]);
-            value += ")";
+            value.number("(");
+            for (std::size_t i = 0; i < p.values.size(); ++i) value.append(input_value(p.values[i])).number(i + 1 < p.values.size() ? ", " : ")");
         }
-        t.rows.push_back(row_of({Rich().math(parameter_symbol(p.symbol)), Rich(p.description), Rich().number(value),
+        t.rows.push_back(row_of({Rich().math(parameter_symbol(p.symbol)), Rich(p.description), std::move(value),
                                  Rich(unit_text(p.unit))}));
     }
     return t;
@@ -482,13 +500,12 @@ Table design_table(const Solution& s, bool paper_case) {
     const std::vector<double>& z = s.balanced.z;
     for (std::size_t i = 0; i < s.design.size(); ++i) {
         const DesignVariable& v = s.design[i];
-        Rich optimum;
-        optimum.number(fixed(z[i], 15));
+        Rich optimum = significant(z[i], kDesignDigits);
         if (v.no_effect) optimum.text("\u2009*");
-        std::vector<Rich> cells = {Rich().math(variable_symbol(v.name)), Rich().number(fixed(v.lower, 15)),
-                                   Rich().number(fixed(v.upper, 15)), Rich().number(fixed(z0[i], 15)), optimum};
+        std::vector<Rich> cells = {Rich().math(variable_symbol(v.name)), significant(v.lower, kDesignDigits),
+                                   significant(v.upper, kDesignDigits), significant(z0[i], kDesignDigits), optimum};
         if (paper_case)
-            cells.push_back(Rich().number(i < paper.optimum.size() ? minus_sign(string(paper.optimum[i])) : ""));
+            cells.push_back(i < paper.optimum.size() ? significant(std::stod(string(paper.optimum[i])), kDesignDigits) : Rich());
         cells.push_back(bracket_unit(v.unit));
         t.rows.push_back(row_of(std::move(cells), v.no_effect));
     }
@@ -1041,7 +1058,7 @@ Table optimizer_table(const Solution& s) {
 Rich significant(double value, int digits) {
     const SignificantParts p = significant_parts(value, digits);
     if (p.exponent == 0) return Rich().number(p.mantissa);
-    return Rich().math(M::row({M::mn(p.mantissa), M::mo("x"), M::sup(M::mn("10"), M::mn(std::to_string(p.exponent)))}));
+    return power_of_ten(p.mantissa, p.exponent);
 }
 
 Rich joint_loads_caption(const Solution& s) {
