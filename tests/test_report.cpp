@@ -146,7 +146,11 @@ TEST_CASE("report content: what the paper's case's report says follows from its 
     REQUIRE(r.design_table.rows.size() == c.solution.design.size());
     for (std::size_t i = 0; i < c.solution.design.size(); ++i) {
         CHECK(r.design_table.rows[i].emphasis == c.solution.design[i].no_effect);
-        CHECK(r.design_table.rows[i].cells[4].pango().find(significant(c.solution.balanced.z[i], kDesignDigits).pango()) !=
+        // Nine significant digits, or "≈ 0" within 1e-9 of the variable's range from zero (rounding).
+        const DesignVariable& v = c.solution.design[i];
+        const double z = c.solution.balanced.z[i];
+        const bool rounding = z != 0.0 && std::abs(z) <= 1e-9 * (v.upper - v.lower);
+        CHECK(r.design_table.rows[i].cells[4].pango().find(rounding ? std::string("\u2248") : significant(z, kDesignDigits).pango()) !=
               std::string::npos);
     }
     REQUIRE(c.solution.design[0].no_effect);
@@ -337,7 +341,8 @@ TEST_CASE("report.pdf: A4 pages, every font embedded, Table 2 and the reductions
     const test::ProgramRun text = folder.shell("pdftotext -layout r.pdf -");
     REQUIRE(text.exit_code == 0);
     for (std::size_t i = 0; i < c.solution.design.size(); ++i)
-        CHECK(text.out.find(significant_parts(c.solution.balanced.z[i], kDesignDigits).mantissa) != std::string::npos);
+        if (std::abs(c.solution.balanced.z[i]) > 1e-9)  // not rounding, which prints as "≈ 0"
+            CHECK(text.out.find(significant_parts(c.solution.balanced.z[i], kDesignDigits).mantissa) != std::string::npos);
     for (double reduction : {c.solution.summary.torque.peak_change.reduction(),
                              c.solution.summary.force_x.peak_change.reduction(),
                              c.solution.summary.force_y.peak_change.reduction()}) {

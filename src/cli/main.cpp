@@ -70,10 +70,14 @@ void print_written(const fs::path& folder, const std::vector<io::OutputFile>& fi
 // The paper's Table 2: bounds, initial guess and optimum of every design variable, from the description,
 // to the report's digits.
 void print_design_table(const Solution& s) {
-    auto value = [](double v) { return render::ascii(render::significant_text(v, render::kDesignDigits)); };
     fmt::print("{:<9}{:>17}{:>17}{:>17}{:>17}  {}\n", "Variable", "lower", "upper", "z0", "optimum", "units");
     for (std::size_t i = 0; i < s.design.size(); ++i) {
         const DesignVariable& v = s.design[i];
+        // As the report's Table 2: a value within rounding of zero (1e-9 of the variable's range) as "~0".
+        auto value = [&v](double x) {
+            if (x != 0.0 && std::abs(x) <= kRoundingFraction * (v.upper - v.lower)) return std::string("~0");
+            return render::ascii(render::significant_text(x, render::kDesignDigits));
+        };
         fmt::print("{:<9}{:>17}{:>17}{:>17}{:>17}  [{}]{}\n", v.name, value(v.lower), value(v.upper), value(s.initial.z[i]),
                    value(s.balanced.z[i]), v.unit, v.no_effect ? "  (no effect: kept at z0)" : "");
     }

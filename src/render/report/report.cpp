@@ -498,12 +498,18 @@ Table design_table(const Solution& s, bool paper_case) {
     t.align += "l";
     const std::vector<double>& z0 = s.initial.z;
     const std::vector<double>& z = s.balanced.z;
+    bool rounding = false;
     for (std::size_t i = 0; i < s.design.size(); ++i) {
         const DesignVariable& v = s.design[i];
-        Rich optimum = significant(z[i], kDesignDigits);
+        // A value within rounding of zero (the solver's, 1e-16 m) as "≈ 0": its digits say nothing.
+        auto value = [&](double x) {
+            if (x == 0.0 || std::abs(x) > kRoundingFraction * (v.upper - v.lower)) return significant(x, kDesignDigits);
+            rounding = true;
+            return approx_zero();
+        };
+        Rich optimum = value(z[i]);
         if (v.no_effect) optimum.text("\u2009*");
-        std::vector<Rich> cells = {Rich().math(variable_symbol(v.name)), significant(v.lower, kDesignDigits),
-                                   significant(v.upper, kDesignDigits), significant(z0[i], kDesignDigits), optimum};
+        std::vector<Rich> cells = {Rich().math(variable_symbol(v.name)), value(v.lower), value(v.upper), value(z0[i]), optimum};
         if (paper_case)
             cells.push_back(i < paper.optimum.size() ? significant(std::stod(string(paper.optimum[i])), kDesignDigits) : Rich());
         cells.push_back(bracket_unit(v.unit));
@@ -527,6 +533,12 @@ Table design_table(const Solution& s, bool paper_case) {
     }
     for (const DesignVariable& v : s.design)
         if (v.no_effect) t.notes.push_back(Rich("* ").append(no_effect_reason(s, v)));
+    if (rounding)
+        t.notes.push_back(Rich()
+                              .append(approx_zero())
+                              .text(": zero to rounding, at most ")
+                              .math(M::sup(M::mn("10"), M::mn("\u22129")))
+                              .text(" of the variable's range from zero."));
     if (s.optimizer.flat_directions > 0)
         t.notes.push_back(Rich("Not unique: the objective is flat along " +
                                std::to_string(s.optimizer.flat_directions) +
