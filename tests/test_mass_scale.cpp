@@ -218,24 +218,28 @@ TEST_CASE("animation frames: the same pixels at any unit of mass but for the loa
     EQUIBAL_REQUIRE_GL(gl::Backend::automatic);
     FrameSettings settings;
     settings.width = 640, settings.height = 360;
-    auto picture = [&](FrameRenderer& renderer, int frame) {
-        Picture p;
-        p.width = settings.width, p.height = settings.height;
-        p.pixels.resize(static_cast<std::size_t>(p.width * p.height));
-        renderer.render(frame, p.pixels.data());
-        for (std::uint32_t& v : p.pixels) v &= 0xFFFFFFu;
-        for (const PixelBox& b : renderer.number_boxes()) p.number_boxes.push_back({b.x, b.y, b.width, b.height});
-        return p;
+    // One renderer at a time: its GL context is current on this thread until the next one is made.
+    auto pictures = [&](double scale) {
+        FrameRenderer renderer(solution_at(scale), settings);
+        std::vector<Picture> frames;
+        for (int frame : {0, 30}) {
+            Picture& p = frames.emplace_back();
+            p.width = settings.width, p.height = settings.height;
+            p.pixels.resize(static_cast<std::size_t>(p.width * p.height));
+            renderer.render(frame, p.pixels.data());
+            for (std::uint32_t& v : p.pixels) v &= 0xFFFFFFu;
+            for (const PixelBox& b : renderer.number_boxes()) p.number_boxes.push_back({b.x, b.y, b.width, b.height});
+        }
+        return frames;
     };
-    FrameRenderer reference(solution_at(1.0), settings);
+    const std::vector<Picture> reference = pictures(1.0);
     for (double scale : kMassScales) {
         if (scale == 1.0) continue;
-        FrameRenderer renderer(solution_at(scale), settings);
-        for (int frame : {0, 30}) {
-            INFO("masses x " << scale << ", frame " << frame);
-            const Picture a = picture(reference, frame), b = picture(renderer, frame);
-            CHECK(b.number_boxes.size() >= 4);  // the peaks, the force's scale, the frame's two loads
-            CHECK(differing_pixels(a, b) == 0);
+        const std::vector<Picture> frames = pictures(scale);
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+            INFO("masses x " << scale << ", frame " << (k == 0 ? 0 : 30));
+            CHECK(frames[k].number_boxes.size() >= 4);  // the peaks, the force's scale, the frame's two loads
+            CHECK(differing_pixels(reference[k], frames[k]) == 0);
         }
     }
 }

@@ -6,7 +6,6 @@
 #include <numbers>
 #include <stdexcept>
 
-#include <fmt/format.h>
 
 #include "../figures/figures.hpp"
 #include "../plot/numbers.hpp"
