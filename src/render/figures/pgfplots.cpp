@@ -25,6 +25,14 @@ std::string tex_number(double value, int decimals) {
     return s.find_first_not_of("-0.") == std::string::npos ? std::string(1, '0') : s;  // no "-0.000"
 }
 
+// A value in the data's units (ticks, the axes' ranges): ten significant digits, in pgfplots' e-notation
+// beyond, so that a load of 1e-13 N or 1e21 N keeps its digits (issue 21).
+std::string data_number(double value) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.10g", value == 0.0 ? 0.0 : value);
+    return buffer;
+}
+
 // TeX's big points: the figures' points are PostScript's (1/72 in); TeX's pt is 1/72.27 in.
 std::string pt(double value) { return tex_number(value, 3) + "bp"; }
 
@@ -80,7 +88,7 @@ std::string list(const std::vector<double>& values) {
     std::string out;
     for (double v : values) {
         if (!out.empty()) out += ',';
-        out += tex_number(v, 9);
+        out += data_number(v);
     }
     return out;
 }
@@ -166,13 +174,13 @@ std::string fig3_tex(const Solution& solution, const SizePreset& preset) {
         tex += "% (" + std::string(1, static_cast<char>('a' + k)) + ")\n";
         tex += "\\begin{axis}[equibal axis, at={" + at(f.box.x, f.box.bottom()) + "}, width=" + pt(f.box.width) +
                ", height=" + pt(f.box.height) + ",\n";
-        tex += "  xmin=" + tex_number(f.x0, 9) + ", xmax=" + tex_number(f.x1, 9) + ", ymin=" + tex_number(f.y0, 9) +
-               ", ymax=" + tex_number(f.y1, 9) + ",\n";
+        tex += "  xmin=" + data_number(f.x0) + ", xmax=" + data_number(f.x1) + ", ymin=" + data_number(f.y0) +
+               ", ymax=" + data_number(f.y1) + ",\n";
         tex += "  xtick={" + list(p.x_ticks.values) + "}, xticklabels={" + tick_labels(p.x_ticks) + "},\n";
         tex += "  ytick={" + list(p.y_ticks.values) + "}, yticklabels={" + tick_labels(p.y_ticks) + "}]\n";
         if (f.y0 < 0.0 && f.y1 > 0.0)  // the zero line, a little darker than the grid, as a reference
             tex += "\\draw[line width=" + pt(kGridLineWidth) + ", color={rgb,1:red,0.6;green,0.6;blue,0.6}] (axis cs:" +
-                   tex_number(f.x0, 9) + ",0) -- (axis cs:" + tex_number(f.x1, 9) + ",0);\n";
+                   data_number(f.x0) + ",0) -- (axis cs:" + data_number(f.x1) + ",0);\n";
         for (const DrawnSeries& s : p.series) {
             const std::string suffix = s.label == "initial" ? "_initial" : "_balanced";
             tex += "\\addplot[color=" + colour_of(s.colour) + ", " + dash_pattern(s.dash) + "] table[y=" + words.column +
