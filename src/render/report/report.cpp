@@ -92,6 +92,18 @@ string count_in_words(std::size_t n) {
 
 string input_number(double v) { return minus_sign(fmt::format("{:.10g}", v == 0.0 ? 0.0 : v)); }
 
+Rich power_of_ten(const string& mantissa, int exponent) {
+    return Rich().math(M::row({M::mn(mantissa), M::mo("x"), M::sup(M::mn("10"), M::mn(std::to_string(exponent)))}));
+}
+
+// An input as input_number prints it, with a power of ten set as one (a mass of 1.64e-15 kg).
+Rich input_value(double v) {
+    const string text = fmt::format("{:.10g}", v == 0.0 ? 0.0 : v);
+    const auto e = text.find('e');
+    if (e == string::npos) return Rich().number(minus_sign(text));
+    return power_of_ten(minus_sign(text.substr(0, e)), std::stoi(text.substr(e + 1)));
+}
+
 string unit_text(const string& unit) {
     if (unit == "1") return "\u2013";
     if (unit == "N m") return "N\u2009m";
@@ -227,15 +239,21 @@ Table parameter_table(const Solution& s) {
     t.header = {Rich("Symbol"), Rich("Quantity"), Rich("Value"), Rich("Unit")};
     t.align = "llrl";
     for (const Parameter& p : s.parameters) {
-        string value;
+        // One number, or a point "(0.3, 0)" set as one number unless a coordinate needs a power of ten.
+        Rich value;
+        const bool plain = std::none_of(p.values.begin(), p.values.end(),
+                                        [](double v) { return input_number(v).find('e') != string::npos; });
         if (p.values.size() == 1) {
-            value = input_number(p.values[0]);
+            value = input_value(p.values[0]);
+        } else if (plain) {
+            string point = "(";
+            for (std::size_t i = 0; i < p.values.size(); ++i) point += (i ? ", " : "") + input_number(p.values[i]);
+            value.number(point + ")");
         } else {
-            value = "(";
-            for (std::size_t i = 0; i < p.values.size(); ++i) value += (i ? ", " : "") + input_number(p.values[i]);
-            value += ")";
+            value.number("(");
+            for (std::size_t i = 0; i < p.values.size(); ++i) value.append(input_value(p.values[i])).number(i + 1 < p.values.size() ? ", " : ")");
         }
-        t.rows.push_back(row_of({Rich().math(parameter_symbol(p.symbol)), Rich(p.description), Rich().number(value),
+        t.rows.push_back(row_of({Rich().math(parameter_symbol(p.symbol)), Rich(p.description), std::move(value),
                                  Rich(unit_text(p.unit))}));
     }
     return t;
@@ -487,15 +505,20 @@ Table design_table(const Solution& s, bool paper_case) {
     t.align += "l";
     const std::vector<double>& z0 = s.initial.z;
     const std::vector<double>& z = s.balanced.z;
+    bool rounding = false;
     for (std::size_t i = 0; i < s.design.size(); ++i) {
         const DesignVariable& v = s.design[i];
-        Rich optimum;
-        optimum.number(fixed(z[i], 15));
+        // A value within rounding of zero (the solver's, 1e-16 m) as "≈ 0": its digits say nothing.
+        auto value = [&](double x) {
+            if (x == 0.0 || std::abs(x) > kRoundingFraction * (v.upper - v.lower)) return significant(x, kDesignDigits);
+            rounding = true;
+            return approx_zero();
+        };
+        Rich optimum = value(z[i]);
         if (v.no_effect) optimum.text("\u2009*");
-        std::vector<Rich> cells = {Rich().math(variable_symbol(v.name)), Rich().number(fixed(v.lower, 15)),
-                                   Rich().number(fixed(v.upper, 15)), Rich().number(fixed(z0[i], 15)), optimum};
+        std::vector<Rich> cells = {Rich().math(variable_symbol(v.name)), value(v.lower), value(v.upper), value(z0[i]), optimum};
         if (paper_case)
-            cells.push_back(Rich().number(i < paper.optimum.size() ? minus_sign(string(paper.optimum[i])) : ""));
+            cells.push_back(i < paper.optimum.size() ? significant(std::stod(string(paper.optimum[i])), kDesignDigits) : Rich());
         cells.push_back(bracket_unit(v.unit));
         t.rows.push_back(row_of(std::move(cells), v.no_effect));
     }
@@ -517,6 +540,12 @@ Table design_table(const Solution& s, bool paper_case) {
     }
     for (const DesignVariable& v : s.design)
         if (v.no_effect) t.notes.push_back(Rich("* ").append(no_effect_reason(s, v)));
+    if (rounding)
+        t.notes.push_back(Rich()
+                              .append(approx_zero())
+                              .text(": zero to rounding, at most ")
+                              .math(M::sup(M::mn("10"), M::mn("\u22129")))
+                              .text(" of the variable's range from zero."));
     if (s.optimizer.flat_directions > 0)
         t.notes.push_back(Rich("Not unique: the objective is flat along " +
                                std::to_string(s.optimizer.flat_directions) +
@@ -1048,7 +1077,7 @@ Table optimizer_table(const Solution& s) {
 Rich significant(double value, int digits) {
     const SignificantParts p = significant_parts(value, digits);
     if (p.exponent == 0) return Rich().number(p.mantissa);
-    return Rich().math(M::row({M::mn(p.mantissa), M::mo("x"), M::sup(M::mn("10"), M::mn(std::to_string(p.exponent)))}));
+    return power_of_ten(p.mantissa, p.exponent);
 }
 
 Rich joint_loads_caption(const Solution& s) {
