@@ -62,7 +62,8 @@ add_library(equibal_io
   src/io/mechanism_file.cpp
   src/io/messages.cpp
   src/io/output_transaction.cpp
-  src/io/results.cpp)
+  src/io/results.cpp
+  src/io/toml_nesting.cpp)
 target_include_directories(equibal_io PRIVATE ${CMAKE_BINARY_DIR}/generated INTERFACE src)
 target_link_libraries(equibal_io PUBLIC equibal_description
                                  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
@@ -154,7 +155,7 @@ include(Catch)
 # so each of its test cases starts in milliseconds and `ctest -L core` is the fast subset (README).
 # equibal-tests: everything else (figures, animation, reports, the command line end to end).
 set(EQUIBAL_CORE_TEST_NAMES kinematics dynamics equimomental objective optimize global io robust_io
-                            robust_optimize solution summary four_bar_reference four_bar)
+                            robust_optimize solution summary four_bar_reference four_bar toml_nesting)
 list(TRANSFORM EQUIBAL_CORE_TEST_NAMES PREPEND ${CMAKE_SOURCE_DIR}/tests/test_ OUTPUT_VARIABLE EQUIBAL_CORE_TEST_SOURCES)
 list(TRANSFORM EQUIBAL_CORE_TEST_SOURCES APPEND .cpp)
 file(GLOB EQUIBAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
@@ -168,6 +169,10 @@ target_link_libraries(equibal-tests PRIVATE equibal_core equibal_io equibal_rend
 add_dependencies(equibal-tests equibal)
 add_executable(equibal-core-tests ${EQUIBAL_CORE_TEST_SOURCES})
 target_link_libraries(equibal-core-tests PRIVATE equibal_core equibal_io Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt)
+# The nesting scan's test reads the tree toml++ builds: toml++ as a shared library (which equibal_io links
+# in), as io compiles it; without the precompiled header, whose flags are the other tests'.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/test_toml_nesting.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "TOML_HEADER_ONLY=0;TOML_SHARED_LIB=1" SKIP_PRECOMPILE_HEADERS ON)
 # -pthread, as Cairo's and Pango's pkg-config flags give equibal-tests: the precompiled header is shared only
 # between targets compiled with the same flags.
 target_compile_options(equibal-core-tests PRIVATE -pthread)

@@ -20,6 +20,7 @@
 
 #include "io/paper_toml.hpp"
 #include "messages.hpp"
+#include "toml_nesting.hpp"
 
 namespace equibal::io {
 
@@ -585,6 +586,11 @@ void read_balancing(const Reader& reader, const toml::table& root, Settings& set
 }
 
 toml::table parse_toml(std::string_view text, const std::string& source) {
+    // toml++ recurses once per level of the tree it builds: bound the depth before it sees the text.
+    if (const TomlNesting nesting = toml_nesting(text); nesting.depth > kMaxTomlNesting)
+        throw InputError(fmt::format("{}:{}: nested more than {} levels deep (tables, dotted keys, arrays or inline "
+                                     "tables inside each other; a mechanism file needs 3)",
+                                     escaped_path(source), nesting.line, kMaxTomlNesting));
     try {
         return toml::parse(text, source);
     } catch (const toml::parse_error& e) {

@@ -4,6 +4,7 @@ set(EQUIBAL_FUZZ_SOURCES
   fuzz_mechanism_file.cpp
   ${CMAKE_SOURCE_DIR}/src/io/mechanism_file.cpp
   ${CMAKE_SOURCE_DIR}/src/io/messages.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/toml_nesting.cpp
   ${CMAKE_SOURCE_DIR}/src/core/mechanism.cpp
   ${CMAKE_SOURCE_DIR}/src/core/solution.cpp
   ${CMAKE_SOURCE_DIR}/src/core/summary.cpp
