@@ -359,6 +359,29 @@ TEST_CASE("a four-bar whose crank cannot turn, or that passes near its toggle, i
         CHECK(refusal(text).find('\n') == std::string::npos);
 }
 
+TEST_CASE("a change point whose lengths are not exact in binary is called one, and a near toggle is not",
+          "[four-bar][io]") {
+    using Catch::Matchers::Contains;
+    // Issue 21: l0 + l1 = 0.7999999999999999 and l2 + l3 = 0.8 as doubles: "within 1.4e-16 of its toggle".
+    CHECK_THAT(refusal(four_bar_file(0.7, 0.1, 0.5, 0.3)), Contains("change-point"));
+    // The same linkage with l3 a little longer turns, |D - B| up to l0 + l1 = 0.8 and l2 + l3 = 0.8 + d: a
+    // margin of d / (0.8 + d), accepted from kToggleMargin = 1e-6 on and called near its toggle below it,
+    // down to margins a hundred times the doubles' rounding (8 ulps of the lengths' sum, about 4e-15).
+    CHECK(refusal(four_bar_file(0.7, 0.1, 0.5, 0.3 + 2e-6)) == "accepted");
+    for (const double d : {5e-7, 1e-10, 1e-13}) {
+        INFO("l3 = 0.3 + " << d);
+        const std::string message = refusal(four_bar_file(0.7, 0.1, 0.5, 0.3 + d));
+        CHECK_THAT(message, Contains("toggle") && Contains("mechanism.rocker_length"));
+        CHECK(message.find("change-point") == std::string::npos);
+    }
+    // Within rounding of the change point from either side, and at its other end (|l0 - l1| = |l2 - l3|).
+    CHECK_THAT(refusal(four_bar_file(0.7, 0.1, 0.5, 0.3 + 1e-16)), Contains("change-point"));
+    CHECK_THAT(refusal(four_bar_file(0.7, 0.1, 0.5, 0.3 - 1e-16)), Contains("change-point"));
+    CHECK_THAT(refusal(four_bar_file(0.3, 0.1, 0.7, 0.5)), Contains("change-point"));
+    // A hair beyond rounding on the other side: no link turns.
+    CHECK_THAT(refusal(four_bar_file(0.7, 0.1, 0.5, 0.3 - 1e-13)), Contains("non-Grashof"));
+}
+
 TEST_CASE("a four-bar's description names its own links and words: no slider, no slide", "[four-bar][solution]") {
     const Problem problem = problem_of(cases()[0]);
     const equibal::PreparedProblem prepared = equibal::prepare(problem);

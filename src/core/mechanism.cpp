@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace equibal {
@@ -38,11 +39,18 @@ namespace {
 struct Ranges {
     double reach_low, reach_high;  // |l0 - l1|, l0 + l1
     double close_low, close_high;  // |l2 - l3|, l2 + l3
+    // How far apart two ends may be and still be one value to rounding: each length is a decimal of the
+    // file held to half an ulp, l0 = |D - O| loses an ulp of the pivots' coordinates, and each end is one
+    // sum or difference more. Eight ulps of everything that enters them covers all of that (issue 21: l0 =
+    // 0.7, l1 = 0.1, l2 = 0.5, l3 = 0.3 gave l0 + l1 one ulp below l2 + l3 and passed for a crank that turns).
+    double rounding;
 };
 Ranges ranges_of(const FourBar& f) {
     const double l0 = f.ground_length();
+    const double scale = f.crank_pivot.cwiseAbs().sum() + f.rocker_pivot.cwiseAbs().sum() + l0 + f.crank_length +
+                         f.coupler_length + f.rocker_length;
     return {std::abs(l0 - f.crank_length), l0 + f.crank_length, std::abs(f.coupler_length - f.rocker_length),
-            f.coupler_length + f.rocker_length};
+            f.coupler_length + f.rocker_length, 8.0 * std::numeric_limits<double>::epsilon() * scale};
 }
 
 }  // namespace
@@ -54,14 +62,15 @@ double toggle_margin(const FourBar& f) {
 
 FourBarMobility mobility(const FourBar& f) {
     const Ranges r = ranges_of(f);
-    if (r.reach_low > r.close_low && r.reach_high < r.close_high) return FourBarMobility::CrankTurns;
-    // Grashof's sum s + l against p + q, to the lengths' rounding.
+    if (r.reach_low > r.close_low + r.rounding && r.reach_high < r.close_high - r.rounding)
+        return FourBarMobility::CrankTurns;
+    // Grashof's sum s + l against p + q, to the same rounding. An end of |D - B|'s range that meets an end of
+    // the dyad's to rounding is a sum of two lengths equal to the sum of the other two, and then s + l = p + q.
     double lengths[] = {f.ground_length(), f.crank_length, f.coupler_length, f.rocker_length};
     std::sort(std::begin(lengths), std::end(lengths));
     const double s_plus_l = lengths[0] + lengths[3], p_plus_q = lengths[1] + lengths[2];
-    const double rounding = 1e-12 * s_plus_l;
-    if (s_plus_l > p_plus_q + rounding) return FourBarMobility::NonGrashof;
-    if (s_plus_l >= p_plus_q - rounding) return FourBarMobility::ChangePoint;
+    if (s_plus_l > p_plus_q + r.rounding) return FourBarMobility::NonGrashof;
+    if (s_plus_l >= p_plus_q - r.rounding) return FourBarMobility::ChangePoint;
     return FourBarMobility::CrankRocks;
 }
 
