@@ -116,6 +116,8 @@ TEST_CASE("figures: every figure of the issue, at its preset's physical size", "
     std::vector<std::string> names;
     for (const Figure& f : figures) names.push_back(f.name);
     CHECK(names == kNames);
+    // The names the output folder is checked against before any solve (issue 21) are these.
+    CHECK(std::vector<std::string>(kSolutionFigureNames.begin(), kSolutionFigureNames.end()) == kNames);
 
     for (const SizePreset& preset : kSizePresets) {
         INFO("preset " << preset.name);
@@ -161,6 +163,17 @@ TEST_CASE("figures: identical bytes run after run and on one or two threads", "[
     const std::vector<RenderedFile> again = render_all(solution_figures(paper_solution()), {}, 300, "equibal test", 2);
     REQUIRE(one.size() == 3 * kNames.size());
     REQUIRE(two.size() == one.size());
+    // file_names() lists them in render_all's order, for every choice of formats.
+    for (const Formats formats : {Formats{}, Formats{true, false, false}, Formats{false, true, true}}) {
+        std::vector<std::string> rendered;
+        for (std::size_t i = 0; i < one.size(); ++i) {
+            const std::string extension = one[i].name.substr(one[i].name.rfind('.') + 1);
+            if ((extension == "pdf" && formats.pdf) || (extension == "svg" && formats.svg) ||
+                (extension == "png" && formats.png))
+                rendered.push_back(one[i].name);
+        }
+        CHECK(file_names(kSolutionFigureNames, formats) == rendered);
+    }
     for (std::size_t i = 0; i < one.size(); ++i) {
         INFO(one[i].name);
         CHECK(two[i].name == one[i].name);

@@ -575,7 +575,7 @@ TEST_CASE("write_files refuses a target that is a regular file and creates nothi
     std::ofstream(file) << "keep me";
     CHECK_THROWS_WITH(equibal::io::write_files(file, {{"results.json", "{}"}}),
                       Contains(file.string()) && Contains("not a folder"));
-    CHECK_THROWS_AS(equibal::io::check_output_folder(file), equibal::io::OutputError);
+    CHECK_THROWS_AS(equibal::io::check_output_folder(file, {}), equibal::io::OutputError);
     CHECK(read_text(file) == "keep me");
 
     const fs::path fresh = dir.path / "fresh";

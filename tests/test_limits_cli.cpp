@@ -2,19 +2,25 @@
 // be written, a frames symlink, a request above --max-output), `run` reads its input once (a FIFO), a GIF
 // above 100 fps is made, a GL library that crashes is one line and exit 1, report.pdf's tables continue
 // over pages, and the cosmetic cases (a long name in the footer, SOURCE_DATE_EPOCH out of range, a C1
-// control in a name, a flat resolution's GIF).
+// control in a name, a flat resolution's GIF). Issue 21 at the end: a file nested deep, a planted staging
+// folder nested deep, -o at a dangling symlink, a results.json that cannot be replaced, Mesa's shader cache.
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
@@ -250,4 +256,196 @@ TEST_CASE("a missing italic face of Latin Modern stops run before the work", "[c
     CHECK(run.err.find("balancing the mechanism") == std::string::npos);  // the solve never began
     CHECK(run.seconds < 1.5);
     CHECK_FALSE(fs::exists(box.path("r")));
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Issue 21: inputs that crashed (a file nested deep, a deep planted staging folder) or that were refused only
+// after the work (-o at a dangling symlink, a results.json that cannot be replaced), and files written
+// outside the output folder (Mesa's shader cache).
+
+namespace {
+
+std::string repeated(const std::string& piece, std::size_t n, const std::string& separator = "") {
+    std::string text;
+    for (std::size_t i = 0; i < n; ++i) text += (i ? separator : "") + piece;
+    return text;
+}
+
+// Everything under `folder`, folders included (a staging folder left behind shows), with each file's bytes.
+std::map<std::string, std::string> listing(const fs::path& folder) {
+    std::map<std::string, std::string> entries;
+    if (!fs::exists(folder)) return entries;
+    for (const auto& entry : fs::recursive_directory_iterator(folder))
+        entries[fs::relative(entry.path(), folder).string()] = entry.is_directory() ? "/" : read_text(entry.path());
+    return entries;
+}
+
+// A folder holding an earlier run's results.
+void earlier_results(const Box& box, const std::string& folder) {
+    fs::create_directories(box.path(folder));
+    write_text(box.path(folder + "/results.json"), "{\"earlier\": true}\n");
+    write_text(box.path(folder + "/curves.csv"), "earlier\n");
+}
+
+}  // namespace
+
+TEST_CASE("a file nested 35000 levels deep is one line and exit 2 from every command, nothing written",
+          "[cli][limits][toml]") {
+    const Box box;
+    // Issue 21: the first two were exit 139 (the stack overflowed inside toml++) from every command.
+    const std::vector<std::pair<std::string, std::string>> deep = {
+        {"header.toml", "[" + repeated("a", 35000, ".") + "]\n"},
+        {"dotted.toml", repeated("a", 35000, ".") + " = 1\n"},
+        {"inline.toml", "x = {" + repeated("a", 35000, ".") + " = 1}\n"},
+        {"arrays.toml", "x = " + repeated("[", 35000) + "1" + repeated("]", 35000) + "\n"},
+        {"tables.toml", "[[" + repeated("a", 35000, ".") + "]]\n"},
+    };
+    earlier_results(box, "out");
+    const auto before = listing(box.path("out"));
+    for (const auto& [file, text] : deep) {
+        write_text(box.path(file), text);
+        for (const std::string& command : {"solve " + file, "sweep " + file, "plot " + file, "animate " + file,
+                                           "run " + file, "run - < " + file}) {
+            INFO(command);
+            const Run run = box.run(command + " --out out");
+            CHECK(run.exit_code == 2);
+            const std::string source = command.find(" - ") != std::string::npos ? "standard input" : file;
+            CHECK_THAT(run.err, StartsWith("equibal: error: " + source + ":1: nested more than 64 levels deep"));
+            CHECK(count_lines(run.err) == 1);
+            CHECK(run.out.empty());
+            CHECK(listing(box.path("out")) == before);
+        }
+    }
+    // At the limit toml++ parses it, and what is refused is the first unknown key.
+    write_text(box.path("limit.toml"), "[" + repeated("a", 64, ".") + "]\n");
+    const Run limit = box.run("solve limit.toml --out out");
+    CHECK(limit.exit_code == 2);
+    CHECK_THAT(limit.err, StartsWith("equibal: error: limit.toml:1: a: unknown key"));
+    CHECK(listing(box.path("out")) == before);
+}
+
+TEST_CASE("-o at a dangling symlink is refused before the work, and nothing is made where it points",
+          "[cli][limits]") {
+    const Box box;
+    fs::create_symlink("nowhere", box.path("dangling"));
+    for (const std::string command : {"solve", "run", "animate", "sweep", "plot"}) {
+        INFO(command);
+        const Run run = box.run(command + " --out dangling");
+        check_refused_up_front(run, "a symlink to nowhere, which does not exist");
+        CHECK(run.out.empty());  // no "balancing ..." line: the work never began
+    }
+    // A dangling symlink on the way to the folder the run would make, too.
+    check_refused_up_front(box.run("solve --out dangling/deeper"), "dangling is a symlink to nowhere");
+    CHECK_FALSE(fs::exists(box.path("nowhere")));
+    CHECK(fs::is_symlink(box.path("dangling")));
+}
+
+TEST_CASE("a file the run cannot replace is refused before the work, earlier results untouched", "[cli][limits]") {
+    const Box box;
+    earlier_results(box, "old");
+    fs::create_directories(box.path("old/frames"));
+    write_text(box.path("old/frames/frame_0100.png"), "a stale frame of a longer animation");
+    // chattr +i: even root cannot replace it (link(2) and rename(2) give EPERM).
+    if (std::system(fmt::format("chattr +i '{}' 2>/dev/null", box.path("old/results.json").string()).c_str()) != 0) {
+        WARN("chattr +i is not available here: the immutable results.json case is skipped");
+        return;
+    }
+    const auto before = listing(box.path("old"));
+    for (const std::string command : {"solve", "run"}) {
+        INFO(command);
+        const Run run = box.run(command + " --out old");
+        check_refused_up_front(run, "cannot replace old/results.json: it is immutable (chattr +i");
+        CHECK(run.out.empty());
+        CHECK(listing(box.path("old")) == before);
+    }
+    // A stale frame that the commit would remove, likewise.
+    std::system(fmt::format("chattr -i '{}'", box.path("old/results.json").string()).c_str());
+    REQUIRE(std::system(fmt::format("chattr +i '{}'", box.path("old/frames/frame_0100.png").string()).c_str()) == 0);
+    check_refused_up_front(box.run("animate --frames 4 --out old"), "old/frames/frame_0100.png: it is immutable");
+    check_refused_up_front(box.run("run --frames --out old"), "old/frames/frame_0100.png: it is immutable");
+    // run without --frames leaves frames/ alone, and so it runs (and replaces results.json).
+    const Run fine = box.run("run -q --no-animation --states 19 --nu-steps 3 --out old");
+    CHECK(fine.exit_code == 0);
+    CHECK_THAT(read_text(box.path("old/results.json")), Contains("\"equibal_version\""));
+}
+
+TEST_CASE("a root-owned results.json in an ordinary user's folder is refused before the work", "[cli][limits]") {
+    const Box box;
+    // The user nobody owns the folder; root owns results.json in it (mode 644: nobody may read it, not write
+    // it). fs.protected_hardlinks then forbids nobody to link it, which the commit must do to replace it.
+    if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) {
+        WARN("not root, or no setpriv: the other user's results.json case is skipped");
+        return;
+    }
+    earlier_results(box, "theirs");
+    REQUIRE(::chown(box.path("theirs").c_str(), 65534, 65534) == 0);
+    const auto before = listing(box.path("theirs"));
+    const std::string as_nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups";
+    // First that the premise holds: the link the commit makes fails for nobody.
+    const Run link = box.shell(as_nobody + " ln theirs/results.json theirs/.x");
+    REQUIRE(link.exit_code != 0);
+    CHECK_THAT(link.err, Contains("Operation not permitted"));
+    for (const std::string command : {"solve", "run"}) {
+        INFO(command);
+        const Run run = box.run(command + " --out theirs", as_nobody);
+        check_refused_up_front(run, "cannot replace theirs/results.json: it belongs to another user (uid 0)");
+        CHECK(run.out.empty());
+        CHECK(listing(box.path("theirs")) == before);
+    }
+    // Root (CAP_FOWNER) may replace it: no false refusal.
+    CHECK(box.run("solve --out theirs").exit_code == 0);
+}
+
+TEST_CASE("run and animate write nothing outside their folder: Mesa's shader cache stays off", "[cli][limits][gl]") {
+    const Box box;
+    // Issue 21: 19 files (184 kB) under ~/.cache/mesa_shader_cache on a fresh cache.
+    for (const char* folder : {"home", "cache", "tmp"}) fs::create_directories(box.path(folder));
+    const std::string environment = fmt::format("HOME='{}' XDG_CACHE_HOME='{}' TMPDIR='{}'", box.path("home").string(),
+                                                box.path("cache").string(), box.path("tmp").string());
+    const Run run = box.run("run -q --out r", environment);
+    REQUIRE(run.exit_code == 0);
+    const Run animate =
+        box.run("animate -q --gl osmesa --frames 4 --resolution 320x180 --gif-width 160 --out a", environment);
+    REQUIRE(animate.exit_code == 0);
+    // Even where the user asked for the cache: the promise is the folder.
+    const Run asked = box.run("animate -q --gl egl --frames 4 --resolution 320x180 --gif-width 160 --out b",
+                              environment + " MESA_SHADER_CACHE_DISABLE=false");
+    REQUIRE(asked.exit_code == 0);
+    for (const char* folder : {"home", "cache", "tmp"}) {
+        INFO(folder);
+        CHECK(listing(box.path(folder)).empty());
+    }
+}
+
+TEST_CASE("a planted staging folder thousands of folders deep is left, not followed down the stack",
+          "[cli][limits]") {
+    const Box box;
+    // The recovery removes abandoned staging folders of this program's name; one 3000 folders deep drove its
+    // recursion through a 256 kB stack (exit 139; 19,000 levels through 4 MiB).
+    const fs::path staging = box.path("deep/.equibal-staging-0123456789abcdef");
+    fs::create_directories(staging);
+    int at = ::open(staging.c_str(), O_RDONLY | O_DIRECTORY);
+    for (int level = 0; level < 3000 && at >= 0; ++level) {
+        REQUIRE(::mkdirat(at, "a", 0700) == 0);
+        const int next = ::openat(at, "a", O_RDONLY | O_DIRECTORY);
+        ::close(at);
+        at = next;
+    }
+    REQUIRE(at >= 0);
+    ::close(at);
+    const Run run = box.shell("ulimit -s 256 && \"$EQUIBAL\" solve --out deep");
+    CHECK(run.exit_code == 0);
+    CHECK(fs::exists(box.path("deep/results.json")));
+    box.shell("rm -rf deep");  // the Box's remove_all would hold a descriptor for every level
+}
+
+TEST_CASE("a flag given a value and an unknown subcommand are one line and exit 2, nothing written",
+          "[cli][limits]") {
+    const Box box;
+    earlier_results(box, "out");
+    const auto before = listing(box.path("out"));
+    // Issue 21: `run --frames=3` wrote 72 frames; `equibal bogus` said "A subcommand is required".
+    check_refused_up_front(box.run("run --frames=3 --out out"), "--frames is a flag and takes no value");
+    check_refused_up_front(box.run("bogus --out out"), "unknown subcommand \"bogus\"");
+    CHECK(listing(box.path("out")) == before);
 }

@@ -132,6 +132,42 @@ TEST_CASE("the command line refuses empty arguments and bad values of every comm
     CHECK(parse({"run", "--max-output", "500MB"}).run.max_output == 500'000'000);
 }
 
+// The message of the InputError that `args` gives, or "accepted".
+std::string refusal(const std::vector<std::string>& args) {
+    try {
+        (void)parse(args);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "accepted";
+}
+
+TEST_CASE("a flag given a value and an unknown subcommand are refused, naming them", "[cli][options]") {
+    // Issue 21: `run --frames=3` wrote 72 frames; `--quiet=0` was quiet off.
+    const std::string frames = refusal({"run", "--frames=3"});
+    CHECK_THAT(frames, StartsWith("--frames is a flag and takes no value") && Contains("animate --frames N"));
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"run", "--frames=0"}, {"run", "--quiet=0"}, {"run", "--no-animation=false"}, {"animate", "--quiet=1"}}) {
+        INFO(fmt::format("{}", fmt::join(args, " ")));
+        CHECK_THAT(refusal(args), Contains(" is a flag and takes no value"));
+    }
+    CHECK(refusal({"run", "--quiet=0"}).find("--quiet") == 0);
+    // The flags alone, and animate's --frames, which takes the count, in either spelling.
+    CHECK(parse({"run", "--frames", "--quiet"}).run.frames);
+    CHECK(parse({"animate", "--frames=3"}).animate.frames == 3);
+    CHECK(parse({"animate", "--frames", "3"}).animate.frames == 3);
+
+    // Issue 21: "A subcommand is required" for `equibal bogus`.
+    const std::string bogus = refusal({"bogus"});
+    CHECK_THAT(bogus, StartsWith("unknown subcommand \"bogus\"") && Contains("run, solve, sweep, plot, animate"));
+    CHECK_THAT(refusal({"slove", "examples/paper.toml"}), StartsWith("unknown subcommand \"slove\""));
+    const std::string escape = refusal({"\x1b[31m"});
+    CHECK_THAT(escape, StartsWith("unknown subcommand"));
+    CHECK(escape.find('\x1b') == std::string::npos);  // escaped: a terminal shows it, does not obey it
+    CHECK(refusal({}).find("subcommand") != std::string::npos);
+    for (const std::string& message : {frames, bogus}) CHECK(message.find('\n') == std::string::npos);
+}
+
 TEST_CASE("fuzz: generated values for every option of every command are parsed exactly as the grammar says",
           "[cli][options][fuzz]") {
     enum class Kind { integer, number };

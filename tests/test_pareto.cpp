@@ -27,6 +27,7 @@ namespace {
 ParetoDrawing drawing_of(const std::vector<ParetoPoint>& front, const ParetoPoint& file) {
     auto drawn = std::make_shared<ParetoDrawing>();
     const Figure f = pareto_figure(front, file, {}, drawn);
+    CHECK(f.name == kParetoFigureName);  // the name the output folder is checked against before the sweep
     cairo_surface_t* surface = record(f);
     cairo_surface_destroy(surface);
     REQUIRE(drawn->frame.box.width > 0.0);

@@ -39,6 +39,9 @@ TEST_CASE("run: the paper's case writes every output, both reports and the anima
           "centre_of_mass", "joint_loads", "coefficients", "mechanism", "pareto"})
         for (const char* ext : {".pdf", ".svg", ".png"}) CHECK(names.count(std::string(figure) + ext) == 1);
     for (const std::string& n : names) CHECK(n.find(".tmp") == std::string::npos);
+    // Exactly the files that the folder was checked for before the work (issue 21).
+    const std::vector<std::string> planned = cli::planned_files(cli::RunOptions{});
+    CHECK(std::set<std::string>(planned.begin(), planned.end()) == names);
 
     // The same numbers as `solve` writes: results.json's optimum and curves.csv (no timing in it) agree.
     ScratchFolder other("run-solve");
@@ -134,6 +137,14 @@ TEST_CASE("run: a stage made to fail leaves the folder as it was and no half-wri
         first.animation = false;
         cli::Progress quiet(cli::Progress::Mode::Quiet, {});
         cli::run(first, quiet);
+    }
+    {
+        cli::RunOptions first;
+        first.animation = false;
+        std::set<std::string> written;
+        for (const auto& [name, bytes] : test::snapshot(out)) written.insert(name);
+        const std::vector<std::string> planned = cli::planned_files(first);
+        CHECK(std::set<std::string>(planned.begin(), planned.end()) == written);  // without the animation's
     }
     test::write_bytes(out / "notes.txt", "mine");
     const auto before = test::snapshot(out);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -94,6 +96,39 @@ constexpr const char* kOutHelp = "output folder; default: output/<name>/";
 constexpr const char* kMaxOutputHelp =
     "refuse a request estimated to write more than SIZE (e.g. 500MB, 10GB; default 2GB)";
 
+// The first argument that is not an option names the subcommand: CLI11 says only "A subcommand is required"
+// for `equibal bogus` (the main command has no value options, so no option's value can come first).
+void refuse_unknown_subcommand(const CLI::App& app, int argc, const char* const* argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view argument = argv[i];
+        if (argument.starts_with("-")) {
+            if (argument == "--") return;
+            continue;
+        }
+        std::string names;
+        for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+            if (command->get_name() == argument) return;
+            names += (names.empty() ? "" : ", ") + command->get_name();
+        }
+        throw io::InputError(fmt::format("unknown subcommand \"{}\" (the subcommands are {}; see equibal --help)",
+                                         io::escaped(argument), names));
+    }
+}
+
+// CLI11's "NAME was given a disallowed flag override" (`--frames=3`) as this program words it.
+std::optional<std::string> flag_given_a_value(const std::string& what) {
+    constexpr std::string_view kSuffix = " was given a disallowed flag override";
+    if (!what.ends_with(kSuffix)) return std::nullopt;
+    const std::string name = what.substr(0, what.size() - kSuffix.size());
+    const std::string flag = (name.size() == 1 ? "-" : "--") + name;
+    // `run --frames` and `animate --frames N` share a name: say which sets the number of frames.
+    const std::string hint = name == "frames"
+                                 ? "run --frames writes the animation's frames into frames/; their number is "
+                                   "equibal animate --frames N"
+                                 : "give " + flag + " alone";
+    return fmt::format("{} is a flag and takes no value ({}; see equibal --help)", flag, hint);
+}
+
 }  // namespace
 
 CommandLine parse_command_line(int argc, const char* const* argv) {
@@ -101,6 +136,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     CLI::App app{"equibal: dimensionally consistent dynamic balancing of slider-crank mechanisms"};
     app.set_version_flag("--version", std::string("equibal ") + EQUIBAL_VERSION);
     app.require_subcommand(1);
+    // A flag takes no value: CLI11 would read `run --frames=3` as --frames and write 72 frames (issue 21).
+    // Set before the subcommands are added, which copy it.
+    app.option_defaults()->disable_flag_override();
     Builder b;
 
     RunOptions& run = cl.run;
@@ -205,11 +243,14 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     b.value(animate_app, "--max-output", kMaxOutputHelp, to_size(animate.max_output), "2GB");
     animate_app->add_flag("-q,--quiet", animate.quiet, "no progress on stderr");
 
+    refuse_unknown_subcommand(app, argc, argv);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {  // --help, --version
         cl.exit_code = app.exit(e);
         return cl;
+    } catch (const CLI::ArgumentMismatch& e) {
+        throw io::InputError(flag_given_a_value(e.what()).value_or(io::one_line(e.what()) + " (see equibal --help)"));
     } catch (const CLI::ParseError& e) {
         throw io::InputError(fmt::format("{} (see equibal --help)", io::one_line(e.what())));
     }

@@ -115,7 +115,7 @@ int run_solve(const SolveOptions& options) {
     Problem problem = load_problem(options.file);
     io::apply_overrides(problem, options.nu, options.states);
     const fs::path folder = output_folder(options.out, problem);
-    io::check_output_folder(folder);
+    io::check_output_folder(folder, {"results.json", "curves.csv"});
     cli::check_estimate(cli::estimate_solve(problem.settings.states), options.max_output, "--states");
     fmt::print("equibal {}: balancing {} from {} (nu = {}, {} states)\n", EQUIBAL_VERSION,
                io::escaped(problem.mechanism.name), source_label(options.file), problem.settings.nu,
@@ -154,7 +154,9 @@ int run_plot(const PlotOptions& options) {
 
     const Problem problem = load_problem(options.file);
     const fs::path folder = output_folder(options.out, problem);
-    io::check_output_folder(folder);
+    std::vector<std::string> names = render::file_names(render::kSolutionFigureNames, formats);
+    names.insert(names.end(), {"fig3.tex", "curves.csv"});
+    io::check_output_folder(folder, names);
     {
         cli::Estimate estimate = cli::estimate_figures(problem.settings.states, options.dpi, formats.pdf, formats.svg,
                                                        formats.png) +
@@ -226,7 +228,8 @@ int run_animate(const AnimateOptions& options) {
     Problem problem = load_problem(options.file);
     io::apply_overrides(problem, options.nu, options.states);
     const fs::path folder = output_folder(options.out, problem);
-    io::check_output_folder(folder, {render::kFramesFolder});
+    io::check_output_folder(folder, {render::kMp4FileName, render::kGifFileName},
+                            {{render::kFramesFolder, render::is_frame_file_name}});
     cli::check_estimate(cli::estimate_animation(options.frames, width, height, options.gif_width, true) +
                             cli::estimate_solve(problem.settings.states, false),
                         options.max_output, "--frames, --resolution, --gif-width", options.quiet);
@@ -306,7 +309,9 @@ int run_sweep(const SweepOptions& options) {
     io::apply_overrides(problem, std::nullopt, options.states);
     io::check_nu_steps(options.nu_steps);
     const fs::path folder = output_folder(options.out, problem);
-    io::check_output_folder(folder);
+    std::vector<std::string> names = render::file_names({render::kParetoFigureName}, {});
+    names.insert(names.begin(), "pareto.csv");
+    io::check_output_folder(folder, names);
     cli::check_estimate(cli::estimate_sweep(problem.settings.states, options.nu_steps), options.max_output,
                         "--nu-steps, --states");
     fmt::print("equibal {}: force-moment trade-off of {} from {} ({} values of nu, {} states)\n", EQUIBAL_VERSION,
@@ -347,6 +352,7 @@ std::string one_line(std::string text) {
 void print_error(const std::string& message) { fmt::print(stderr, "equibal: error: {}\n", one_line(message)); }
 
 int run(int argc, char** argv) {
+    render::gl::set_mesa_environment();  // here, before `run` starts its threads
     const cli::CommandLine cl = cli::parse_command_line(argc, argv);
     if (const std::string problem = render::source_date_problem(); !problem.empty()) io::warn(problem);
     switch (cl.command) {

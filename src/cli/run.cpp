@@ -142,6 +142,27 @@ Animation make_animation(const Solution& solution, bool png_frames, Progress& pr
 
 }  // namespace
 
+std::vector<string> planned_files(const RunOptions& options) {
+    std::vector<string> names = {"results.json", "curves.csv", "pareto.csv"};
+    std::vector<std::string_view> figures = render::kSolutionFigureNames;
+    figures.push_back(render::kParetoFigureName);
+    const std::vector<string> figure_files = render::file_names(figures, {});
+    names.insert(names.end(), figure_files.begin(), figure_files.end());
+    names.insert(names.end(), {"fig3.tex", "report.html", "report.pdf"});
+    if (options.animation) names.insert(names.end(), {render::kMp4FileName, render::kGifFileName});
+    return names;
+}
+
+namespace {
+
+// With --frames, every frame of an earlier animation in frames/ is replaced or removed by the commit.
+std::vector<io::StaleFiles> frames_of(const RunOptions& options) {
+    if (!options.animation || !options.frames) return {};
+    return {{render::kFramesFolder, render::is_frame_file_name}};
+}
+
+}  // namespace
+
 RunSummary run(const RunOptions& options, Progress& progress, const StageHook& hook) {
     RunSummary summary;
     // Every option is checked before anything is computed: bad input writes nothing.
@@ -159,8 +180,7 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
         }
         io::apply_overrides(problem, options.nu, options.states);
         summary.folder = options.out.empty() ? io::default_output_folder(problem) : fs::path(options.out);
-        io::check_output_folder(summary.folder, options.frames && options.animation ? std::vector<string>{"frames"}
-                                                                                    : std::vector<string>{});
+        io::check_output_folder(summary.folder, planned_files(options), frames_of(options));
         check_estimate(estimate_run(problem.settings.states, options.nu_steps, options.animation,
                                     options.animation && options.frames),
                        options.max_output, "--states, --nu-steps", options.quiet);

@@ -53,6 +53,10 @@ struct RunSummary {
     std::string global;  // the optimiser's certificate
 };
 
+// The files a run writes into its folder, known before the work (the frames of --frames aside): the
+// folder is checked against them up front (io::check_output_folder).
+std::vector<std::string> planned_files(const RunOptions& options);
+
 // Runs every stage; throws what a stage throws (io::InputError for bad input, io::OutputError when the
 // folder cannot be written, anything else for a failure), having written nothing then.
 RunSummary run(const RunOptions& options, Progress& progress, const StageHook& hook = {});

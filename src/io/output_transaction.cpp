@@ -197,8 +197,13 @@ ino_t regular_inode(int root, std::string_view name) {
 }
 
 // Removes the folder `name` inside the folder open as `at` and everything in it, never following a symlink
-// (one inside is removed itself, not what it points to). Best effort: what cannot be removed stays.
-void remove_tree_at(int at, const std::string& name) {
+// (one inside is removed itself, not what it points to). Best effort: what cannot be removed stays, and so
+// does anything nested deeper than kMaxStagingDepth folders: a staging folder of this program holds files/,
+// previous/ and scratch/ with frames/ in them, and a planted one ten thousand folders deep would otherwise
+// drive this recursion through the stack (issue 21: 19,000 levels overflowed a 4 MiB stack).
+constexpr int kMaxStagingDepth = 16;
+void remove_tree_at(int at, const std::string& name, int depth = 0) {
+    if (depth > kMaxStagingDepth) return;
     const int fd = ::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (fd < 0) {
         ::unlinkat(at, name.c_str(), 0);  // a file or a symlink: itself only
@@ -217,7 +222,7 @@ void remove_tree_at(int at, const std::string& name) {
     for (const std::string& entry : entries) {
         struct stat s {};
         if (::fstatat(::dirfd(dir), entry.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(s.st_mode))
-            remove_tree_at(::dirfd(dir), entry);
+            remove_tree_at(::dirfd(dir), entry, depth + 1);
         else
             ::unlinkat(::dirfd(dir), entry.c_str(), 0);
     }

@@ -2,10 +2,16 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <optional>
 #include <iterator>
 
 #include <fcntl.h>
+#include <linux/capability.h>
+#include <linux/fs.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -290,9 +296,89 @@ std::string pareto_csv(const std::vector<ParetoPoint>& front, const std::vector<
     return out;
 }
 
-void check_output_folder(const fs::path& folder, const std::vector<std::string>& subfolders) {
+namespace {
+
+// Whether this process has Linux capability `cap` in its effective set (CAP_FOWNER lets it link and replace
+// any file): read from /proc/self/status; without /proc, as root has it.
+bool has_capability(int cap) {
+    std::FILE* status = std::fopen("/proc/self/status", "re");
+    if (status == nullptr) return ::geteuid() == 0;
+    char line[256];
+    unsigned long long effective = 0;
+    bool found = false;
+    while (!found && std::fgets(line, sizeof line, status) != nullptr)
+        found = std::sscanf(line, "CapEff: %llx", &effective) == 1;
+    std::fclose(status);
+    return found ? ((effective >> cap) & 1u) != 0 : ::geteuid() == 0;
+}
+
+// fs.protected_hardlinks, as Debian sets it (1) where it cannot be read.
+bool hardlinks_protected() {
+    std::FILE* setting = std::fopen("/proc/sys/fs/protected_hardlinks", "re");
+    if (setting == nullptr) return true;
+    int value = 1;
+    if (std::fscanf(setting, "%d", &value) != 1) value = 1;
+    std::fclose(setting);
+    return value != 0;
+}
+
+// Why the commit (io/output_transaction.hpp) could not replace or remove `name` in the folder open as
+// `folder`, or nothing. The commit hard-links the old file into its staging folder, then renames the new one
+// over it (or unlinks it): link(2) and rename(2) refuse with EPERM an immutable or append-only file, link(2)
+// under fs.protected_hardlinks a file of another user that this one may not both read and write (or that is
+// set-user-ID, or set-group-ID and group-executable), and rename(2) in a sticky folder a file that neither
+// it nor the folder belongs to; CAP_FOWNER (root) overrides the ownership rules, not the attributes.
+struct Rights {
+    bool fowner = has_capability(CAP_FOWNER);
+    bool protected_hardlinks = hardlinks_protected();
+};
+std::optional<std::string> replace_problem(int folder, const std::string& name, const Rights& rights) {
+    const std::size_t slash = name.rfind('/');
+    const std::string parent = slash == std::string::npos ? "." : name.substr(0, slash);
+    const std::string leaf = name.substr(slash + 1);
+    const int at = ::openat(folder, parent.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (at < 0) return std::nullopt;  // no such subfolder yet: nothing there to replace
+    struct stat parent_status {}, s{};
+    std::optional<std::string> problem;
+    if (::fstat(at, &parent_status) == 0 && ::fstatat(at, leaf.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0) {
+        const bool others = s.st_uid != ::geteuid() && !rights.fowner;
+        if (S_ISDIR(s.st_mode)) {
+            problem = "a folder of that name is in the way";
+        } else if (const int fd = S_ISREG(s.st_mode) ? ::openat(at, leaf.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK |
+                                                                                     O_NOCTTY | O_CLOEXEC)
+                                                      : -1;
+                   fd >= 0) {
+            int flags = 0;
+            if (::ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0 && (flags & (FS_IMMUTABLE_FL | FS_APPEND_FL)) != 0)
+                problem = (flags & FS_IMMUTABLE_FL) ? "it is immutable (chattr +i; lsattr shows it)"
+                                                    : "it is append-only (chattr +a; lsattr shows it)";
+            ::close(fd);
+        }
+        const bool safe_to_link = S_ISREG(s.st_mode) && (s.st_mode & S_ISUID) == 0 &&
+                                  (s.st_mode & (S_ISGID | S_IXGRP)) != (S_ISGID | S_IXGRP) &&
+                                  ::faccessat(at, leaf.c_str(), R_OK | W_OK, AT_EACCESS) == 0;
+        if (!problem && others && rights.protected_hardlinks && !safe_to_link)
+            problem = fmt::format("it belongs to another user (uid {}), and fs.protected_hardlinks lets this one "
+                                  "neither link nor replace it",
+                                  s.st_uid);
+        if (!problem && others && (parent_status.st_mode & S_ISVTX) != 0 && parent_status.st_uid != ::geteuid())
+            problem = fmt::format("it belongs to another user (uid {}) in a sticky folder of another user", s.st_uid);
+    }
+    ::close(at);
+    return problem;
+}
+
+}  // namespace
+
+void check_output_folder(const fs::path& folder, const std::vector<std::string>& files,
+                         const std::vector<StaleFiles>& stale) {
     std::error_code ec;
     const fs::file_status status = fs::status(folder, ec);
+    if (fs::is_symlink(fs::symlink_status(folder, ec)) && !fs::exists(status))
+        throw OutputError(fmt::format("cannot write results to {}: a symlink to {}, which does not exist (make that "
+                                      "folder, or choose another --out)",
+                                      escaped_path(folder.string()),
+                                      escaped_path(fs::read_symlink(folder, ec).string())));
     if (fs::exists(status) && !fs::is_directory(status))
         throw OutputError(fmt::format("cannot write results to {}: it exists and is not a folder",
                                       escaped_path(folder.string())));
@@ -309,6 +395,10 @@ void check_output_folder(const fs::path& folder, const std::vector<std::string>&
            existing.parent_path() != existing)
         existing = existing.parent_path();
     if (existing.empty() || !fs::exists(fs::symlink_status(existing, ec))) existing = ".";
+    if (existing != folder && fs::is_symlink(fs::symlink_status(existing, ec)) && !fs::exists(fs::status(existing, ec)))
+        throw OutputError(fmt::format("cannot write results to {}: {} is a symlink to {}, which does not exist",
+                                      escaped_path(folder.string()), escaped_path(existing.string()),
+                                      escaped_path(fs::read_symlink(existing, ec).string())));
     if (fs::is_directory(fs::status(existing, ec))) {
         int error = 0;
         const int fd = ::open(existing.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
@@ -325,17 +415,31 @@ void check_output_folder(const fs::path& folder, const std::vector<std::string>&
     }
     // Subfolders the run writes into (frames/) must be real folders of it, or absent: a symlink there is
     // refused by the commit, so refuse it now.
-    for (const std::string& sub : subfolders) {
-        const fs::path path = folder / sub;
-        const fs::file_status s = fs::symlink_status(path, ec);
-        if (fs::is_symlink(s))
+    std::vector<std::string> replaced = files;
+    for (const StaleFiles& s : stale) {
+        const fs::path path = folder / s.subfolder;
+        const fs::file_status sub = fs::symlink_status(path, ec);
+        if (fs::is_symlink(sub))
             throw OutputError(fmt::format("cannot write {}: it is a symlink (the files go into a real folder there; "
                                           "remove it or choose another --out)",
                                           escaped_path(path.string())));
-        if (fs::exists(s) && !fs::is_directory(s))
+        if (fs::exists(sub) && !fs::is_directory(sub))
             throw OutputError(
                 fmt::format("cannot write {}: a file of that name is in the way", escaped_path(path.string())));
+        for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec))
+            if (!it->is_symlink(ec) && it->is_regular_file(ec) && s.is_ours(it->path().filename().string()))
+                replaced.push_back(s.subfolder + "/" + it->path().filename().string());
     }
+    // Each file the commit replaces or removes, as the commit will find it.
+    const int folder_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (folder_fd < 0) return;  // not there yet: it holds nothing to replace
+    const Rights rights;
+    for (const std::string& name : replaced)
+        if (const std::optional<std::string> problem = replace_problem(folder_fd, name, rights)) {
+            ::close(folder_fd);
+            throw OutputError(fmt::format("cannot replace {}: {}", escaped_path((folder / name).string()), *problem));
+        }
+    ::close(folder_fd);
 }
 
 void write_files(const fs::path& folder, const std::vector<OutputFile>& files, const std::vector<StaleFiles>& stale) {

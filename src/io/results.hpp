@@ -63,10 +63,16 @@ struct StaleFiles {
 void write_files(const std::filesystem::path& folder, const std::vector<OutputFile>& files,
                  const std::vector<StaleFiles>& stale = {});
 
-// Fails early (OutputError) when `folder` exists and is not a folder, cannot take a new file (read-only, no
-// permission), or a subfolder the run writes into (`subfolders`, e.g. "frames") is a symlink or a file: so
-// that a run does not compute for nothing.
-void check_output_folder(const std::filesystem::path& folder, const std::vector<std::string>& subfolders = {});
+// Fails early (OutputError), so that a run does not compute for nothing, when the commit would fail:
+// - `folder` exists and is not a folder, is a symlink to nothing, or cannot take a new file (read-only, no
+//   permission);
+// - a file the command replaces (`files`, names relative to the folder, e.g. "results.json"), or a stale
+//   file it removes (a file of a `stale` subfolder that its test accepts), cannot be replaced: a folder is
+//   in the way, it is immutable or append-only (chattr +i, +a), or it belongs to another user whom the
+//   system protects from this one (fs.protected_hardlinks, a sticky folder);
+// - a `stale` subfolder (e.g. frames/) is a symlink or a file.
+void check_output_folder(const std::filesystem::path& folder, const std::vector<std::string>& files,
+                         const std::vector<StaleFiles>& stale = {});
 
 // output/<name>/, relative to the current directory.
 std::filesystem::path default_output_folder(const Problem& problem);

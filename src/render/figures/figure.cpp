@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <utility>
 #include <stdexcept>
 #include <thread>
 
@@ -286,6 +287,14 @@ bool parse_formats(std::string_view list, Formats& formats, std::string& problem
         start = comma + 1;
     }
     return true;
+}
+
+std::vector<std::string> file_names(const std::vector<std::string_view>& stems, const Formats& formats) {
+    std::vector<std::string> names;
+    for (std::string_view stem : stems)
+        for (const auto& [wanted, extension] : {std::pair{formats.pdf, ".pdf"}, {formats.svg, ".svg"}, {formats.png, ".png"}})
+            if (wanted) names.push_back(std::string(stem) + extension);
+    return names;
 }
 
 std::vector<RenderedFile> render_all(const std::vector<Figure>& figures, const Formats& formats, int dpi,

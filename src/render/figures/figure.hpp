@@ -51,6 +51,10 @@ struct Formats {
 // nullopt-like failure: returns false and names the bad entry in `problem` ("gif" is not a format).
 bool parse_formats(std::string_view list, Formats& formats, std::string& problem);
 
+// The files render_all writes for figures named `stems` ("fig3" -> "fig3.pdf", "fig3.svg", "fig3.png"), in
+// its order: known before anything is drawn, for the output folder's check before the work.
+std::vector<std::string> file_names(const std::vector<std::string_view>& stems, const Formats& formats);
+
 struct RenderedFile {
     std::string name;  // "fig3.pdf"
     std::string content;

@@ -4,6 +4,7 @@
 // problem (core/solution.hpp) and nothing of the solver.
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/solution.hpp"
@@ -23,6 +24,12 @@ struct FigureOptions {
 // fig3c_force_y, motor_torque, shaking_force_polar, centre_of_mass, joint_loads, coefficients, mechanism.
 // The figures hold copies of the data they draw: they outlive `solution`.
 std::vector<Figure> solution_figures(const Solution& solution, const FigureOptions& options = {});
+// Their names (the files' stems), known before any solve: the output folder is checked against them before
+// the work. tests/test_figures.cpp holds them to what solution_figures and pareto_figure name.
+inline const std::vector<std::string_view> kSolutionFigureNames = {
+    "fig3",           "fig3a_torque", "fig3b_force_x", "fig3c_force_y", "motor_torque", "shaking_force_polar",
+    "centre_of_mass", "joint_loads",  "coefficients",  "mechanism"};
+inline constexpr std::string_view kParetoFigureName = "pareto";
 
 // What pareto_figure drew, in points on the page, as it drew it: for tests that read the figure back.
 struct ParetoDrawing {

@@ -1,5 +1,6 @@
 #include "context.hpp"
 
+#include <cstdlib>
 #include <string>
 
 namespace equibal::render::gl {
@@ -46,6 +47,12 @@ void Context::finish_setup(const std::function<void*(const char*)>& get_proc_add
         throw ContextError(std::string(backend_name(backend())) + ": the driver gives OpenGL " + text(GL_VERSION) +
                            ", 3.3 core is needed");
     description_ = api + ", OpenGL " + text(GL_VERSION) + ", " + text(GL_RENDERER);
+}
+
+void set_mesa_environment() {
+    const char* cache = std::getenv("MESA_SHADER_CACHE_DISABLE");
+    if (cache == nullptr || std::string_view(cache) != "true") ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+    if (std::getenv("EGL_LOG_LEVEL") == nullptr) ::setenv("EGL_LOG_LEVEL", "fatal", 0);
 }
 
 OpenedContext open_context(Backend backend, const Libraries& libraries) {

@@ -70,6 +70,16 @@ struct OpenedContext {
     std::vector<std::string> failures;
 };
 
+// Mesa's settings for every context this program makes, in the environment where Mesa reads them:
+// - MESA_SHADER_CACHE_DISABLE=true, whatever was set: Mesa (22.3 in Debian 12, EGL and OSMesa alike) would
+//   otherwise store llvmpipe's compiled shaders in $XDG_CACHE_HOME/mesa_shader_cache (or ~/.cache/...), 19
+//   files outside the output folder on a fresh cache (issue 21);
+// - EGL_LOG_LEVEL=fatal unless set: our error already says in one line what failed (EGL_LOG_LEVEL=debug for
+//   Mesa's own messages).
+// setenv is not safe while another thread reads the environment: a program calls this on its only thread,
+// before it starts others. Each backend's open calls it too (then it changes nothing).
+void set_mesa_environment();
+
 // Opens `backend`; `automatic` tries EGL, then OSMesa. Throws ContextError (one line) when none starts.
 OpenedContext open_context(Backend backend, const Libraries& libraries = {});
 

@@ -113,10 +113,10 @@ public:
 private:
     [[noreturn]] static void fail(const std::string& reason) { throw ContextError("EGL: " + reason); }
 
-    // Mesa's EGL prints its own warnings (a driver it cannot load) on stderr; our error already says what
-    // failed in one line, so keep Mesa to fatal messages unless the user asked for more (EGL_LOG_LEVEL=debug).
+    // Mesa's EGL prints its own warnings (a driver it cannot load) on stderr unless EGL_LOG_LEVEL says
+    // otherwise (set_mesa_environment).
     static DynamicLibrary quiet_open(const std::string& name) {
-        setenv("EGL_LOG_LEVEL", "fatal", 0);
+        set_mesa_environment();
         try {
             return DynamicLibrary(name);
         } catch (const std::exception& e) {

@@ -119,6 +119,7 @@ void probe_in_child(const std::string& library_name) {
 
 std::unique_ptr<Context> open_osmesa_context(const std::string& library) {
     try {
+        set_mesa_environment();  // before the child too: its context would fill the shader cache as well
         probe_in_child(library);
         return std::make_unique<OsmesaContext>(library);
     } catch (const ContextError&) {
