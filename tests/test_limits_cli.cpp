@@ -324,7 +324,7 @@ TEST_CASE("a file nested 35000 levels deep is one line and exit 2 from every com
     CHECK(listing(box.path("out")) == before);
 }
 
-TEST_CASE("-o at a dangling symlink is refused before the work, and nothing is made where it points",
+TEST_CASE("an output folder at a dangling symlink is refused before the work, and nothing is made where it points",
           "[cli][limits]") {
     const Box box;
     fs::create_symlink("nowhere", box.path("dangling"));
