@@ -242,15 +242,20 @@ std::vector<std::string> entries_of(int folder) {
     return entries;
 }
 
-void remove_tree_at(int at, const std::string& name);
+// Deeper than this many folders, removal stops: a staging folder of this program holds files/, previous/ and
+// scratch/ with frames/ in them, and a planted one ten thousand folders deep would otherwise drive the
+// recursion below through the stack (issue 21: 19,000 levels overflowed a 4 MiB stack). What is deeper stays.
+constexpr int kMaxRemovalDepth = 16;
+void remove_tree_at(int at, const std::string& name, int depth = 0);
 
 // Removes everything inside the folder open as `folder`, never following a symlink (one inside is removed
-// itself, not what it points to). Best effort: what cannot be removed stays.
-void remove_contents(int folder) {
+// itself, not what it points to). Best effort: what cannot be removed, or lies deeper than kMaxRemovalDepth,
+// stays.
+void remove_contents(int folder, int depth = 0) {
     for (const std::string& entry : entries_of(folder)) {
         struct stat s {};
         if (::fstatat(folder, entry.c_str(), &s, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(s.st_mode))
-            remove_tree_at(folder, entry);
+            remove_tree_at(folder, entry, depth + 1);
         else
             ::unlinkat(folder, entry.c_str(), 0);
     }
@@ -258,13 +263,14 @@ void remove_contents(int folder) {
 
 // Removes the folder `name` inside the folder open as `at` and everything in it (a file or a symlink there:
 // itself only).
-void remove_tree_at(int at, const std::string& name) {
+void remove_tree_at(int at, const std::string& name, int depth) {
+    if (depth > kMaxRemovalDepth) return;
     const Descriptor fd(::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
     if (!fd) {
         ::unlinkat(at, name.c_str(), 0);
         return;
     }
-    remove_contents(fd.get());
+    remove_contents(fd.get(), depth);
     ::unlinkat(at, name.c_str(), AT_REMOVEDIR);
 }
 
