@@ -21,6 +21,14 @@ pkg_check_modules(CAIRO_PANGO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg
 function(equibal_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # The libraries are linked into the Python module (a shared object) as well as into the executables:
+  # position-independent, without semantic interposition so that GCC inlines and optimises them as it
+  # does the executables' -fPIE code.
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "STATIC_LIBRARY")
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
 endfunction()
 
 # The description of a solved problem (and the problem's inputs): the one thing of core that writers and
@@ -60,6 +68,7 @@ configure_file(src/io/paper_toml.hpp.in ${CMAKE_BINARY_DIR}/generated/io/paper_t
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/paper.toml)
 add_library(equibal_io
   src/io/mechanism_file.cpp
+  src/io/mechanism_document.cpp
   src/io/messages.cpp
   src/io/output_transaction.cpp
   src/io/results.cpp)
@@ -108,7 +117,7 @@ equibal_target_defaults(equibal_animation)
 # (compiled in), report.pdf drawn with Cairo. Like render, it reads the description only.
 find_path(KAINJOW_MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
-set(EQUIBAL_TEMPLATES report.html.mustache table.mustache blocks.mustache figure.mustache report.css)
+set(EQUIBAL_TEMPLATES report.html.mustache table.mustache blocks.mustache figure.mustache summary.mustache report.css)
 foreach(template ${EQUIBAL_TEMPLATES})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/templates/${template})
 endforeach()
@@ -116,6 +125,7 @@ file(READ ${CMAKE_SOURCE_DIR}/templates/report.html.mustache EQUIBAL_REPORT_HTML
 file(READ ${CMAKE_SOURCE_DIR}/templates/table.mustache EQUIBAL_TABLE_PARTIAL)
 file(READ ${CMAKE_SOURCE_DIR}/templates/blocks.mustache EQUIBAL_BLOCKS_PARTIAL)
 file(READ ${CMAKE_SOURCE_DIR}/templates/figure.mustache EQUIBAL_FIGURE_PARTIAL)
+file(READ ${CMAKE_SOURCE_DIR}/templates/summary.mustache EQUIBAL_SUMMARY_TEMPLATE)
 file(READ ${CMAKE_SOURCE_DIR}/templates/report.css EQUIBAL_REPORT_CSS)
 configure_file(src/render/report/report_templates.hpp.in ${CMAKE_BINARY_DIR}/generated/render/report_templates.hpp @ONLY)
 add_library(equibal_report
@@ -130,7 +140,7 @@ equibal_target_defaults(equibal_report)
 
 # equibal run: the stages from a mechanism file to the reports, with their timing and progress (src/cli).
 # A library so that the tests can run it in-process and make a stage fail.
-add_library(equibal_run src/cli/run.cpp src/cli/progress.cpp src/cli/options.cpp src/cli/command_line.cpp src/cli/estimate.cpp)
+add_library(equibal_run src/cli/run.cpp src/cli/commands.cpp src/cli/progress.cpp src/cli/options.cpp src/cli/command_line.cpp src/cli/estimate.cpp)
 target_include_directories(equibal_run PRIVATE ${CMAKE_BINARY_DIR}/generated INTERFACE src)
 target_link_libraries(equibal_run PUBLIC equibal_core equibal_io equibal_report equibal_animation PRIVATE CLI11::CLI11 fmt::fmt)
 equibal_target_defaults(equibal_run)
@@ -147,6 +157,23 @@ add_executable(equibal-bench src/bench/bench.cpp)
 target_link_libraries(equibal-bench PRIVATE equibal_core equibal_io equibal_render equibal_animation benchmark::benchmark)
 target_compile_definitions(equibal-bench PRIVATE EQUIBAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 equibal_target_defaults(equibal-bench)
+
+# The Python module (issue 24): `import equibal` with build/python on PYTHONPATH (README). Built against
+# Debian's /usr/bin/python3 unless -DPython3_EXECUTABLE says otherwise: apt installs NumPy, pytest and
+# matplotlib for that interpreter, and a python3 earlier on PATH (a pyenv one) may have none of them.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+set(EQUIBAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+pybind11_add_module(equibal_python MODULE NO_EXTRAS src/python/module.cpp src/python/solution.cpp)
+set_target_properties(equibal_python PROPERTIES OUTPUT_NAME equibal LIBRARY_OUTPUT_DIRECTORY ${EQUIBAL_PYTHON_DIR})
+target_link_libraries(equibal_python PRIVATE equibal_core equibal_io equibal_report equibal_animation equibal_run
+                                             fmt::fmt)
+target_include_directories(equibal_python PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_compile_features(equibal_python PRIVATE cxx_std_20)
+target_compile_options(equibal_python PRIVATE -Wall -Wextra)
 
 enable_testing()
 include(Catch)
@@ -192,6 +219,22 @@ foreach(tests equibal-core-tests equibal-tests)
   catch_discover_tests(${tests} EXTRA_ARGS -w NoAssertions
                        PROPERTIES LABELS ${label} SKIP_REGULAR_EXPRESSION "EQUIBAL-SKIPPED: ")
 endforeach()
+
+# The Python module's tests (pytest, one CTest test per file) and examples/study.py, run by `ctest` with the
+# rest (label python). They compare the module with the command line, so they get its path; pytest writes no
+# cache into the source tree.
+file(GLOB EQUIBAL_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/python/test_*.py)
+set(EQUIBAL_PYTHON_ENVIRONMENT PYTHONPATH=${EQUIBAL_PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1 EQUIBAL_EXECUTABLE=$<TARGET_FILE:equibal>
+                               EQUIBAL_SOURCE_DIR=${CMAKE_SOURCE_DIR})
+foreach(test ${EQUIBAL_PYTHON_TESTS})
+  get_filename_component(name ${test} NAME_WE)
+  add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
+  set_tests_properties(python.${name} PROPERTIES LABELS python ENVIRONMENT "${EQUIBAL_PYTHON_ENVIRONMENT}"
+                       SKIP_REGULAR_EXPRESSION "EQUIBAL-SKIPPED: ")
+endforeach()
+add_test(NAME python.example_study
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/examples/study.py --out ${CMAKE_BINARY_DIR}/study/study.png)
+set_tests_properties(python.example_study PROPERTIES LABELS python ENVIRONMENT "${EQUIBAL_PYTHON_ENVIRONMENT}")
 
 # The libFuzzer target of the mechanism-file parser, where the compiler is clang (README "Robustness").
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "cli/command_line.hpp"
+#include "cli/commands.hpp"
 #include "cli/estimate.hpp"
 #include "cli/run.hpp"
 #include "core/balance.hpp"
@@ -127,8 +128,7 @@ int run_solve(const SolveOptions& options) {
     const Solution solution = describe(prepared, result);
     print_solve_report(solution);
 
-    const std::vector<io::OutputFile> files = {{"results.json", io::results_json(solution)},
-                                               {"curves.csv", io::curves_csv(solution)}};
+    const std::vector<io::OutputFile> files = cli::solve_files(solution);
     io::write_files(folder, files);
     print_written(folder, files);
     return 0;
@@ -136,8 +136,6 @@ int run_solve(const SolveOptions& options) {
 
 // ---------------------------------------------------------------------------------------------------------
 // plot
-
-std::string creator() { return std::string("equibal ") + EQUIBAL_VERSION; }
 
 std::vector<io::OutputFile> output_files(std::vector<render::RenderedFile> rendered) {
     std::vector<io::OutputFile> files;
@@ -148,32 +146,18 @@ std::vector<io::OutputFile> output_files(std::vector<render::RenderedFile> rende
 
 int run_plot(const PlotOptions& options) {
     // Every option was checked by the parser (cli/command_line.cpp) before anything is computed.
-    const render::SizePreset* preset = options.preset;
-    const render::Formats formats = options.formats;
     render::require_fonts();
 
     const Problem problem = load_problem(options.file);
     const fs::path folder = output_folder(options.out, problem);
-    io::check_output_folder(folder);
-    {
-        cli::Estimate estimate = cli::estimate_figures(problem.settings.states, options.dpi, formats.pdf, formats.svg,
-                                                       formats.png) +
-                                 cli::estimate_solve(problem.settings.states, false);
-        estimate.bytes += 174.0 * problem.settings.states;  // curves.csv
-        cli::check_estimate(estimate, options.max_output, "--dpi, --format or the file's states");
-    }
+    cli::check_plot(options, problem.settings.states, folder);
     fmt::print("equibal {}: figures of {} from {} ({} preset, {} dpi)\n", EQUIBAL_VERSION, io::escaped(problem.mechanism.name),
-               source_label(options.file), preset->name, options.dpi);
+               source_label(options.file), options.preset->name, options.dpi);
     std::fflush(stdout);
 
     const PreparedProblem prepared = prepare(problem);
     const Solution solution = describe(prepared, balance(prepared, problem.settings.nu));
-    const render::FigureOptions figure_options{*preset, options.pose_deg};
-    std::vector<io::OutputFile> files =
-        output_files(render::render_all(render::solution_figures(solution, figure_options), formats, options.dpi, creator()));
-    // fig3.tex typesets Fig. 3 from curves.csv: both go beside the figures.
-    files.push_back({"fig3.tex", render::fig3_tex(solution, *preset)});
-    files.push_back({"curves.csv", io::curves_csv(solution)});
+    const std::vector<io::OutputFile> files = cli::plot_files(solution, options);
     io::write_files(folder, files);
     print_written(folder, files);
     return 0;
@@ -219,20 +203,15 @@ private:
 
 int run_animate(const AnimateOptions& options) {
     // Every option was checked by the parser (cli/command_line.cpp) before anything is computed.
-    const int width = options.width, height = options.height;
-    const render::gl::Backend backend = options.backend;
     render::require_fonts();
 
     Problem problem = load_problem(options.file);
     io::apply_overrides(problem, options.nu, options.states);
     const fs::path folder = output_folder(options.out, problem);
-    io::check_output_folder(folder, {render::kFramesFolder});
-    cli::check_estimate(cli::estimate_animation(options.frames, width, height, options.gif_width, true) +
-                            cli::estimate_solve(problem.settings.states, false),
-                        options.max_output, "--frames, --resolution, --gif-width", options.quiet);
+    cli::check_animate(options, problem.settings.states, folder);
     fmt::print("equibal {}: animating {} from {} ({} frames of {}x{} at {} fps, GIF {} px wide)\n", EQUIBAL_VERSION,
-               io::escaped(problem.mechanism.name), source_label(options.file), options.frames, width, height,
-               options.fps, options.gif_width);
+               io::escaped(problem.mechanism.name), source_label(options.file), options.frames, options.width,
+               options.height, options.fps, options.gif_width);
     std::fflush(stdout);
     // The transaction's staging folder holds each frame's PNG as soon as it is encoded, so that the frames
     // are not all held in memory (issue 14); it exists before the work, so a folder that cannot take it
@@ -243,48 +222,19 @@ int run_animate(const AnimateOptions& options) {
     const PreparedProblem prepared = prepare(problem);
     const Solution solution = describe(prepared, balance(prepared, problem.settings.nu));
 
-    render::FrameSettings frame_settings;
-    frame_settings.frames = options.frames;
-    frame_settings.width = width;
-    frame_settings.height = height;
-    frame_settings.backend = backend;
-    std::unique_ptr<render::FrameRenderer> renderer;
-    try {
-        renderer = std::make_unique<render::FrameRenderer>(solution, frame_settings);
-    } catch (const render::gl::ContextError& e) {
-        throw std::runtime_error(fmt::format("--gl {}: {}", options.gl, e.what()));
-    }
-    for (const std::string& failure : renderer->backend_failures()) fmt::print("could not start {}\n", failure);
-    fmt::print("rendering with {}\n", renderer->context().description());
-    std::fflush(stdout);
-
-    render::EncoderSettings encoder_settings;
-    encoder_settings.fps = options.fps;
-    encoder_settings.gif_width = options.gif_width;
-    int frame_count = 0;
-    encoder_settings.png_sink = [&](int k, std::string png) {
-        transaction.add(render::frame_file_name(k), png);
-        ++frame_count;
+    const auto started = [](const render::FrameRenderer& renderer) {
+        for (const std::string& failure : renderer.backend_failures()) fmt::print("could not start {}\n", failure);
+        fmt::print("rendering with {}\n", renderer.context().description());
+        std::fflush(stdout);
     };
-    const auto start = std::chrono::steady_clock::now();
-    render::AnimationFiles animation;
+    cli::AnimationWritten written;
     {
         ProgressReport report(options.quiet);
-        animation = render::render_animation(*renderer, encoder_settings, std::ref(report));
+        written = cli::write_animation(transaction, solution, options, started, std::ref(report));
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    renderer.reset();
-
-    // The frames under frames/ (staged as they came) and the videos beside them: one transaction, all of them
-    // or none. Frames of an earlier, longer run would pass for this one's: they go in the same locked commit,
-    // so that a concurrent run's frames are never mixed with ours.
-    transaction.add(render::kMp4FileName, animation.mp4);
-    transaction.add(render::kGifFileName, animation.gif);
-    transaction.remove_stale(render::kFramesFolder, render::is_frame_file_name);
-    transaction.commit();
-    fmt::print("\nrendered and encoded {} frames in {:.2f} s\n", frame_count, seconds);
+    fmt::print("\nrendered and encoded {} frames in {:.2f} s\n", written.frames, written.seconds);
     fmt::print("wrote {} ... {}, {}, {} to {}\n", render::frame_file_name(0),
-               render::frame_file_name(frame_count - 1), render::kMp4FileName, render::kGifFileName,
+               render::frame_file_name(written.frames - 1), render::kMp4FileName, render::kGifFileName,
                io::escaped_path(folder.string()));
     return 0;
 }
@@ -318,14 +268,10 @@ int run_sweep(const SweepOptions& options) {
     const PreparedProblem prepared = prepare(problem);
     const std::vector<ParetoPoint> front = pareto_front(prepared, options.nu_steps);
     print_front(front);
-    // The figure marks the file's own optimum: the sweep's where its nu is one of them, else solved here.
-    const auto in_sweep = std::find_if(front.begin(), front.end(), [&](const ParetoPoint& p) {
-        return std::abs(p.nu - problem.settings.nu) < 1e-12;
-    });
-    const ParetoPoint file_optimum = in_sweep != front.end() ? *in_sweep : pareto_front(prepared, 1).front();
+    const ParetoPoint file_optimum = cli::file_optimum(prepared, front);
 
     std::vector<io::OutputFile> files = output_files(
-        render::render_all({render::pareto_figure(front, file_optimum)}, {}, render::kDefaultDpi, creator()));
+        render::render_all({render::pareto_figure(front, file_optimum)}, {}, render::kDefaultDpi, cli::creator()));
     files.insert(files.begin(),
                  {"pareto.csv", io::pareto_csv(front, design_variable_names(problem.mechanism))});
     io::write_files(folder, files);

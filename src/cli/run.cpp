@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/commands.hpp"
 #include "cli/estimate.hpp"
 #include "core/balance.hpp"
 #include "core/describe.hpp"
@@ -35,8 +36,6 @@ namespace {
 namespace fs = std::filesystem;
 using std::string;
 using Clock = std::chrono::steady_clock;
-
-string creator() { return string("equibal ") + EQUIBAL_VERSION; }
 
 string source_label(const string& file) {
     if (file.empty()) return "the paper's case (embedded)";
@@ -142,7 +141,7 @@ Animation make_animation(const Solution& solution, bool png_frames, Progress& pr
 
 }  // namespace
 
-RunSummary run(const RunOptions& options, Progress& progress, const StageHook& hook) {
+RunSummary run(const RunOptions& options, Progress& progress, const StageHook& hook, const SolvedInput* solved) {
     RunSummary summary;
     // Every option is checked before anything is computed: bad input writes nothing.
     io::check_nu_steps(options.nu_steps);
@@ -151,7 +150,10 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     Problem problem;
     string input_text, font_css;
     stage(progress, hook, "read", "", [&] {
-        if (options.file.empty()) {
+        if (solved) {
+            problem = solved->problem;
+            input_text = solved->input_text;
+        } else if (options.file.empty()) {
             problem = io::paper_problem();
             input_text = string(io::kPaperToml);
         } else {
@@ -166,10 +168,10 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
                        options.max_output, "--states, --nu-steps", options.quiet);
         render::require_fonts();  // before any work: the figures and reports need Latin Modern
         font_css = render::latin_modern_font_faces();  // and report.html every face's file (the italic too)
-        progress.end(source_label(options.file));
+        progress.end(solved ? solved->source : source_label(options.file));
     });
     summary.name = problem.mechanism.name;
-    summary.source = source_label(options.file);
+    summary.source = solved ? solved->source : source_label(options.file);
     summary.nu = problem.settings.nu;
     summary.states = problem.settings.states;
 
@@ -177,8 +179,8 @@ RunSummary run(const RunOptions& options, Progress& progress, const StageHook& h
     std::optional<PreparedProblem> prepared;  // built in the stage (it has no empty state)
     Solution solution;
     stage(progress, hook, "solve", "balancing the mechanism", [&] {
-        prepared.emplace(prepare(problem));
-        solution = describe(*prepared, balance(*prepared, problem.settings.nu));
+        prepared.emplace(prepare(problem));  // the sweep needs it, solved or not
+        solution = solved ? solved->solution : describe(*prepared, balance(*prepared, problem.settings.nu));
         progress.end(fmt::format(
             "{} evaluations, {}", solution.optimizer.evaluations,
             solution.optimizer.global.rfind("certified", 0) == 0 ? "certified global" : "not certified global"));

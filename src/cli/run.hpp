@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/mechanism.hpp"
+#include "core/solution.hpp"
 #include "core/values.hpp"
 #include "progress.hpp"
 
@@ -53,9 +55,20 @@ struct RunSummary {
     std::string global;  // the optimiser's certificate
 };
 
+// A problem solved already (the Python module's Solution.report): the run takes it instead of reading a
+// file and balancing; its stages are otherwise the same.
+struct SolvedInput {
+    Problem problem;
+    std::string input_text;  // echoed in the report
+    std::string source;      // the input's name in the report and the summary
+    Solution solution;
+};
+
 // Runs every stage; throws what a stage throws (io::InputError for bad input, io::OutputError when the
 // folder cannot be written, anything else for a failure), having written nothing then.
-RunSummary run(const RunOptions& options, Progress& progress, const StageHook& hook = {});
+// With `solved`, options.file, nu and states are not used.
+RunSummary run(const RunOptions& options, Progress& progress, const StageHook& hook = {},
+               const SolvedInput* solved = nullptr);
 
 // The command: progress on stderr, the summary on stdout (with --quiet only the reports' paths).
 int run_command(const RunOptions& options);

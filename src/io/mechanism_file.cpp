@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "io/paper_toml.hpp"
+#include "mechanism_table.hpp"
 #include "messages.hpp"
 
 namespace equibal::io {
@@ -647,7 +648,10 @@ Problem parse_problem(std::string_view toml_text, const std::string& source, con
     if (toml_text.size() > kMaxFileBytes)
         throw InputError(fmt::format("{}: larger than {} bytes (1 MiB); a mechanism file is a few KB",
                                      escaped_path(source), kMaxFileBytes));
-    const toml::table root = parse_toml(toml_text, source);
+    return problem_from_table(parse_toml(toml_text, source), source, fallback_name);
+}
+
+Problem problem_from_table(const toml::table& root, const std::string& source, const std::string& fallback_name) {
     const Reader reader(source);
     const LinkageSchema& schema = read_linkage(reader, root);
     reader.reject_unknown_keys(root, schema, &schema == &kFourBarSchema ? kSliderCrankSchema : kFourBarSchema);
@@ -663,6 +667,12 @@ Problem parse_problem(std::string_view toml_text, const std::string& source, con
     read_balancing(reader, root, problem.settings);
     return problem;
 }
+
+toml::table parse_mechanism_toml(std::string_view toml_text, const std::string& source) {
+    return parse_toml(toml_text, source);
+}
+
+std::string default_problem_name(const std::string& source) { return default_name(source); }
 
 Problem read_problem(const std::filesystem::path& path) { return read_problem(path, nullptr); }
 

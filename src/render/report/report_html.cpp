@@ -326,4 +326,23 @@ std::string report_html(const Report& r, const HtmlAssets& assets) {
     return html;
 }
 
+std::string report_summary_html(const Report& r, const HtmlFigure& fig3) {
+    mustache::mustache tmpl{string(kSummaryTemplate)};
+    if (!tmpl.is_valid()) throw std::runtime_error("templates/summary.mustache: " + tmpl.error_message());
+    mustache::data d;
+    d.set("name", r.name);
+    d.set("subtitle_html", r.subtitle.html());
+    mustache::list highlights;
+    for (const Rich& h : r.highlights) highlights.push_back(mustache::data("line_html", rich(h)));
+    d.set("highlights", highlights);
+    d.set("shaking_table", table(r.shaking_table));
+    HtmlAssets assets;
+    assets.figures[r.fig3.name] = fig3;
+    d.set("fig3", figure(r.fig3, assets));
+    d.set("table", mustache::partial([] { return string(kTablePartial); }));
+    string html = tmpl.render(d);
+    if (!tmpl.is_valid()) throw std::runtime_error("templates/summary.mustache: " + tmpl.error_message());
+    return html;
+}
+
 }  // namespace equibal::render

@@ -40,6 +40,10 @@ std::string latin_modern_font_faces();
 // the template does not parse (a build error: the template is compiled in).
 std::string report_html(const Report& report, const HtmlAssets& assets);
 
+// The report's title, subtitle and highlights, its shaking table and Fig. 3 (`fig3`: report.fig3's figure)
+// as an HTML fragment with its own scoped style and no fonts: how a solution shows itself in a notebook.
+std::string report_summary_html(const Report& report, const HtmlFigure& fig3);
+
 // An SVG file's bytes without their XML declaration, for inlining.
 std::string inline_svg(std::string_view svg_file);
 
