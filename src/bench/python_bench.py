@@ -49,6 +49,7 @@ def main():
     one_median, two_median = statistics.median(one), statistics.median(two)
     # per second of CPU time (all threads): what a core gives when other work shares the machine
     cpu, _ = median_rate(lambda: equibal.solve_many(mechanisms, threads=1), n, k, time.process_time)
+    cpu_two, _ = median_rate(lambda: equibal.solve_many(mechanisms, threads=2), n, k, time.process_time)
     print(f"{n} variants of the paper's case, medians of {k} runs")
     print(f"  with_values (making the variants)  {make:9.0f} /s")
     print(f"  a loop of solve                    {loop:9.0f} /s")
@@ -56,6 +57,7 @@ def main():
     print(f"  solve_many, 2 threads              {two_median:9.0f} /s   (runs: {', '.join(f'{r:.0f}' for r in two)})")
     print(f"  2 threads / 1 thread               {two_median / one_median:9.2f}")
     print(f"  solve_many, 1 thread, per CPU s    {cpu:9.0f} /s")
+    print(f"  solve_many, 2 threads, per CPU s   {cpu_two:9.0f} /s   (the two threads' CPU time summed)")
 
 
 if __name__ == "__main__":
