@@ -75,6 +75,7 @@ add_library(equibal_render
   src/render/plot/numbers.cpp
   src/render/plot/text.cpp
   src/render/plot/plot.cpp
+  src/render/plot/linkage_parts.cpp
   src/render/figures/figure.cpp
   src/render/figures/figures.cpp
   src/render/figures/pgfplots.cpp)

@@ -121,14 +121,80 @@ bool same_colour(const Colour& a, const Colour& b, double tolerance = 1e-4) {
 // ---------------------------------------------------------------------------------------------------------
 // Figures: what the SVG holds.
 
+// ---------------------------------------------------------------------------------------------------------
+// Plates, slots and blocks: what they must be, from the points alone.
+
+Vector2d mean_of(const std::vector<Vector2d>& points) {
+    Vector2d sum = Vector2d::Zero();
+    for (const Vector2d& p : points) sum += p;
+    return sum / static_cast<double>(points.size());
+}
+
+// p inside the convex polygon `corners` (either orientation), or within `tolerance` of its edges.
+bool inside_convex(const std::vector<Vector2d>& corners, const Vector2d& p, double tolerance) {
+    bool left = true, right = true;
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+        const Vector2d& a = corners[k];
+        const Vector2d edge = corners[(k + 1) % corners.size()] - a;
+        const double side = cross(edge, p - a) / edge.norm();  // signed distance from the edge's line
+        left = left && side >= -tolerance;
+        right = right && side <= tolerance;
+    }
+    return left || right;
+}
+
+// Every vertex at one of `points`, and every one of `points` inside or on the outline: the convex hull of
+// the points, whatever order they come in.
+bool is_hull_of(const std::vector<Vector2d>& outline, const std::vector<Vector2d>& points, double tolerance) {
+    if (outline.size() < 3) return false;
+    for (const Vector2d& v : outline)
+        if (std::none_of(points.begin(), points.end(), [&](const Vector2d& p) { return (p - v).norm() < tolerance; }))
+            return false;
+    return std::all_of(points.begin(), points.end(), [&](const Vector2d& p) { return inside_convex(outline, p, tolerance); });
+}
+
+// The line a guide runs along at state j: fixed, or through its carrier's two points (first to second).
+struct LineAt {
+    Vector2d point, direction;
+};
+LineAt guide_line_at(const Solution& s, const Guide& g, std::size_t j) {
+    if (g.fixed()) return {g.point, g.direction.normalized()};
+    REQUIRE(g.line_points.size() == 2);
+    const Link& carrier = s.links[static_cast<std::size_t>(s.link_index(g.carrier))];
+    for (const std::string& name : g.line_points)  // the line's points are the carrier's
+        REQUIRE(std::find(carrier.joints.begin(), carrier.joints.end(), name) != carrier.joints.end());
+    const Vector2d a = s.point(g.line_points[0]).positions[j], b = s.point(g.line_points[1]).positions[j];
+    return {a, (b - a).normalized()};
+}
+Vector2d block_at(const Solution& s, const Guide& g, std::size_t j) {
+    return s.point(s.links[static_cast<std::size_t>(s.link_index(g.link))].joints.at(0)).positions[j];
+}
+
+// |sin| of the angle between two directions: 0 when parallel either way.
+double off_parallel(const Vector2d& a, const Vector2d& b) { return std::fabs(cross(a.normalized(), b.normalized())); }
+
+int moving_guides(const Solution& s) {
+    return static_cast<int>(std::count_if(s.guides.begin(), s.guides.end(), [](const Guide& g) { return !g.fixed(); }));
+}
+
+// How many of the points (the fixed ones only, when asked) are where q is at state j: points that coincide
+// (the paper's planar file puts a slide line's point on the crank pivot) are drawn ring over ring.
+int coincident(const Solution& s, const NamedPoint& q, std::size_t j, bool fixed_only) {
+    return static_cast<int>(std::count_if(s.points.begin(), s.points.end(), [&](const NamedPoint& p) {
+        return (!fixed_only || p.fixed) && (p.positions[j] - q.positions[j]).norm() < 1e-12;
+    }));
+}
+
+const Colour kBlockColour{0.9, 0.9, 0.9};  // the blocks' grey, in the figures and the frames
+
 // A filled or stroked element of the SVG's page, reduced to what a reader sees: a circle, a centre-of-mass
 // marker (a ring and its two filled quarters), a triangle, or something else.
 struct SvgMark {
-    enum class Kind { Circle, Marker, Triangle, Other } kind = Kind::Other;
+    enum class Kind { Circle, Marker, Triangle, Polygon, Other } kind = Kind::Other;
     std::optional<Colour> fill, stroke;
     Vector2d centre = Vector2d::Zero();  // [pt] of a circle or marker
     double radius = 0.0;                 // [pt]
-    std::vector<Vector2d> vertices;      // of a triangle [pt]
+    std::vector<Vector2d> vertices;      // of a triangle or a polygon of four or more corners [pt]
     std::string d;                       // the path data, to pair a fill with its stroke
 };
 
@@ -196,6 +262,11 @@ SvgMark mark_of(const std::string& style, const std::string& d) {
     } else if (parts.size() == 1 && parts[0].ops == "LL") {
         m.kind = SvgMark::Kind::Triangle;
         m.vertices = parts[0].ends;
+    } else if (parts.size() == 1 && parts[0].closed && parts[0].ops.size() >= 3 &&
+               parts[0].ops.find_first_not_of('L') == std::string::npos) {
+        m.kind = SvgMark::Kind::Polygon;
+        m.vertices = parts[0].ends;
+        if ((m.vertices.front() - m.vertices.back()).norm() < 1e-4) m.vertices.pop_back();  // closed by a line back
     } else if (!parts.empty()) {
         // A marker's quarters: sectors from its centre, each a line out and an arc back.
         bool sectors = true;
@@ -251,7 +322,8 @@ DrawnFigure draw_figure(const Solution& s, const std::string& name, const Figure
             return p.x() >= r.x && p.x() <= r.right() && p.y() >= r.y && p.y() <= r.bottom();
         };
         for (SvgMark& m : svg_marks(svg)) {
-            const Vector2d at = m.kind == SvgMark::Kind::Triangle ? m.vertices[0] : m.centre;
+            Vector2d at = m.kind == SvgMark::Kind::Triangle ? m.vertices[0] : m.centre;
+            if (m.kind == SvgMark::Kind::Polygon) at = mean_of(m.vertices);
             bool in_legend = false;
             for (const DrawnLegend& l : recorder.legends()) in_legend = in_legend || inside(l.box, at);
             if (inside(drawn.plot.frame.box, at) && !in_legend) drawn.marks.push_back(std::move(m));
@@ -294,8 +366,56 @@ void check_joints(const Solution& s, const DrawnFigure& drawn, std::size_t j) {
                 (m.vertices[0] - at).norm() < kHalfPixel)
                 ++triangles;
         }
-        CHECK(rings == 1);
-        CHECK(triangles == (q.fixed ? 1 : 0));
+        CHECK(rings == coincident(s, q, j, false));
+        CHECK(triangles == (q.fixed ? coincident(s, q, j, true) : 0));
+    }
+}
+
+// Each link with three or more points a plate: its points' convex hull, filled light. Each slide a block
+// centred on its block's point with a side along its line; each slide on a moving link a slot: a rectangle
+// along the carrier's line at this pose (centred on it, its long sides parallel to it) holding the block's
+// point, open (white) and outlined.
+void check_parts(const Solution& s, const DrawnFigure& drawn, std::size_t j) {
+    const Frame& f = drawn.plot.frame;
+    std::vector<const SvgMark*> plates, blocks, slots;
+    for (const SvgMark& m : drawn.marks) {
+        if (m.vertices.empty() || !m.fill) continue;
+        if (same_colour(*m.fill, kPlateColour)) plates.push_back(&m);
+        if (m.kind == SvgMark::Kind::Polygon && m.vertices.size() == 4 && m.stroke && same_colour(*m.stroke, kLinkageColour)) {
+            if (same_colour(*m.fill, kBlockColour)) blocks.push_back(&m);
+            if (same_colour(*m.fill, kBackgroundColour)) slots.push_back(&m);
+        }
+    }
+    int plate_links = 0;
+    for (const Link& link : s.links) {
+        if (link.joints.size() < 3) continue;
+        ++plate_links;
+        INFO("the plate of " << link.name);
+        std::vector<Vector2d> points;
+        for (const std::string& name : link.joints) points.push_back(on_page(f, s.point(name).positions[j]));
+        CHECK(std::count_if(plates.begin(), plates.end(), [&](const SvgMark* m) { return is_hull_of(m->vertices, points, kHalfPixel); }) == 1);
+    }
+    CHECK(plates.size() == static_cast<std::size_t>(plate_links));
+    CHECK(blocks.size() == s.guides.size());
+    CHECK(slots.size() == static_cast<std::size_t>(moving_guides(s)));
+    for (const Guide& g : s.guides) {
+        INFO("slide " << g.name);
+        const LineAt line = guide_line_at(s, g, j);
+        const Vector2d block = on_page(f, block_at(s, g, j));
+        const Vector2d along = on_page(f, line.point + line.direction) - on_page(f, line.point);
+        auto sides_along = [&](const SvgMark* m) {  // two opposite sides parallel to the line, to the SVG's digits
+            auto parallel = [&](const Vector2d& side) { return std::fabs(cross(side, along.normalized())) < kHalfPixel; };
+            return parallel(m->vertices[1] - m->vertices[0]) || parallel(m->vertices[2] - m->vertices[1]);
+        };
+        CHECK(std::count_if(blocks.begin(), blocks.end(), [&](const SvgMark* m) {
+                  return (mean_of(m->vertices) - block).norm() < kHalfPixel && sides_along(m);
+              }) == 1);
+        if (g.fixed()) continue;
+        const Vector2d on_line = on_page(f, line.point);
+        CHECK(std::count_if(slots.begin(), slots.end(), [&](const SvgMark* m) {
+                  return std::fabs(cross(along.normalized(), mean_of(m->vertices) - on_line)) < kHalfPixel && sides_along(m) &&
+                         inside_convex(m->vertices, block, 0.0);
+              }) == 1);
     }
 }
 
@@ -328,6 +448,7 @@ void at_every_example_and_two_poses(const std::string& name, Check check) {
             const std::size_t j = drawn_state(example.solution, drawn.plot);
             CHECK(std::fabs(example.solution.crank_angle_deg[j] - pose) <= 0.5);
             check_joints(example.solution, drawn, j);
+            check_parts(example.solution, drawn, j);
             check(example.solution, drawn, j);
         }
     }
@@ -434,6 +555,71 @@ std::optional<std::size_t> state_of_frame(const Solution& s, const AnimationScen
 
 constexpr double kPixel = 1.0;  // [px] the tolerance of a place in a frame
 
+// A box's corners [px].
+std::vector<Vector2d> box_corners(const gl::Shape& g) {
+    const Vector2d u(std::cos(g.angle), std::sin(g.angle)), n(-u.y(), u.x());
+    std::vector<Vector2d> corners;
+    for (const auto& [a, b] : {std::pair{1, 1}, std::pair{-1, 1}, std::pair{-1, -1}, std::pair{1, -1}})
+        corners.push_back(xy(g.a) + a * g.b.x * u + b * g.b.y * n);
+    return corners;
+}
+
+// As check_parts for the figures, in a frame's shapes: each link with three or more points a plate of
+// light triangles that covers its points with corners only at them; a block on every slide, centred on
+// its block's point, along its line; a slot (an open box) along each moving carrier's line at this state,
+// holding the block's point.
+template <class ToPixel>
+void check_frame_parts(const Solution& s, const std::vector<gl::Shape>& shapes, ToPixel px, std::size_t j) {
+    std::vector<const gl::Shape*> plate_triangles, blocks, slots;
+    for (const gl::Shape& g : shapes) {
+        if (g.kind == gl::ShapeKind::triangle && same_rgba(g.fill, kPlateColour)) plate_triangles.push_back(&g);
+        if (g.kind == gl::ShapeKind::box && same_rgba(g.outline, kLinkageColour)) {
+            if (same_rgba(g.fill, kBlockColour)) blocks.push_back(&g);
+            if (same_rgba(g.fill, kBackgroundColour)) slots.push_back(&g);
+        }
+    }
+    std::size_t plate_links = 0, claimed = 0;
+    for (const Link& link : s.links) {
+        if (link.joints.size() < 3) continue;
+        ++plate_links;
+        INFO("the plate of " << link.name);
+        std::vector<Vector2d> points;
+        for (const std::string& name : link.joints) points.push_back(px(s.point(name).positions[j]));
+        auto at_a_point = [&](const gl::Point& v) {
+            return std::any_of(points.begin(), points.end(), [&](const Vector2d& p) { return (p - xy(v)).norm() < kPixel; });
+        };
+        std::vector<const gl::Shape*> own;
+        for (const gl::Shape* t : plate_triangles)
+            if (at_a_point(t->a) && at_a_point(t->b) && at_a_point(t->c)) own.push_back(t);
+        REQUIRE_FALSE(own.empty());
+        claimed += own.size();
+        for (const Vector2d& p : points)
+            CHECK(std::any_of(own.begin(), own.end(), [&](const gl::Shape* t) {
+                return inside_convex({xy(t->a), xy(t->b), xy(t->c)}, p, kPixel);
+            }));
+    }
+    CHECK(claimed == plate_triangles.size());
+    if (plate_links == 0) CHECK(plate_triangles.empty());
+    CHECK(blocks.size() == s.guides.size());
+    CHECK(slots.size() == static_cast<std::size_t>(moving_guides(s)));
+    for (const Guide& g : s.guides) {
+        INFO("slide " << g.name);
+        const LineAt line = guide_line_at(s, g, j);
+        const Vector2d block = px(block_at(s, g, j));
+        const Vector2d along = px(line.point + line.direction) - px(line.point);
+        auto is_along = [&](const gl::Shape* b) { return off_parallel(Vector2d(std::cos(b->angle), std::sin(b->angle)), along) < 1e-5; };
+        CHECK(std::count_if(blocks.begin(), blocks.end(), [&](const gl::Shape* b) {
+                  return (xy(b->a) - block).norm() < kPixel && is_along(b);
+              }) == 1);
+        if (g.fixed()) continue;
+        const Vector2d on_line = px(line.point);
+        CHECK(std::count_if(slots.begin(), slots.end(), [&](const gl::Shape* b) {
+                  return std::fabs(cross(along.normalized(), xy(b->a) - on_line)) < kPixel && is_along(b) &&
+                         inside_convex(box_corners(*b), block, 0.0);
+              }) == 1);
+    }
+}
+
 }  // namespace
 
 TEST_CASE("frames' marks: every point mass, centre of mass, joint and ground pivot where the geometry puts it "
@@ -453,7 +639,7 @@ TEST_CASE("frames' marks: every point mass, centre of mass, joint and ground piv
                 CHECK(std::count_if(background.begin(), background.end(), [&](const gl::Shape& g) {
                           return g.kind == gl::ShapeKind::triangle && same_rgba(g.outline, kLinkageColour) &&
                                  (xy(g.a) - at).norm() < kPixel;
-                      }) == 1);
+                      }) == coincident(s, q, 0, true));
             }
         }
         for (int k = 0; k < scene.frames(); ++k) {
@@ -473,7 +659,8 @@ TEST_CASE("frames' marks: every point mass, centre of mass, joint and ground piv
                     CHECK(std::count_if(shapes.begin(), shapes.end(), [&](const gl::Shape& g) {
                               return g.kind == gl::ShapeKind::disc && same_rgba(g.outline, kLinkageColour) &&
                                      same_rgba(g.fill, kBackgroundColour) && (xy(g.a) - px(q.positions[j])).norm() < kPixel;
-                          }) == 1);
+                          }) == coincident(s, q, j, false));
+                check_frame_parts(s, shapes, px, j);
                 // Point masses: one disc each, where it is, open (initial) or filled (balanced).
                 check_point_masses_are_the_geometry(s, d, j);
                 std::vector<const gl::Shape*> discs;

@@ -216,12 +216,15 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
         for (int j = 0; j < n; ++j) point.positions.push_back(data.position_of(j, static_cast<int>(k)));
         s.points.push_back(std::move(point));
     }
-    // The guides fixed to the ground. A slide on a moving link has no fixed line to draw; its loads are in
-    // s.joints like every other joint's.
-    for (const GuideModel& g : model.guides)
-        if (g.carrier == 0) s.guides.push_back({g.name, model.bodies[static_cast<std::size_t>(g.body)].name, g.point, g.direction,
-                            g.offset_from >= 0 ? model.points[static_cast<std::size_t>(g.offset_from)].name : "",
-                            g.offset_symbol});
+    // Every guide: fixed to the ground, or a slot in a moving link given by two of its points.
+    for (const GuideModel& g : model.guides) {
+        Guide guide{g.name, model.bodies[static_cast<std::size_t>(g.body)].name, g.point, g.direction,
+                    g.offset_from >= 0 ? model.points[static_cast<std::size_t>(g.offset_from)].name : "",
+                    g.offset_symbol, g.carrier == 0 ? "" : model.bodies[static_cast<std::size_t>(g.carrier)].name, {}};
+        if (g.line_points[0] >= 0)
+            for (int k : g.line_points) guide.line_points.push_back(model.points[static_cast<std::size_t>(k)].name);
+        s.guides.push_back(std::move(guide));
+    }
     s.joints = joints_of(model);
     s.design = design_of(model, p.problem.design, r.no_effect);
 

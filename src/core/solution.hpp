@@ -50,15 +50,21 @@ struct NamedPoint {
     std::vector<Vector2d> positions;  // [m]
 };
 
-// A straight guide fixed to the ground (the slider's line): a point on it and its unit direction.
+// A straight guide (a slide's line): a point on it and its unit direction at the drawn pose, and the body
+// that carries it. A guide fixed to the ground keeps that line; a slot in a moving link (the shaper's lever)
+// turns with it: its line runs through two of the carrier's points at every state, from the first to the
+// second, so that a renderer finds it at any pose from the points alone.
 struct Guide {
     std::string name;  // "slide"
-    std::string link;  // the link that moves along it
-    Vector2d point;    // [m]
-    Vector2d direction;  // unit
+    std::string link;  // the link that moves along it (its block is at the link's first joint)
+    Vector2d point;    // [m], at the first state for a guide on a moving link
+    Vector2d direction;  // unit, likewise
     // Where the guide's offset is measured from (a fixed point, e.g. the crank pivot) and its symbol ("e"):
     // the figures dimension it.
     std::string offset_from, offset_symbol;
+    std::string carrier;  // the moving link that carries the line, or "" for a guide fixed to the ground
+    std::vector<std::string> line_points;  // the carrier's two points the line runs through; may be empty on the ground
+    bool fixed() const { return carrier.empty(); }
 };
 
 // A coupling whose action the solve gives: the action of body `from` on body `to`. Its components are the

@@ -135,8 +135,13 @@ std::string joints_convention(const Solution& s) {
     }
     // A slide's normal force is along its guide's direction turned by +90 degrees.
     for (const Guide& g : s.guides)
-        text += fmt::format(" normal_force of {} is along S u = [{}, {}] (u its direction turned +90 deg);", g.name,
-                            0.0 - g.direction.y(), g.direction.x());
+        if (g.fixed())
+            text += fmt::format(" normal_force of {} is along S u = [{}, {}] (u its direction turned +90 deg);", g.name,
+                                0.0 - g.direction.y(), g.direction.x());
+        else
+            text += fmt::format(" normal_force of {} is along S u (u the unit vector from {} to {} of {} at each state, "
+                                "turned +90 deg);",
+                                g.name, g.line_points.at(0), g.line_points.at(1), g.carrier);
     text += " couples counter-clockwise positive";
     return text;
 }
@@ -162,8 +167,11 @@ json geometry_json(const Solution& s) {
         return json{{"point_masses", masses}, {"centre_of_mass", points_json(d.centre_of_mass)}};
     };
     json geometry = {{"joints", joints}, {"links", links}, {"initial", design(s.initial)}, {"balanced", design(s.balanced)}};
+    // A fixed guide's line; a slot's carrier and the two of its points its line runs through (their positions
+    // are under "joints").
     for (const Guide& g : s.guides)
-        geometry[g.name] = {{"point", point_json(g.point)}, {"direction", point_json(g.direction)}};
+        geometry[g.name] = g.fixed() ? json{{"point", point_json(g.point)}, {"direction", point_json(g.direction)}}
+                                     : json{{"carrier", g.carrier}, {"line_points", g.line_points}};
     return geometry;
 }
 

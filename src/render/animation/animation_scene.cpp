@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "../plot/linkage_parts.hpp"
+
 namespace equibal::render {
 namespace {
 
@@ -198,6 +200,7 @@ void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
     // The slide guide: its surface under the slider block, on the side away from the pivot, hatched across
     // the panel.
     for (const Guide& g : s.guides) {
+        if (!g.fixed()) continue;  // a slot turns with its carrier: drawn with the links
         const Vector2d direction = g.direction.normalized();
         Vector2d away = rotate90(direction);
         const double side = away.dot(pivot - g.point);
@@ -304,14 +307,27 @@ void AnimationScene::add_mechanism(gl::ShapeList& shapes, int panel, int frame) 
                 add(gl::segment(px(axis_foot), px(link_centres[l]), 5 * u, rgba(kLinkFill)));
         }
     }
+    // Each link with three or more points: a plate under its bars, the convex hull of its points.
+    for (const Plate& plate : plates_at(s, pose.points)) {
+        const std::vector<Vector2d>& outline = plate.outline;
+        for (std::size_t k = 1; k + 1 < outline.size(); ++k)
+            add(gl::triangle(px(outline[0]), px(outline[k]), px(outline[k + 1]), rgba(kPlateColour)));
+        for (std::size_t k = 0; k < outline.size(); ++k)
+            add(gl::segment(px(outline[k]), px(outline[(k + 1) % outline.size()]), 9 * u, rgba(kLinkFill)));
+    }
+    // A slot in a moving link along the block's travel, then a block on every slide.
     for (const Guide& g : s.guides) {
-        const int l = s.link_index(g.link);
-        const Link& slider = s.links[static_cast<std::size_t>(l)];
-        if (slider.joints.empty()) continue;
-        const Vector2d c = pose.points[static_cast<std::size_t>(s.point_index(slider.joints[0]))];
-        const double angle = -std::atan2(g.direction.y(), g.direction.x());  // image frame
-        add(gl::box(px(c), static_cast<float>(block_half_length), static_cast<float>(block_half_height),
-                    static_cast<float>(angle), 1.5f * uf, rgba(kPartFill), 1.2f * uf,
+        const GuideLine line = guide_line(s, g, pose.points);
+        const double angle = -std::atan2(line.direction.y(), line.direction.x());  // image frame
+        if (!g.fixed()) {
+            const SlotRange range = slot_range(s, g);
+            const Vector2d middle = line.point + 0.5 * (range.lo + range.hi) * line.direction;
+            add(gl::box(px(middle), static_cast<float>(0.5 * (range.hi - range.lo) * scale_ + block_half_length),
+                        static_cast<float>(block_half_height), static_cast<float>(angle), 0.f, kWhite, 1.2f * uf,
+                        rgba(kLinkageColour)));
+        }
+        add(gl::box(px(block_point(s, g, pose.points)), static_cast<float>(block_half_length),
+                    static_cast<float>(block_half_height), static_cast<float>(angle), 1.5f * uf, rgba(kPartFill), 1.2f * uf,
                     rgba(kLinkageColour)));
     }
 

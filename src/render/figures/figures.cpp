@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "../plot/handles.hpp"
+#include "../plot/linkage_parts.hpp"
 #include "../plot/numbers.hpp"
 #include "../plot/text.hpp"
 
@@ -210,8 +211,9 @@ int pose_index(const Solution& s, double pose_deg) {
 }
 
 // The linkage at one state, from the description alone: its points, its links as bars between two joints,
-// a block for a link with one joint on a guide, the guides, and the circle the driven link's moving joint
-// runs on. No joint or link is known by name.
+// a plate for each link with three or more, a block on every slide, the guides fixed to the ground, a slot
+// for each guide in a moving link, and the circle the driven link's moving joint runs on. No joint or link
+// is known by name.
 struct Pose {
     struct Joint {
         string name;
@@ -231,10 +233,15 @@ struct Pose {
         int offset_from = -1;  // the fixed joint its offset is measured from, or -1
         string offset_symbol;
     };
+    struct Slot {
+        Vector2d from, to;  // its centre line: the stretch of the carrier's line the block runs over [m]
+    };
     std::vector<Joint> joints;
     std::vector<Bar> bars;
+    std::vector<std::vector<Vector2d>> plates;  // each a convex outline, counter-clockwise
     std::vector<Block> blocks;
-    std::vector<Guide> guides;
+    std::vector<Guide> guides;  // fixed to the ground
+    std::vector<Slot> slots;
     int driven_pivot = -1;    // the fixed joint the driven link turns about
     double driven_length = 0;  // [m]: the radius of its moving joint's circle, and the scale of the small parts
 };
@@ -245,11 +252,19 @@ Pose pose_of(const Solution& s, int j) {
     for (const NamedPoint& q : s.points) p.joints.push_back({q.name, q.positions[static_cast<std::size_t>(j)], q.fixed});
     for (const Link& l : s.links)
         if (l.joints.size() == 2) p.bars.push_back({joint_index(l.joints[0]), joint_index(l.joints[1]), l.length_symbol});
+    const std::vector<Vector2d> at = pose_at_state(s, static_cast<std::size_t>(j));
+    for (const Plate& plate : plates_at(s, at)) p.plates.push_back(plate.outline);
     for (const Guide& g : s.guides) {
-        p.guides.push_back({g.point, g.direction.normalized(), g.offset_from.empty() ? -1 : joint_index(g.offset_from),
-                            g.offset_symbol});
+        const GuideLine line = guide_line(s, g, at);
         const Link& on = s.links[static_cast<std::size_t>(s.link_index(g.link))];
-        if (on.joints.size() == 1) p.blocks.push_back({joint_index(on.joints[0]), g.direction.normalized()});
+        p.blocks.push_back({joint_index(on.joints.at(0)), line.direction});
+        if (g.fixed()) {
+            p.guides.push_back({line.point, line.direction, g.offset_from.empty() ? -1 : joint_index(g.offset_from),
+                                g.offset_symbol});
+        } else {
+            const SlotRange range = slot_range(s, g);
+            p.slots.push_back({line.point + range.lo * line.direction, line.point + range.hi * line.direction});
+        }
     }
     for (const JointInfo& m : s.joints) {
         if (m.kind != "motor") continue;
@@ -311,11 +326,38 @@ void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
         set_dash(cr, kSolid);
     }
 
-    // Links, then the blocks, then the joints on top.
-    set_colour(cr, {0.72, 0.72, 0.72});
+    // Plates under the bars: a light fill, edged as a bar is drawn.
+    for (const std::vector<Vector2d>& outline : p.plates) {
+        cairo_move_to(cr, f.px(outline[0].x()), f.py(outline[0].y()));
+        for (std::size_t k = 1; k < outline.size(); ++k) cairo_line_to(cr, f.px(outline[k].x()), f.py(outline[k].y()));
+        cairo_close_path(cr);
+        set_colour(cr, kPlateColour);
+        cairo_fill_preserve(cr);
+        set_colour(cr, kBarColour);
+        cairo_set_line_width(cr, kLinkLineWidth * 1.6);
+        cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+        cairo_stroke(cr);
+    }
+    // Links, then the slots cut in them, then the blocks, then the joints on top.
+    set_colour(cr, kBarColour);
     cairo_set_line_width(cr, kLinkLineWidth * 1.6);
     for (const Pose::Bar& b : p.bars) line(cr, f, p.joints[static_cast<std::size_t>(b.a)].at, p.joints[static_cast<std::size_t>(b.b)].at);
     cairo_stroke(cr);
+    for (const Pose::Slot& slot : p.slots) {
+        // A rectangle as wide as the block, from end to end of the block's travel plus half a block each way.
+        const Vector2d u = (slot.to - slot.from).norm() > 0 ? Vector2d((slot.to - slot.from).normalized()) : Vector2d(1, 0);
+        const Vector2d half_width = rotate90(u) * (0.5 * block_h), past = u * (0.5 * block_w);
+        const Vector2d corners[4] = {slot.from - past - half_width, slot.to + past - half_width,
+                                     slot.to + past + half_width, slot.from - past + half_width};
+        cairo_move_to(cr, f.px(corners[0].x()), f.py(corners[0].y()));
+        for (int k = 1; k < 4; ++k) cairo_line_to(cr, f.px(corners[k].x()), f.py(corners[k].y()));
+        cairo_close_path(cr);
+        set_colour(cr, kBackgroundColour);
+        cairo_fill_preserve(cr);
+        set_colour(cr, kLinkageColour);
+        cairo_set_line_width(cr, kAxisLineWidth);
+        cairo_stroke(cr);
+    }
     for (const Pose::Block& b : p.blocks) {
         const Vector2d& at = p.joints[static_cast<std::size_t>(b.joint)].at;
         cairo_save(cr);
@@ -450,6 +492,9 @@ std::vector<std::pair<double, double>> linkage_points(const Pose& p) {
         }
     };
     for (const Pose::Bar& b : p.bars) along(p.joints[static_cast<std::size_t>(b.a)].at, p.joints[static_cast<std::size_t>(b.b)].at);
+    for (const std::vector<Vector2d>& outline : p.plates)
+        for (std::size_t k = 0; k < outline.size(); ++k) along(outline[k], outline[(k + 1) % outline.size()]);
+    for (const Pose::Slot& slot : p.slots) along(slot.from, slot.to);
     const double l = p.driven_length;
     if (p.driven_pivot >= 0)
         for (int k = 0; k < 72; ++k) {

@@ -51,6 +51,8 @@ inline constexpr std::array<Colour, 3> kSeriesColours = {okabe_ito::kBlack, okab
                                                          okabe_ito::kReddishPurple};
 // The linkage itself when drawn under the data (links, joints, the slide guide).
 inline constexpr Colour kLinkageColour{0.35, 0.35, 0.35};
+inline constexpr Colour kBarColour{0.72, 0.72, 0.72};    // a link's bar
+inline constexpr Colour kPlateColour{0.88, 0.88, 0.88};  // a link with three or more points, under its bars
 inline constexpr Colour kTextColour{0.0, 0.0, 0.0};
 inline constexpr Colour kAxisColour{0.0, 0.0, 0.0};
 inline constexpr Colour kGridColour{0.86, 0.86, 0.86};

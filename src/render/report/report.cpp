@@ -585,8 +585,8 @@ Rich remaining_force(const Solution& s) {
     const SeriesSummary& q = along_x ? x : y;
     bool along_slide = false;
     for (const Guide& g : s.guides)
-        along_slide = along_slide || (along_x ? std::abs(g.direction.x()) >= std::abs(g.direction.y())
-                                              : std::abs(g.direction.y()) > std::abs(g.direction.x()));
+        along_slide = along_slide || (g.fixed() && (along_x ? std::abs(g.direction.x()) >= std::abs(g.direction.y())
+                                                            : std::abs(g.direction.y()) > std::abs(g.direction.x())));
     Rich r;
     r.text("The larger part of the shaking force left is ")
         .append(force_along(along_x ? "x" : "y"))
