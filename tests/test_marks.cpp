@@ -787,3 +787,24 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
         CHECK(clockwise[kInitialPanel] > 0);
     }
 }
+
+TEST_CASE("joint_loads.*: every panel of every example as tall as the presets' (the grid grows by rows, its panels "
+          "do not shrink with the joint count)",
+          "[figures][marks]") {
+    double lowest = 1e300, tallest = 0.0;
+    for (const auto& example : solved_examples()) {
+        for (const Figure& f : solution_figures(example.solution, FigureOptions{})) {
+            if (f.name != "joint_loads") continue;
+            PlotRecorder recorder;
+            svg_bytes(f);
+            REQUIRE(recorder.plots().size() >= 3);
+            for (const DrawnPlot& p : recorder.plots()) {
+                INFO(example.file);
+                lowest = std::min(lowest, p.frame.box.height);
+                tallest = std::max(tallest, p.frame.box.height);
+            }
+        }
+    }
+    REQUIRE(tallest > 0.0);
+    CHECK(tallest / lowest < 1.05);
+}

@@ -743,8 +743,12 @@ std::vector<Figure> joint_loads_figures(const Solution& s, const Layout& layout)
         p.legend = false;
         panels.push_back(std::move(p));
     }
-    figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide,
-                                 1.65 * options.preset.row_aspect * wide, std::move(panels), 2, style, design_legend(s)));
+    // Two columns; two rows fill the height the presets' four joints have always had, and each further row
+    // adds as much again, so that a six-bar's panels keep the presets' proportions.
+    const int rows = std::max(2, static_cast<int>((panels.size() + 1) / 2));
+    const double height = 1.65 * options.preset.row_aspect * wide * rows / 2.0;
+    figures.push_back(panel_grid("joint_loads", "Magnitude of the joint loads, initial and balanced", wide, height,
+                                 std::move(panels), 2, style, design_legend(s)));
     return figures;
 }
 
