@@ -14,6 +14,8 @@ set(EQUIBAL_FUZZ_SOURCES
   ${CMAKE_SOURCE_DIR}/src/core/model.cpp
   ${CMAKE_SOURCE_DIR}/src/core/slider_crank.cpp
   ${CMAKE_SOURCE_DIR}/src/core/four_bar.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/planar_linkage.cpp
+  ${CMAKE_SOURCE_DIR}/src/core/planar_model.cpp
   ${CMAKE_SOURCE_DIR}/src/core/dynamics.cpp
   ${CMAKE_SOURCE_DIR}/src/core/objective.cpp
   ${CMAKE_SOURCE_DIR}/src/core/optimize.cpp
