@@ -327,10 +327,17 @@ py::dict geometry(const S& self) {
     py::dict out;
     out["joints"] = joints;
     out["links"] = links;
+    // As results.json's geometry: a fixed guide's line; a slot's carrier and the two of its points its line
+    // runs through.
     for (const Guide& g : s.guides) {
         py::dict guide;
-        guide["point"] = point(g.point);
-        guide["direction"] = point(g.direction);
+        if (g.fixed()) {
+            guide["point"] = point(g.point);
+            guide["direction"] = point(g.direction);
+        } else {
+            guide["carrier"] = g.carrier;
+            guide["line_points"] = g.line_points;
+        }
         out[py::str(g.name)] = guide;
     }
     return out;
@@ -576,7 +583,7 @@ in one transaction; in a notebook a Solution shows the report's summary with Fig
             },
             "Each joint's components, the columns of Design.joints[name].")
         .def_property_readonly("geometry", &geometry,
-                               "Joint positions per state, the links, and each guide's point and direction.")
+                               "Joint positions per state, the links, and each guide as results.json's geometry has it (a fixed guide's point and direction, a slot's carrier and line points).")
         .def_property_readonly(
             "input", [](const S& s) { return PyMechanism{s.solved->document}; }, "The Mechanism it solves.")
         .def("to_json", [](const S& s) { return io::results_json(of(s)); }, "results.json's text.")
