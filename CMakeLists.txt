@@ -171,7 +171,8 @@ endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 set(EQUIBAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
-pybind11_add_module(equibal_python MODULE NO_EXTRAS src/python/module.cpp src/python/solution.cpp)
+pybind11_add_module(equibal_python MODULE NO_EXTRAS src/python/module.cpp src/python/solution.cpp
+                     src/python/worker_pool.cpp)
 set_target_properties(equibal_python PROPERTIES OUTPUT_NAME equibal LIBRARY_OUTPUT_DIRECTORY ${EQUIBAL_PYTHON_DIR})
 target_link_libraries(equibal_python PRIVATE equibal_core equibal_io equibal_report equibal_animation equibal_run
                                              fmt::fmt)

@@ -13,6 +13,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "worker_pool.hpp"
 #include "cli/commands.hpp"
 #include "core/balance.hpp"
 #include "core/describe.hpp"
@@ -134,11 +135,7 @@ std::vector<std::shared_ptr<const Solved>> solve_all(const std::vector<std::shar
         }
     };
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t count = std::min<std::size_t>(n, threads == 0 ? cores : static_cast<unsigned>(threads));
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < count; ++t) pool.emplace_back(work);
-    work();  // this thread is one of them
-    for (std::thread& t : pool) t.join();
+    run_on_threads(std::min<std::size_t>(n, threads == 0 ? cores : static_cast<unsigned>(threads)), work);
     for (const std::exception_ptr& failure : failures)
         if (failure) std::rethrow_exception(failure);
     return solved;

@@ -50,3 +50,36 @@ def test_another_python_thread_runs_while_it_works(equibal):
     inside = [t for t in ticks if start + quarter < t < end - quarter]
     assert end - start > 0.05, "too fast to tell"
     assert len(inside) > 1000, f"{len(inside)} ticks of the other thread in the middle half of {end - start:.3f} s"
+
+
+def test_two_calls_at_once_and_a_forked_child_equal_the_loop(equibal):
+    """solve_many keeps its worker threads for the process: a second call while one runs, and a child after
+    fork (which has none of the parent's threads), start threads of their own and must give the same numbers."""
+    import os
+    mechanisms = variants(equibal, 24)
+    loop = [equibal.solve(m) for m in mechanisms]
+    results = {}
+
+    def solve_half(name, part):
+        results[name] = equibal.solve_many(part, threads=2)
+
+    threads = [threading.Thread(target=solve_half, args=(k, mechanisms[k::2])) for k in (0, 1)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k in (0, 1):
+        for a, b in zip(loop[k::2], results[k]):
+            assert differences(results_view(a), results_view(b)) == []
+
+    equibal.solve_many(mechanisms[:2], threads=2)  # the pool's threads exist before the fork
+    pid = os.fork()
+    if pid == 0:  # the child: exit 0 only if its solve_many on two threads equals the parent's loop
+        try:
+            many = equibal.solve_many(mechanisms, threads=2)
+            same = all(differences(results_view(a), results_view(b)) == [] for a, b in zip(loop, many))
+            os._exit(0 if same and len(many) == len(loop) else 1)
+        except BaseException:
+            os._exit(2)
+    _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0
