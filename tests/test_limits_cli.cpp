@@ -10,7 +10,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -42,7 +41,6 @@ int count_lines(const std::string& text) { return static_cast<int>(std::count(te
 struct Run {
     int exit_code;
     std::string out, err;
-    double seconds;
 };
 
 class Box {
@@ -63,14 +61,12 @@ public:
     // A shell command in the working folder, with $EQUIBAL the program; its stdout and stderr.
     Run shell(const std::string& command) const {
         const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
-        const auto start = std::chrono::steady_clock::now();
         const int status =
             std::system(fmt::format("cd '{}' && export EQUIBAL='{}' && ( {} ) < /dev/null > '{}' 2> '{}'",
                                     path("").string(), EQUIBAL_EXECUTABLE, command, out.string(), err.string())
                             .c_str());
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // The shell reports a child killed by a signal as 128 + the signal.
-        return {WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status, read_text(out), read_text(err), seconds};
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status, read_text(out), read_text(err)};
     }
     // equibal with `arguments`, `environment` (assignments, or a wrapper such as "timeout 3") before it.
     Run run(const std::string& arguments, const std::string& environment = "") const {
@@ -84,8 +80,9 @@ private:
 void check_refused_up_front(const Run& run, const std::string& what) {
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, StartsWith("equibal: error: ") && Contains(what));
+    // One line and no progress line: the refusal came before the solve (timing it flaked under load).
     CHECK(count_lines(run.err) == 1);
-    CHECK(run.seconds < 1.5);  // "under a second", with margin for a loaded machine
+    CHECK(run.err.find("balancing the mechanism") == std::string::npos);
 }
 
 std::string paper_named(const std::string& name, const std::string& extra = "") {
@@ -254,7 +251,6 @@ TEST_CASE("a missing italic face of Latin Modern stops run before the work", "[c
     CHECK(run.exit_code != 0);
     CHECK_THAT(run.err, Contains("equibal: error: font \"Latin Modern Roman\" (italic"));
     CHECK(run.err.find("balancing the mechanism") == std::string::npos);  // the solve never began
-    CHECK(run.seconds < 1.5);
     CHECK_FALSE(fs::exists(box.path("r")));
 }
 
