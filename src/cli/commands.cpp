@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli/estimate.hpp"
+#include "io/messages.hpp"
 #include "render/figures/figures.hpp"
 #include "render/plot/text.hpp"
 
@@ -22,6 +23,26 @@ ParetoPoint file_optimum(const PreparedProblem& prepared, const std::vector<Pare
 }
 
 std::string creator() { return std::string("equibal ") + EQUIBAL_VERSION; }
+
+std::vector<std::string> sweep_file_names() {
+    std::vector<std::string> names = render::file_names({render::kParetoFigureName}, {});
+    names.insert(names.begin(), "pareto.csv");
+    return names;
+}
+
+std::vector<io::OutputFile> sweep_files(const std::vector<ParetoPoint>& front, const ParetoPoint& file_optimum,
+                                        const std::vector<std::string>& design_names) {
+    std::vector<io::OutputFile> files = {{"pareto.csv", io::pareto_csv(front, design_names)}};
+    for (render::RenderedFile& r :
+         render::render_all({render::pareto_figure(front, file_optimum)}, {}, render::kDefaultDpi, creator()))
+        files.push_back({std::move(r.name), std::move(r.content)});
+    return files;
+}
+
+std::string source_label(const std::string& file) {
+    if (file.empty()) return "the paper's case (embedded)";
+    return file == "-" ? "standard input" : io::escaped_path(file);
+}
 
 std::vector<io::OutputFile> solve_files(const Solution& solution) {
     return {{"results.json", io::results_json(solution)}, {"curves.csv", io::curves_csv(solution)}};

@@ -44,7 +44,17 @@ AnimationWritten write_animation(io::OutputTransaction& transaction, const Solut
 // where the file's nu is one of its values, else solved here.
 ParetoPoint file_optimum(const PreparedProblem& prepared, const std::vector<ParetoPoint>& front);
 
+// What `equibal sweep` writes: pareto.csv and the trade-off figure (the file's optimum marked) in every format.
+std::vector<std::string> sweep_file_names();
+std::vector<io::OutputFile> sweep_files(const std::vector<ParetoPoint>& front, const ParetoPoint& file_optimum,
+                                        const std::vector<std::string>& design_names);
+
 // "equibal 0.1.0": the figures' and reports' creator.
 std::string creator();
+
+// The input's name in the progress, the summary and the reports: "the paper's case (embedded)" for no file
+// (the command line refuses an empty argument, so "" is never given), "standard input" for "-", else the
+// file's path as valid UTF-8 whatever its bytes.
+std::string source_label(const std::string& file);
 
 }  // namespace equibal::cli

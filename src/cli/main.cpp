@@ -43,17 +43,13 @@ using cli::AnimateOptions;
 using cli::PlotOptions;
 using cli::SolveOptions;
 using cli::SweepOptions;
+using cli::source_label;
 
 // ---------------------------------------------------------------------------------------------------------
 // Input and output locations
 
 // An empty `file` is the paper's case: the command line refuses an empty argument, so "" is never given.
 Problem load_problem(const std::string& file) { return file.empty() ? io::paper_problem() : io::read_problem(file); }
-
-std::string source_label(const std::string& file) {
-    if (file.empty()) return "the paper's case (embedded)";
-    return file == "-" ? "standard input" : io::escaped_path(file);
-}
 
 fs::path output_folder(const std::string& out, const Problem& problem) {
     return out.empty() ? io::default_output_folder(problem) : fs::path(out);
@@ -142,13 +138,6 @@ int run_solve(const SolveOptions& options) {
 
 // ---------------------------------------------------------------------------------------------------------
 // plot
-
-std::vector<io::OutputFile> output_files(std::vector<render::RenderedFile> rendered) {
-    std::vector<io::OutputFile> files;
-    files.reserve(rendered.size());
-    for (render::RenderedFile& r : rendered) files.push_back({std::move(r.name), std::move(r.content)});
-    return files;
-}
 
 int run_plot(const PlotOptions& options) {
     // Every option was checked by the parser (cli/command_line.cpp) before anything is computed.
@@ -262,9 +251,7 @@ int run_sweep(const SweepOptions& options) {
     io::apply_overrides(problem, std::nullopt, options.states);
     io::check_nu_steps(options.nu_steps);
     const fs::path folder = output_folder(options.out, problem);
-    std::vector<std::string> names = render::file_names({render::kParetoFigureName}, {});
-    names.insert(names.begin(), "pareto.csv");
-    io::check_output_folder(folder, names);
+    io::check_output_folder(folder, cli::sweep_file_names());
     cli::check_estimate(cli::estimate_sweep(problem.settings.states, options.nu_steps), options.max_output,
                         "--nu-steps, --states");
     fmt::print("equibal {}: force-moment trade-off of {} from {} ({} values of nu, {} states)\n", EQUIBAL_VERSION,
@@ -278,10 +265,8 @@ int run_sweep(const SweepOptions& options) {
     print_front(front);
     const ParetoPoint file_optimum = cli::file_optimum(prepared, front);
 
-    std::vector<io::OutputFile> files = output_files(
-        render::render_all({render::pareto_figure(front, file_optimum)}, {}, render::kDefaultDpi, cli::creator()));
-    files.insert(files.begin(),
-                 {"pareto.csv", io::pareto_csv(front, design_variable_names(problem.mechanism))});
+    const std::vector<io::OutputFile> files =
+        cli::sweep_files(front, file_optimum, design_variable_names(problem.mechanism));
     io::write_files(folder, files);
     print_written(folder, files);
     return 0;

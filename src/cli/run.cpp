@@ -37,11 +37,6 @@ namespace fs = std::filesystem;
 using std::string;
 using Clock = std::chrono::steady_clock;
 
-string source_label(const string& file) {
-    if (file.empty()) return "the paper's case (embedded)";
-    return file == "-" ? "standard input" : io::escaped_path(file);  // valid UTF-8 whatever the file's name
-}
-
 string size_text(std::size_t bytes) {
     if (bytes >= 1000 * 1000) return fmt::format("{:.1f} MB", static_cast<double>(bytes) / 1e6);
     if (bytes >= 1000) return fmt::format("{:.0f} kB", static_cast<double>(bytes) / 1e3);

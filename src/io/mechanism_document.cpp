@@ -1,5 +1,6 @@
 #include "mechanism_document.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <sstream>
 
@@ -164,7 +165,22 @@ MechanismDocument MechanismDocument::read(const std::filesystem::path& path) {
     return MechanismDocument(std::move(text), source, standard_input ? "stdin" : default_problem_name(source), {});
 }
 
-MechanismDocument MechanismDocument::paper() { return parse(kPaperToml, "paper.toml (embedded)"); }
+namespace {
+constexpr const char* kPaperSource = "paper.toml (embedded)";
+}
+
+MechanismDocument MechanismDocument::paper() { return parse(kPaperToml, kPaperSource); }
+
+bool MechanismDocument::is_embedded_paper() const {
+    return changes_.empty() && source_ == kPaperSource && file_text_ == kPaperToml;
+}
+
+std::vector<std::string> MechanismDocument::changed_keys() const {
+    std::vector<std::string> keys;
+    for (const auto& [key, value] : changes_)
+        if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+    return keys;
+}
 
 MechanismDocument MechanismDocument::with_values(const std::vector<std::pair<std::string, TomlValue>>& values) const {
     Changes changes = changes_;

@@ -48,6 +48,10 @@ public:
 
     const Problem& problem() const { return problem_; }
     const std::string& source() const { return source_; }
+    // The key paths set by with_values since the file was read, each once, in the order first set.
+    std::vector<std::string> changed_keys() const;
+    // The embedded paper's case, no value changed (the command line's run without a file).
+    bool is_embedded_paper() const;
     // The document as TOML: the file's own text until a value is changed, then toml++'s rendering of the
     // changed table (made on each call: a study makes many copies and reads few).
     std::string toml() const;

@@ -36,6 +36,9 @@ struct PySolution {
 // GIL released).
 std::shared_ptr<const Solved> solve_document(std::shared_ptr<const io::MechanismDocument> document);
 
+// A folder argument (str or os.PathLike) as a path.
+std::string folder_path(const py::object& folder);
+
 // An equibal.Figure of a figure (it owns its data).
 py::object make_figure(render::Figure figure);
 

@@ -301,6 +301,24 @@ NumPy array, one entry per nu; z has one row per nu.
         .def_property_readonly("design_variables", [](const PyParetoFront& f) { return f.design_names; }, "The names of z's columns.")
         .def("to_csv", [](const PyParetoFront& f) { return io::pareto_csv(f.points, f.design_names); }, "pareto.csv's text, as `equibal sweep` writes it.")
         .def(
+            "write",
+            [](const PyParetoFront& f, const py::object& folder) {
+                const std::string out = folder_path(folder);
+                std::vector<io::OutputFile> files;
+                {
+                    py::gil_scoped_release unlocked;
+                    io::check_output_folder(out, cli::sweep_file_names());
+                    files = cli::sweep_files(f.points, f.file_optimum, f.design_names);
+                    io::write_files(out, files);
+                }
+                py::list names;
+                for (const io::OutputFile& file : files) names.append(file.name);
+                return names;
+            },
+            py::arg("folder"),
+            "Writes what `equibal sweep` writes (pareto.csv, pareto.pdf, pareto.svg, pareto.png) into `folder`, in "
+            "one transaction. Returns the files' names.")
+        .def(
             "figure",
             [](const PyParetoFront& f) { return make_figure(render::pareto_figure(f.points, f.file_optimum)); },
             "The trade-off figure of `equibal sweep` (pareto.*), the file's own optimum marked.");

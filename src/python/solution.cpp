@@ -216,10 +216,6 @@ cli::CommandLine parse(const std::vector<std::string>& args) {
     return cli::parse_command_line(static_cast<int>(argv.size()), argv.data());
 }
 
-std::string folder_path(const py::object& folder) {
-    return py::module_::import("os").attr("fspath")(folder).cast<std::string>();
-}
-
 py::list names(const std::vector<io::OutputFile>& files) {
     py::list out;
     for (const io::OutputFile& f : files) out.append(f.name);
@@ -455,13 +451,24 @@ py::dict animate(const S& self, const py::object& folder, const py::kwargs& kwar
     return out;
 }
 
+// The input's name in the reports: the command line's for the paper's case and for a file as read; a study's
+// copy says which keys it set, so that a report never passes a changed mechanism off as the file.
+std::string input_label(const io::MechanismDocument& document) {
+    if (document.is_embedded_paper()) return cli::source_label("");
+    std::string label = io::escaped_path(document.source());
+    const std::vector<std::string> keys = document.changed_keys();
+    for (std::size_t k = 0; k < keys.size(); ++k)
+        label += (k == 0 ? " with " : k + 1 == keys.size() ? " and " : ", ") + io::escaped(keys[k]);
+    return keys.empty() ? label : label + " set from Python";
+}
+
 py::list report(const S& self, const py::object& folder, const py::kwargs& kwargs) {
     const cli::RunOptions options =
         parse(arguments("run", folder_path(folder), kwargs, {"nu_steps", "max_output"}, {"frames"}, "animation")).run;
     cli::SolvedInput input;
     input.problem = self.solved->document->problem();
     input.input_text = self.solved->document->toml();
-    input.source = io::escaped_path(self.solved->document->source());
+    input.source = input_label(*self.solved->document);
     input.solution = of(self);
     cli::RunSummary summary;
     {
@@ -480,7 +487,7 @@ std::string summary_html(const S& self) {
     const io::MechanismDocument& document = *self.solved->document;
     render::ReportInputs inputs;
     inputs.solution = &s;
-    inputs.input_label = io::escaped_path(document.source());
+    inputs.input_label = input_label(document);
     inputs.input_text = document.toml();
     inputs.paper_case = io::is_paper_case(document.problem());
     inputs.version = EQUIBAL_VERSION;
@@ -615,6 +622,10 @@ while it works.
 )doc")
         .def("_repr_html_", &summary_html, "The report's summary with Fig. 3 inline as SVG, for Jupyter.")
         .def("__repr__", &solution_repr);
+}
+
+std::string folder_path(const py::object& folder) {
+    return py::module_::import("os").attr("fspath")(folder).cast<std::string>();
 }
 
 }  // namespace equibal::python

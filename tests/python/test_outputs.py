@@ -79,6 +79,20 @@ def test_report_is_equibal_run(equibal, tmp_path):
     assert_same_files(tmp_path / "cli", tmp_path / "py")
 
 
+def test_the_paper_is_reported_as_the_command_line_reports_it(equibal, tmp_path):
+    """paper() is the command line's run without a file, word for word; a copy with values set says which."""
+    run_cli("run", "--no-animation", "--nu-steps", "3", "-q", "--out", tmp_path / "cli")
+    equibal.solve(equibal.paper()).report(tmp_path / "py", animation=False, nu_steps=3)
+    assert_same_files(tmp_path / "cli", tmp_path / "py")
+    assert "from the paper&#39;s case (embedded)." in (tmp_path / "py" / "report.html").read_text()
+
+    changed = equibal.paper().with_values({"balancing.nu": 0.3, "mechanism.coupler_length": 0.45,
+                                           "design.upper[0]": 0.2})
+    equibal.solve(changed).report(tmp_path / "changed", animation=False, nu_steps=3)
+    assert ("from paper.toml (embedded) with balancing.nu, mechanism.coupler_length and design.upper[0] set "
+            "from Python.") in (tmp_path / "changed" / "report.html").read_text()
+
+
 def gl_or_skip(error):
     if os.environ.get("CI") == "true":
         raise error
@@ -95,9 +109,8 @@ def test_animate_is_equibal_animate(equibal, tmp_path):
     made = sol.animate(tmp_path / "py", frames=6, resolution="256x144", fps=6, gif_width=128, quiet=True)
     assert made["frames"] == 6 and made["backend"]
     assert files_of(tmp_path / "py") == files_of(tmp_path / "cli")
-    for name in files_of(tmp_path / "cli"):
-        if name.endswith(".png"):
-            assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    for name in files_of(tmp_path / "cli"):  # the frames, the MP4 and the GIF, byte for byte
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
 
 
 def test_a_solution_shows_the_report_summary_with_fig3(equibal, tmp_path):
@@ -124,3 +137,8 @@ def test_sweep_is_equibal_sweep(equibal, tmp_path):
         assert float(rows[i + 1][header.index("nu")]) == nu
         assert float(rows[i + 1][header.index("objective")]) == front.objective[i]
         assert [float(rows[i + 1][header.index(v)]) for v in front.design_variables] == list(front.z[i])
+    # and its files, written by the command line's stage, are equibal sweep's, byte for byte
+    written = front.write(tmp_path / "py")
+    assert sorted(written) == files_of(tmp_path / "cli")
+    for name in files_of(tmp_path / "cli"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
