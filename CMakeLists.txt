@@ -5,6 +5,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# A debug build checks every index: Eigen's asserts are on without NDEBUG, and libstdc++'s assertions check
+# operator[] of std::vector, std::array and std::span (issue 23: no fixed size a larger linkage can overrun
+# unnoticed). .ci/run runs the core tests in such a build.
+add_compile_definitions($<$<CONFIG:Debug>:_GLIBCXX_ASSERTIONS>)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
