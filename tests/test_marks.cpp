@@ -712,15 +712,65 @@ TEST_CASE("frames' marks: every point mass, centre of mass, joint and ground piv
     }
 }
 
-TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 and sweeps the stated scale times "
-          "tau, the force's arrow is F_sh at the stated scale, both designs, every example",
+namespace {
+
+// Examples moved away from the origin: every point (and a ground line's point) shifted by `by`. The linkage and
+// its motion are the same; its shaking moment about the origin, the strip's tau_sh, is not the one about its
+// crank pivot.
+std::vector<equibal::test::SolvedExample> shifted_examples(const Vector2d& by) {
+    std::vector<equibal::test::SolvedExample> out;
+    for (const std::string file : {"paper.toml", "four_bar.toml", "shaper.toml", "watt_six_bar.toml"}) {
+        Problem problem = io::read_problem(std::string(EQUIBAL_SOURCE_DIR "/examples/") + file);
+        Mechanism& m = problem.mechanism;
+        if (m.is_planar()) {
+            for (PlanarPoint& p : m.planar().points) p.position += by;
+            for (PlanarSlide& slide : m.planar().slides)
+                if (slide.along == kGroundBody) slide.line_point += by;
+        } else if (m.is_four_bar()) {
+            m.four_bar().crank_pivot += by, m.four_bar().rocker_pivot += by;
+        } else {
+            m.slider_crank().crank_pivot += by, m.slider_crank().slider_line_point += by;
+        }
+        const PreparedProblem prepared = prepare(problem);
+        out.push_back({file + " shifted", describe(prepared, balance(prepared, problem.settings.nu))});
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("frames' loads: the moment's arc about the origin turns counter-clockwise for tau_sh > 0 and sweeps the "
+          "stated scale times the solution's tau_sh, the force's arrow is F_sh at the stated scale, both designs, "
+          "every example and examples moved off the origin",
           "[animation][marks]") {
-    for (const auto& example : solved_examples()) {
+    std::vector<equibal::test::SolvedExample> examples = solved_examples();
+    const std::vector<equibal::test::SolvedExample> shifted = shifted_examples(Vector2d(0.45, -0.3));
+    examples.insert(examples.end(), shifted.begin(), shifted.end());
+    int moved_pivots = 0;
+    for (const auto& example : examples) {
         INFO(example.file);
         const Solution& s = example.solution;
         const AnimationScene scene(s, 72, 1280, 720);
+        const Vector2d origin = Vector2d::Zero();
+        // The moment about the crank pivot differs from tau_sh by more than a drawn pixel of the arc somewhere?
         const Vector2d pivot = s.points[static_cast<std::size_t>(scene.pivot())].positions[0];
-        REQUIRE(s.points[static_cast<std::size_t>(scene.pivot())].fixed);
+        double largest_difference = 0.0;
+        for (const Screw& w : s.initial.shaking) largest_difference = std::max(largest_difference, std::fabs(cross(pivot, Vector2d(w[1], w[2]))));
+        if (largest_difference * scene.moment_scale() * 30 * scene.unit() > 10 * kPixel) ++moved_pivots;
+        // The dial: a full circle about the origin, inside both panels.
+        for (int panel : {kInitialPanel, kBalancedPanel}) {
+            const PixelBox& box = scene.panel(panel);
+            const Vector2d o = xy(scene.to_pixel(panel, origin));
+            const std::vector<gl::Shape> background = panel_shapes(scene.background_shapes(), box);
+            const auto dial = std::find_if(background.begin(), background.end(), [&](const gl::Shape& g) {
+                return g.kind == gl::ShapeKind::arc && std::fabs(g.sweep) > 6.28 && (xy(g.a) - o).norm() < kPixel;
+            });
+            REQUIRE(dial != background.end());
+            CHECK(o.x() - dial->radius >= box.x);
+            CHECK(o.x() + dial->radius <= box.right());
+            CHECK(o.y() - dial->radius >= box.y);
+            CHECK(o.y() + dial->radius <= box.bottom());
+        }
         int counter_clockwise[2] = {0, 0}, clockwise[2] = {0, 0};
         for (int k = 0; k < scene.frames(); ++k) {
             const std::optional<std::size_t> state = state_of_frame(s, scene, k);
@@ -731,9 +781,10 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
                 const DesignSolution& d = panel == kInitialPanel ? s.initial : s.balanced;
                 const Screw& w = d.shaking[*state];
                 const Vector2d force(w[1], w[2]);
-                const double tau = w[0] - cross(pivot, force);  // about the pivot: the moment about O less p x F
+                const double tau = w[0];  // tau_sh, about the origin, as Fig. 3 and the strip plot it
+                CHECK(scene.pose(panel, k).moment == Approx(tau).margin(1e-12 * scene.largest_moment()));
                 const std::vector<gl::Shape> shapes = panel_shapes(all, scene.panel(panel));
-                const Vector2d o = xy(scene.to_pixel(panel, pivot));
+                const Vector2d o = xy(scene.to_pixel(panel, origin));
                 std::vector<const gl::Shape*> arcs, heads, shafts;
                 for (const gl::Shape& g : shapes) {
                     if (!same_rgba(g.fill, kTextColour)) continue;
@@ -746,7 +797,7 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
                         if ((0.5 * (xy(h->b) + xy(h->c)) - base).norm() < kPixel) return h;
                     return nullptr;
                 };
-                // The moment: an arc about the pivot from straight above it, and its head.
+                // The moment: an arc about the origin from straight above it, and its head.
                 const double sweep = tau * scene.moment_scale();  // [rad], counter-clockwise in the world
                 REQUIRE(arcs.size() <= 1);
                 if (std::fabs(sweep) > 1.0) CHECK(arcs.size() == 1);  // a long arc is drawn
@@ -769,7 +820,7 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
                     const double drawn = -(arc.sweep + (arc.sweep < 0 ? -1 : 1) * head_length / arc.radius);
                     CHECK(drawn == Approx(sweep).margin(kPixel / arc.radius));
                 }
-                // The force: a shaft from the pivot and a head whose tip is F_sh at the stated scale.
+                // The force: a shaft from the origin and a head whose tip is F_sh at the stated scale.
                 const Vector2d tip = o + scene.force_scale() * Vector2d(force.x(), -force.y());
                 const gl::Shape* shaft = nullptr;
                 for (const gl::Shape* g : shafts)
@@ -786,6 +837,8 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
         CHECK(counter_clockwise[kInitialPanel] > 0);
         CHECK(clockwise[kInitialPanel] > 0);
     }
+    // The moved examples are the ones where the pivot's moment is not tau_sh.
+    CHECK(moved_pivots >= static_cast<int>(shifted.size()));
 }
 
 TEST_CASE("joint_loads.*: every panel of every example as tall as the presets' (the grid grows by rows, its panels "

@@ -22,6 +22,8 @@ const string kTau(greek::kTau);
 const string kVarphi(greek::kVarphi);
 const string kNu(greek::kNu);
 const string kNm = "N" + string(kThinSpace) + "m";
+// The shaking moment about the origin, as the strip's first panel names it.
+const string kShakingMoment = kTau + "_{sh}";
 
 // A peak as the reports print it, with its relation: "= 134.6", or "≈ 0" when it is rounding (summary.hpp).
 string peak_text(const SeriesSummary& series, double peak) {
@@ -45,7 +47,7 @@ Plot strip_panel(const Solution& s, int component) {
     Plot p = fig3_panel(s, component);
     p.legend = false;
     p.notes.clear();
-    static const string labels[3] = {kTau + "_{sh} [" + kNm + "]", "<i>F</i>_{sh,<i>x</i>} [N]",
+    static const string labels[3] = {kShakingMoment + " [" + kNm + "]", "<i>F</i>_{sh,<i>x</i>} [N]",
                                      "<i>F</i>_{sh,<i>y</i>} [N]"};
     p.y.label = labels[component];
     p.x.label = kVarphi + " [" + string(kDegree) + "]";
@@ -233,7 +235,6 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
             items.back().label_width = widest;
             items.back().number = true;
         }
-        const string pivot = s.points[static_cast<std::size_t>(scene_.pivot())].name;
         const double radius = pt(8 * u);
         items.push_back({2 * radius + 2,
                          [&, radius](double x) {
@@ -253,7 +254,7 @@ void FrameRenderer::draw_background_text(cairo_t* cr) {
                              cairo_close_path(cr);
                              cairo_fill(cr);
                          },
-                         "shaking moment " + kTau + "_{" + pivot + "}"});
+                         "shaking moment " + kShakingMoment});
         const std::vector<LegendEntry> designs = {{"initial", kInitialColour, kInitialDash},
                                                   {"balanced", kBalancedColour, kBalancedDash}};
         PlotStyle style;
@@ -317,7 +318,6 @@ void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
     big.h = HAlign::Left;
     draw_text(cr, fixed(angle, angle == std::round(angle) ? 0 : 1) + string(kDegree), centre, baseline, big);
 
-    const string pivot = scene_.solution().points[static_cast<std::size_t>(scene_.pivot())].name;
     for (int panel : {kInitialPanel, kBalancedPanel}) {
         const PixelBox& box = scene_.panel(panel);
         const DesignPose pose = scene_.pose(panel, frame);
@@ -326,7 +326,7 @@ void FrameRenderer::draw_frame_text(cairo_t* cr, int frame) {
         text.v = VAlign::Baseline;
         const double x = pt(box.x) + 10, y = pt(box.bottom()) - 6;
         const TextBox force = draw_text(cr, "|<i>F</i>_{sh}| = " + load_text(pose.force.norm(), "N"), x, y - 11, text);
-        const TextBox moment = draw_text(cr, kTau + "_{" + pivot + "} = " + load_text(pose.moment, kNm), x, y, text);
+        const TextBox moment = draw_text(cr, kShakingMoment + " = " + load_text(pose.moment, kNm), x, y, text);
         frame_number_boxes_.push_back(pixel_box(x, y - 11, force));
         frame_number_boxes_.push_back(pixel_box(x, y, moment));
     }

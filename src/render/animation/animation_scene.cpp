@@ -19,7 +19,9 @@ constexpr double kLegendBand = 34.0;
 constexpr double kStripBand = 190.0;
 constexpr double kPanelMargin = 26.0;  // between the mechanism's extent and the panel's edge
 constexpr double kBlockHalfLength = 22.0, kBlockHalfHeight = 11.0;  // the slider's block
-constexpr double kMomentRadius = 30.0;  // of the shaking moment's arc around the pivot
+constexpr double kMomentRadius = 30.0;  // of the shaking moment's arc around the origin
+// The view keeps the origin at least this far inside the mechanism's extent: the dial around it, in full.
+constexpr double kDialReach = kMomentRadius + 10.0;
 
 // The longest force arrow, as a fraction of the panel's height; the largest moment's arc sweep.
 constexpr double kLongestArrow = 0.30;
@@ -85,7 +87,8 @@ AnimationScene::AnimationScene(const Solution& solution, int frames, int width, 
     panels_[0] = {0, panel_top, 0.5 * width, panel_height};
     panels_[1] = {0.5 * width, panel_top, 0.5 * width, panel_height};
 
-    // One scale for both panels, fitting everything either design puts anywhere over the turn.
+    // One scale for both panels, fitting everything either design puts anywhere over the turn, and the
+    // moment's dial around the origin.
     Vector2d lo = Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     auto grow = [&](const Vector2d& p) {
         lo = lo.cwiseMin(p);
@@ -100,23 +103,34 @@ AnimationScene::AnimationScene(const Solution& solution, int frames, int width, 
         }
         for (const Vector2d& q : d->centre_of_mass) grow(q);
     }
-    const Vector2d extent = (hi - lo).cwiseMax(Vector2d::Constant(1e-9));
     const double room_x = panels_[0].width - 2 * kPanelMargin * u, room_y = panel_height - 2 * kPanelMargin * u;
-    scale_ = std::min(room_x / extent.x(), room_y / extent.y());
-    world_centre_ = 0.5 * (lo + hi);
+    auto fit = [&](const Vector2d& from, const Vector2d& to) {
+        const Vector2d extent = (to - from).cwiseMax(Vector2d::Constant(1e-9));
+        scale_ = std::min(room_x / extent.x(), room_y / extent.y());
+        world_centre_ = 0.5 * (from + to);
+    };
+    fit(lo, hi);
+    // The dial's reach in metres depends on the scale it sets: a few rounds of the fixed point (the scale only
+    // shrinks, each round less). A linkage around the origin (its crank pivot there) already holds the dial.
+    const Vector2d origin = Vector2d::Zero();
+    for (int round = 0; round < 8; ++round) {
+        const Vector2d reach = Vector2d::Constant(kDialReach * u / scale_);
+        const Vector2d grown_lo = lo.cwiseMin(origin - reach), grown_hi = hi.cwiseMax(origin + reach);
+        if (grown_lo == lo && grown_hi == hi) break;
+        lo = grown_lo, hi = grown_hi;
+        fit(lo, hi);
+    }
 
-    // Loads: the moment about the pivot, M_P = M_O - p x F (the solution's moments are about the origin).
-    const Vector2d P = s.points[static_cast<std::size_t>(pivot_)].positions.front();
+    // Loads: the shaking screw as the solution and the strip give it, the moment about the origin.
     for (const DesignSolution* d : {&s.initial, &s.balanced})
         for (const Screw& w : d->shaking) {
-            const Vector2d f(w[1], w[2]);
-            largest_force_ = std::max(largest_force_, f.norm());
-            largest_moment_ = std::max(largest_moment_, std::abs(w[0] - cross(P, f)));
+            largest_force_ = std::max(largest_force_, Vector2d(w[1], w[2]).norm());
+            largest_moment_ = std::max(largest_moment_, std::abs(w[0]));
         }
     // The longest arrow stays inside the panel whichever way it points.
     double room = kLongestArrow * panel_height;
     for (int k = 0; k < 2; ++k) {
-        const gl::Point p = to_pixel(k, P);
+        const gl::Point p = to_pixel(k, origin);
         const PixelBox& b = panels_[static_cast<std::size_t>(k)];
         room = std::min({room, p.x - b.x, b.right() - p.x, p.y - b.y, b.bottom() - p.y});
     }
@@ -152,7 +166,7 @@ DesignPose AnimationScene::pose(int panel, int frame) const {
     const Screw w = at(d.shaking, b);
     pose.shaking = w;
     pose.force = {w[1], w[2]};
-    pose.moment = w[0] - cross(s.points[static_cast<std::size_t>(pivot_)].positions.front(), pose.force);
+    pose.moment = w[0];
     return pose;
 }
 
@@ -240,10 +254,10 @@ void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
             add(gl::segment(px(d.centre_of_mass[j]), px(d.centre_of_mass[j + 1]), 1.8 * u, locus));
     }
 
-    // The moment's dial around the pivot: a faint circle with a tick where the arc of the shaking moment
-    // starts (straight above the pivot), so that a short arc still reads as a moment about the pivot.
+    // The moment's dial around the origin: a faint circle with a tick where the arc of the shaking moment
+    // starts (straight above the origin), so that a short arc still reads as a moment about it.
     {
-        const gl::Point o = px(pivot);
+        const gl::Point o = px(Vector2d::Zero());
         add(gl::arc(o, static_cast<float>(kMomentRadius * u), 0.f, static_cast<float>(2 * kPi), 1.0f * uf,
                     tint(kLinkageColour, 0.30)));
         add(gl::segment(offset(o, 0, -(kMomentRadius - 4) * u), offset(o, 0, -(kMomentRadius + 4) * u), 1.2f * uf,
@@ -278,7 +292,6 @@ void AnimationScene::add_mechanism(gl::ShapeList& shapes, int panel, int frame) 
         shapes.push_back(shape);
     };
     auto px = [&](const Vector2d& w) { return to_pixel(panel, w); };
-    const Vector2d pivot = pose.points[static_cast<std::size_t>(pivot_)];
     const double block_half_length = kBlockHalfLength * u, block_half_height = kBlockHalfHeight * u;
 
     // Links: bars between their joints, with an arm out to their centre of mass where it lies off the bar
@@ -361,15 +374,16 @@ void AnimationScene::add_mechanism(gl::ShapeList& shapes, int panel, int frame) 
     // The whole mechanism's centre of mass, larger than the links'.
     add(gl::quartered_disc(px(pose.centre_of_mass), 8.0f * uf, edge, kWhite, 1.6f * uf));
 
-    // The loads on the base, at the pivot: the moment as an arc with a head (counter-clockwise in the world is
-    // clockwise in the image's y-down frame, hence the minus), the force as an arrow.
-    const gl::Point o = px(pivot);
+    // The loads on the base, reduced to the origin as the strip plots them: the moment as an arc with a head
+    // (counter-clockwise in the world is clockwise in the image's y-down frame, hence the minus), the force as
+    // an arrow.
+    const gl::Point o = px(Vector2d::Zero());
     const double head = 13 * u, head_half_width = 6 * u;
     const double sweep = -pose.moment * moment_scale_;
     const double radius = kMomentRadius * u;
     if (std::abs(sweep) * radius > head + 2 * u) {
         const double direction = sweep > 0 ? 1.0 : -1.0;
-        const double start = -0.5 * kPi;  // the arc starts straight above the pivot
+        const double start = -0.5 * kPi;  // the arc starts straight above the origin
         const double body = sweep - direction * head / radius;
         add(gl::arc(o, static_cast<float>(radius), static_cast<float>(start), static_cast<float>(body), 3.0f * uf, kLoadColour));
         const double end = start + body;

@@ -7,9 +7,10 @@
 // the same scale, over a strip with the three curves of Fig. 3. In each panel: the slide guide and the
 // ground pivot, the links and the slider, each designed link's equimomental triangle (three discs of equal
 // mass at its vertices, its edges, its centre of mass; Sec. 2) turning with the link, the whole mechanism's
-// centre of mass and its locus over the turn, and the load the mechanism puts on its base (Eq. 5): the
-// shaking force as an arrow at the ground pivot (one scale for both panels) and the shaking moment about the
-// pivot as an arc around it (one scale too).
+// centre of mass and its locus over the turn, and the load the mechanism puts on its base (Eq. 5) reduced to
+// the origin, as the strip plots it: the shaking force as an arrow from the origin (one scale for both
+// panels) and the shaking moment about the origin as an arc around it (one scale too). The view holds the
+// origin and its dial even where the linkage lies away from it.
 //
 // Frame k of n is at crank angle 360 k / n degrees (one turn, the last frame one step before the first, so
 // that the animation loops). The solution's states need not fall on those angles: positions and loads are
@@ -42,7 +43,7 @@ struct DesignPose {
     Vector2d centre_of_mass;             // of the whole moving mechanism [m]
     Screw shaking;                       // the shaking screw as the solution has it (moment about the origin)
     Vector2d force;                      // shaking force on the base [N]
-    double moment = 0.0;                 // shaking moment about the ground pivot [N m], counter-clockwise
+    double moment = 0.0;                 // shaking moment about the origin, tau_sh [N m], counter-clockwise
 };
 
 class AnimationScene {
@@ -74,8 +75,8 @@ public:
     double force_scale() const { return force_scale_; }
     double moment_scale() const { return moment_scale_; }
     double largest_force() const { return largest_force_; }    // over both designs and every state [N]
-    double largest_moment() const { return largest_moment_; }  // [N m], about the ground pivot
-    // The index in Solution::points of the ground pivot, where the loads on the base are drawn.
+    double largest_moment() const { return largest_moment_; }  // [N m], about the origin
+    // The index in Solution::points of the first ground pivot: a fixed guide is hatched on the side away from it.
     int pivot() const { return pivot_; }
 
     DesignPose pose(int panel, int frame) const;
@@ -85,8 +86,8 @@ public:
     float disc_radius(double mass) const;
     double heaviest_point_mass() const { return heaviest_point_mass_; }  // over both designs [kg]
 
-    // What does not move, drawn under every frame: the slide guide, the ground pivot, the crank's circle and
-    // the centre of mass's locus, in both panels.
+    // What does not move, drawn under every frame: the slide guide, the ground pivots, the crank's circle, the
+    // centre of mass's locus and the moment's dial around the origin, in both panels.
     gl::ShapeList background_shapes() const;
     // The GL part of frame k over the background: both panels' mechanisms and loads.
     gl::ShapeList shapes(int frame) const;
