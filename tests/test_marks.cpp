@@ -192,6 +192,7 @@ const Colour kBlockColour{0.9, 0.9, 0.9};  // the blocks' grey, in the figures a
 struct SvgMark {
     enum class Kind { Circle, Marker, Triangle, Polygon, Other } kind = Kind::Other;
     std::optional<Colour> fill, stroke;
+    double stroke_width = 0.0;           // [pt]
     Vector2d centre = Vector2d::Zero();  // [pt] of a circle or marker
     double radius = 0.0;                 // [pt]
     std::vector<Vector2d> vertices;      // of a triangle or a polygon of four or more corners [pt]
@@ -248,6 +249,8 @@ SvgMark mark_of(const std::string& style, const std::string& d) {
     SvgMark m;
     m.fill = svg_colour(style, "fill");
     m.stroke = svg_colour(style, "stroke");
+    std::smatch width;
+    if (std::regex_search(style, width, std::regex("(^|;)\\s*stroke-width:([-0-9.e]+)"))) m.stroke_width = std::stod(width[2]);
     m.d = d;
     const std::vector<Subpath> parts = subpaths_of(d);
     if (parts.size() == 1 && parts[0].ops.find_first_not_of('C') == std::string::npos && parts[0].ops.size() >= 2 &&
@@ -293,6 +296,7 @@ std::vector<SvgMark> svg_marks(const std::string& svg) {
         SvgMark m = mark_of((*it)[1], (*it)[2]);
         if (!marks.empty() && !m.fill && m.stroke && !marks.back().stroke && marks.back().d == m.d) {
             marks.back().stroke = m.stroke;
+            marks.back().stroke_width = m.stroke_width;
             continue;
         }
         if (!marks.empty() && m.kind == SvgMark::Kind::Marker && marks.back().kind == SvgMark::Kind::Circle &&
@@ -417,6 +421,19 @@ void check_parts(const Solution& s, const DrawnFigure& drawn, std::size_t j) {
                          inside_convex(m->vertices, block, 0.0);
               }) == 1);
     }
+    // No disc hides a block: a point mass's disc (a circle of neither the linkage's grey, which rings the
+    // joints) whose centre falls on a block lies inside it, its stroke clear of the block's outline.
+    for (const SvgMark* b : blocks)
+        for (const SvgMark& m : drawn.marks) {
+            if (m.kind != SvgMark::Kind::Circle || !m.stroke || same_colour(*m.stroke, kLinkageColour) ||
+                !inside_convex(b->vertices, m.centre, 0.0))
+                continue;
+            INFO("a disc of radius " << m.radius << " pt at (" << m.centre.x() << ", " << m.centre.y() << ") pt on a block");
+            const double reach = m.radius + 0.5 * m.stroke_width + 0.5 * b->stroke_width;
+            CHECK(m.stroke_width > 0.0);
+            CHECK(b->stroke_width > 0.0);
+            CHECK(inside_convex(b->vertices, m.centre, -reach));
+        }
 }
 
 struct DesignStyle {
@@ -839,6 +856,45 @@ TEST_CASE("frames' loads: the moment's arc about the origin turns counter-clockw
     }
     // The moved examples are the ones where the pivot's moment is not tau_sh.
     CHECK(moved_pivots >= static_cast<int>(shifted.size()));
+}
+
+TEST_CASE("joint_loads.*: a joint's name with an underscore (a slide P_ram, a compound hinge B_coupler) set as "
+          "the point with the rest as subscript, no raw underscore in any label, every example",
+          "[figures][marks]") {
+    // Every underscore in a label opens a subscript: "_{".
+    auto raw_underscore = [](const std::string& label) {
+        for (std::size_t i = 0; i < label.size(); ++i)
+            if (label[i] == '_' && (i + 1 == label.size() || label[i + 1] != '{')) return true;
+        return false;
+    };
+    int subscripted = 0;
+    for (const auto& example : solved_examples()) {
+        INFO(example.file);
+        const Solution& s = example.solution;
+        for (const Figure& f : solution_figures(s, FigureOptions{})) {
+            if (f.name != "joint_loads") continue;
+            PlotRecorder recorder;
+            svg_bytes(f);
+            std::vector<std::string> labels;
+            for (const DrawnPlot& p : recorder.plots()) {
+                INFO(p.panel_label << " / " << p.y_label);
+                CHECK_FALSE(raw_underscore(p.panel_label));
+                CHECK_FALSE(raw_underscore(p.y_label));
+                labels.push_back(p.y_label);
+            }
+            for (const JointInfo& j : s.joints) {
+                const std::size_t underscore = j.name.find('_');
+                if (j.kind == "motor" || underscore == std::string::npos) continue;
+                const std::string set = j.name.substr(0, underscore) + "_{" + j.name.substr(underscore + 1) + "}";
+                INFO("joint " << j.name);
+                CHECK(std::count_if(labels.begin(), labels.end(), [&](const std::string& l) {
+                          return l.find(" " + set + " ") != std::string::npos;
+                      }) == 1);
+                ++subscripted;
+            }
+        }
+    }
+    CHECK(subscripted >= 3);  // the shaper's two slides, the paper's planar file's slide
 }
 
 TEST_CASE("joint_loads.*: every panel of every example as tall as the presets' (the grid grows by rows, its panels "

@@ -239,6 +239,19 @@ TEST_CASE("text: markup shorthands become sized spans", "[plot][text]") {
     CHECK(escape_markup("a<b & c>") == "a&lt;b &amp; c&gt;");
 }
 
+TEST_CASE("text: a name from the input with an underscore is set as its first part with the rest as subscript",
+          "[plot][text]") {
+    CHECK(name_markup("P_ram") == "P_{ram}");
+    CHECK(name_markup("B_coupler", true) == "<i>B</i>_{coupler}");
+    CHECK(name_markup("O") == "O");
+    CHECK(name_markup("G1", true) == "<i>G1</i>");
+    CHECK(name_markup("E_a_b") == "E_{a_b}");  // only the first underscore opens the subscript
+    CHECK(name_markup("A&B_{x}<") == "A&amp;B_{&#123;x&#125;&lt;}");  // escaped: braces stay text
+    CHECK(name_markup("P_") == "P_");
+    // The expanded markup has no underscore left: the subscript is a span.
+    CHECK(expand_markup(name_markup("P_block"), 8.0) == "P<span size=\"5734\" rise=\"-1638\">block</span>");
+}
+
 TEST_CASE("text: the fonts resolve, and a missing family is detected", "[plot][text][fonts]") {
     CHECK_NOTHROW(require_fonts());
     CHECK(resolved_family(kPrimaryFamily) == kPrimaryFamily);

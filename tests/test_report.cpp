@@ -105,6 +105,16 @@ TEST_CASE("report text: escaped for HTML and for Pango markup, the shorthands ke
     CHECK(plain_of_markup(expand_markup(r.pango(), 10.0)) == kHostileName + "\u03A04");
 }
 
+TEST_CASE("report text: a joint's name with an underscore as the point with the rest as subscript", "[report]") {
+    using M = Math;
+    // A slide P_ram and a compound hinge B_coupler: the base, its subscript; a plain name stays mi(name).
+    CHECK(M::named("P_ram").mathml() == M::sub(M::mi("P"), M::mi("ram")).mathml());
+    CHECK(M::named("P_ram").mathml().find('_') == std::string::npos);
+    CHECK(M::named("B_coupler").pango() == "<i>B</i>_{coupler}");
+    CHECK(M::named("O").mathml() == M::mi("O").mathml());
+    CHECK(M::named("G1").pango() == M::mi("G1").pango());
+}
+
 TEST_CASE("report text: formulas as MathML and as a line of Pango markup", "[report]") {
     using M = Math;
     CHECK(M::frac(M::mi("x"), M::mn("2")).mathml() == "<mfrac><mi>x</mi><mn>2</mn></mfrac>");

@@ -216,9 +216,16 @@ struct Pose {
         Vector2d point, direction;
         int offset_from = -1;  // the fixed joint its offset is measured from, or -1
         string offset_symbol;
+        int block = -1;  // index into blocks: the one on this guide, whose underside is the guide's surface
     };
     struct Slot {
         Vector2d from, to;  // its centre line: the stretch of the carrier's line the block runs over [m]
+        int block = -1;     // index into blocks: the slot is as wide as its block
+    };
+    // A disc drawn over the linkage (a point mass): a block under one grows to hold it (block_size).
+    struct Disc {
+        Vector2d at;  // [m]
+        double radius;  // [pt], its stroke included
     };
     std::vector<Joint> joints;
     std::vector<Bar> bars;
@@ -226,6 +233,7 @@ struct Pose {
     std::vector<Block> blocks;
     std::vector<Guide> guides;  // fixed to the ground
     std::vector<Slot> slots;
+    std::vector<Disc> discs;
     int driven_pivot = -1;    // the fixed joint the driven link turns about
     double driven_length = 0;  // [m]: the radius of its moving joint's circle, and the scale of the small parts
 };
@@ -244,10 +252,11 @@ Pose pose_of(const Solution& s, int j) {
         p.blocks.push_back({joint_index(on.joints.at(0)), line.direction});
         if (g.fixed()) {
             p.guides.push_back({line.point, line.direction, g.offset_from.empty() ? -1 : joint_index(g.offset_from),
-                                g.offset_symbol});
+                                g.offset_symbol, static_cast<int>(p.blocks.size()) - 1});
         } else {
             const SlotRange range = slot_range(s, g);
-            p.slots.push_back({line.point + range.lo * line.direction, line.point + range.hi * line.direction});
+            p.slots.push_back({line.point + range.lo * line.direction, line.point + range.hi * line.direction,
+                               static_cast<int>(p.blocks.size()) - 1});
         }
     }
     for (const JointInfo& m : s.joints) {
@@ -264,6 +273,38 @@ Pose pose_of(const Solution& s, int j) {
 
 const Vector2d& pivot_of(const Pose& p) { return p.joints[static_cast<std::size_t>(std::max(p.driven_pivot, 0))].at; }
 
+// The room between a disc on a block and the block's outline [pt]: the outline's half width and a gap.
+constexpr double kBlockClearance = 0.5 * kAxisLineWidth + 0.6;
+
+// A block's length along its line and its height across it [m]: 0.22 l by 0.12 l (l the driven link's length),
+// grown in proportion where a disc's centre falls on it, until every such disc lies inside it clear of its
+// outline (a heavy block's own mass, say, or a vertex on it), so that no point mass hides a block.
+Vector2d block_size(const Pose& p, const Pose::Block& b, const Frame& f) {
+    const Vector2d nominal(0.22 * p.driven_length, 0.12 * p.driven_length);
+    const Vector2d& at = p.joints[static_cast<std::size_t>(b.joint)].at;
+    double grow = 1.0;
+    for (bool grew = true; grew;) {  // a grown block can reach another disc; each round takes in at least one
+        grew = false;
+        const Vector2d half = 0.5 * grow * nominal;
+        for (const Pose::Disc& d : p.discs) {
+            const double along = std::abs(b.direction.dot(d.at - at)), across = std::abs(cross(b.direction, d.at - at));
+            if (along > half.x() || across > half.y()) continue;
+            const double room = (d.radius + kBlockClearance) / f.scale_x();  // [m]
+            const double needed = std::max((along + room) / (0.5 * nominal.x()), (across + room) / (0.5 * nominal.y()));
+            if (needed > grow * (1.0 + 1e-12)) grow = needed, grew = true;
+        }
+    }
+    return grow * nominal;
+}
+
+// The side of a fixed guide its surface is drawn on (unit, normal to the guide): away from the driven link's
+// pivot, below the line when the pivot is on it.
+Vector2d surface_side(const Pose& p, const Pose::Guide& g) {
+    const Vector2d n = rotate90(g.direction);
+    const double side_of_pivot = n.dot(pivot_of(p) - g.point), l = p.driven_length;
+    return side_of_pivot > 1e-12 * l || (std::abs(side_of_pivot) <= 1e-12 * l && n.y() > 0) ? Vector2d(-n) : n;
+}
+
 void line(cairo_t* cr, const Frame& f, const Vector2d& a, const Vector2d& b) {
     cairo_move_to(cr, f.px(a.x()), f.py(a.y()));
     cairo_line_to(cr, f.px(b.x()), f.py(b.y()));
@@ -275,17 +316,14 @@ void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     set_dash(cr, kSolid);
     const double l = p.driven_length;
-    const double block_h = 0.12 * l, block_w = 0.22 * l;
     const Vector2d pivot = pivot_of(p);
     for (const Pose::Guide& g : p.guides) {
-        // A line through the axes along u, with short hatches on its surface, on the side away from the
-        // driven link's pivot (below the line when the pivot is on it).
+        // A line through the axes along u, with short hatches on its surface.
         const Vector2d& u = g.direction;
-        Vector2d n = rotate90(u);
-        const double side_of_pivot = n.dot(pivot - g.point);
-        if (side_of_pivot > 1e-12 * l || (std::abs(side_of_pivot) <= 1e-12 * l && n.y() > 0)) n = -n;
+        const Vector2d n = surface_side(p, g);
         const double reach = 4.0 * (std::abs(f.x1 - f.x0) + std::abs(f.y1 - f.y0));
-        const Vector2d base = g.point + n * (0.5 * block_h);  // the guide's surface, under the block
+        const double block_height = block_size(p, p.blocks[static_cast<std::size_t>(g.block)], f).y();
+        const Vector2d base = g.point + n * (0.5 * block_height);  // the guide's surface, under the block
         set_colour(cr, kLinkageColour);
         cairo_set_line_width(cr, kAxisLineWidth);
         line(cr, f, base - reach * u, base + reach * u);
@@ -330,7 +368,8 @@ void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
     for (const Pose::Slot& slot : p.slots) {
         // A rectangle as wide as the block, from end to end of the block's travel plus half a block each way.
         const Vector2d u = (slot.to - slot.from).norm() > 0 ? Vector2d((slot.to - slot.from).normalized()) : Vector2d(1, 0);
-        const Vector2d half_width = rotate90(u) * (0.5 * block_h), past = u * (0.5 * block_w);
+        const Vector2d block = block_size(p, p.blocks[static_cast<std::size_t>(slot.block)], f);
+        const Vector2d half_width = rotate90(u) * (0.5 * block.y()), past = u * (0.5 * block.x());
         const Vector2d corners[4] = {slot.from - past - half_width, slot.to + past - half_width,
                                      slot.to + past + half_width, slot.from - past + half_width};
         cairo_move_to(cr, f.px(corners[0].x()), f.py(corners[0].y()));
@@ -344,11 +383,11 @@ void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
     }
     for (const Pose::Block& b : p.blocks) {
         const Vector2d& at = p.joints[static_cast<std::size_t>(b.joint)].at;
+        const Vector2d size = block_size(p, b, f) * f.scale_x();  // [pt]
         cairo_save(cr);
         cairo_translate(cr, f.px(at.x()), f.py(at.y()));
         cairo_rotate(cr, -std::atan2(b.direction.y(), b.direction.x()));
-        cairo_rectangle(cr, -0.5 * block_w * f.scale_x(), -0.5 * block_h * f.scale_x(), block_w * f.scale_x(),
-                        block_h * f.scale_x());
+        cairo_rectangle(cr, -0.5 * size.x(), -0.5 * size.y(), size.x(), size.y());
         cairo_restore(cr);
         set_colour(cr, {0.9, 0.9, 0.9});
         cairo_fill_preserve(cr);
@@ -398,13 +437,18 @@ void label_joints(cairo_t* cr, const Frame& f, const Pose& p, const PlotStyle& s
     for (std::size_t k = 0; k < p.joints.size(); ++k) {
         const Pose::Joint& q = p.joints[k];
         const double x = f.px(q.at.x()), y = f.py(q.at.y());
-        const string label = "<i>" + q.name + "</i>";
-        bool on_block = false;
-        for (const Pose::Block& b : p.blocks) on_block = on_block || b.joint == static_cast<int>(k);
-        if (on_block) {
+        const string label = name_markup(q.name, true);
+        const auto block = std::find_if(p.blocks.begin(), p.blocks.end(), [k](const Pose::Block& b) { return b.joint == static_cast<int>(k); });
+        if (block != p.blocks.end()) {
+            // Above the block, or under it where its guide's surface lies above (a ram under its guide).
+            const auto guide = std::find_if(p.guides.begin(), p.guides.end(), [&](const Pose::Guide& g) {
+                return g.block == static_cast<int>(block - p.blocks.begin());
+            });
+            const bool under = guide != p.guides.end() && surface_side(p, *guide).y() > 0.0;
+            const double clear = 0.5 * block_size(p, *block, f).y() * f.scale_x() + 1.5;
             text.h = HAlign::Centre;
-            text.v = VAlign::Bottom;
-            draw_text(cr, label, x, y - 0.06 * p.driven_length * f.scale_x() - 1.5, text);
+            text.v = under ? VAlign::Top : VAlign::Bottom;
+            draw_text(cr, label, x, under ? y + clear : y - clear, text);
             continue;
         }
         double reach_right = 0.0;  // how far its links run to the right of it on the page
@@ -720,13 +764,13 @@ std::vector<Figure> joint_loads_figures(const Solution& s, const Layout& layout)
         if (joint.kind == "motor") continue;
         Plot p;
         p.x = crank_angle_axis();
-        const string where = joint.kind == "prismatic" ? "slide " + joint.name : "joint " + joint.name;
+        const string where = (joint.kind == "prismatic" ? "slide " : "joint ") + name_markup(joint.name);
         p.y.label = "Load at " + where + " [N]";
         p.y.any_magnitude = true;
         p.y.include_zero = true;
         for (const DesignLook& look : designs_of(s))
             p.series.push_back(curve(s.crank_angle_deg, look.design->joint_loads[k].force_magnitude, look, false));
-        p.panel_label = string("(") + letter++ + ") " + joint.from + "\u2013" + joint.to;
+        p.panel_label = string("(") + letter++ + ") " + name_markup(joint.from) + "\u2013" + name_markup(joint.to);
         p.notes = change_note(s.summary.joints[k]);
         p.legend = false;
         panels.push_back(std::move(p));
@@ -788,7 +832,8 @@ std::vector<Figure> coefficients_figures(const Solution& s, const Layout& layout
 // triangles, the links' centres of mass, and the dimensions l1, l2 and the offset.
 std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
-    const auto [j, pose, links, pose_note] = pose_at(s, options);
+    const auto [j, bare_pose, links, pose_note] = pose_at(s, options);
+    Pose pose = bare_pose;
     std::vector<Figure> figures;
     Plot p;
     p.x.label = "<i>x</i> [m]";
@@ -802,6 +847,13 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
             points.push_back(t.positions[static_cast<std::size_t>(j)]);
             heaviest = std::max(heaviest, t.mass);
         }
+    // The heaviest 6 pt across, whatever the unit of mass (masses are > 0, a massless slider's disc is a dot).
+    const double radius_per_sqrt_mass = heaviest > 0.0 ? 3.0 / std::sqrt(heaviest) : 0.0;
+    constexpr double kDiscLineWidth = 0.7;
+    for (const DesignLook& look : designs_of(s))
+        for (const PointMassTrack& t : look.design->point_masses)
+            pose.discs.push_back({t.positions[static_cast<std::size_t>(j)],
+                                  radius_per_sqrt_mass * std::sqrt(t.mass) + 0.5 * kDiscLineWidth});
     const double l1 = pose.driven_length;
     std::vector<Vector2d> padded;
     for (const Vector2d& q : points)
@@ -851,8 +903,6 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
     p.underlay = [pose](cairo_t* cr, const Frame& f) { draw_linkage(cr, f, pose); };
     p.overlay = [=](cairo_t* cr, const Frame& f) {
         label_joints(cr, f, pose, style);
-        // The heaviest 6 pt across, whatever the unit of mass (masses are > 0, a massless slider's disc is a dot).
-        const double radius_per_sqrt_mass = heaviest > 0.0 ? 3.0 / std::sqrt(heaviest) : 0.0;
         for (const DesignLook& look : looks) {
             const DesignSolution& d = *look.design;
             // Triangles, one per designed link, then the discs.
@@ -877,7 +927,7 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
                 set_colour(cr, look.filled ? look.colour : kBackgroundColour);
                 cairo_fill_preserve(cr);
                 set_colour(cr, look.colour);
-                cairo_set_line_width(cr, 0.7);
+                cairo_set_line_width(cr, kDiscLineWidth);
                 cairo_stroke(cr);
             }
             for (const LinkCentre& c : link_centres(d, links, j_pose))

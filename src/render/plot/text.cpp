@@ -119,6 +119,19 @@ std::string escape_markup(std::string_view text) {
     return out;
 }
 
+std::string name_markup(std::string_view name, bool italic) {
+    auto escaped = [](std::string_view part) {
+        std::string out;
+        for (char c : escape_markup(part)) out += c == '{' ? std::string("&#123;") : c == '}' ? std::string("&#125;") : std::string(1, c);
+        return out;
+    };
+    const std::size_t underscore = name.find('_');
+    const std::string base = escaped(name.substr(0, underscore));
+    const std::string set = italic && !base.empty() ? "<i>" + base + "</i>" : base;
+    if (underscore == std::string_view::npos || underscore + 1 == name.size()) return set + escaped(name.substr(std::min(underscore, name.size())));
+    return set + "_{" + escaped(name.substr(underscore + 1)) + "}";
+}
+
 std::string expand_markup(std::string_view text, double size) {
     // A subscript drops by a third of the text size, a superscript rises by 0.4 of it, as TeX's
     // defaults roughly do; their size is absolute (in Pango units), so no font scale is involved.

@@ -73,4 +73,11 @@ std::string expand_markup(std::string_view text, double size);
 // `text` with <, > and & escaped, for putting user strings into markup.
 std::string escape_markup(std::string_view text);
 
+// A name from the input (a joint, a point, a link) as markup: up to its first underscore as it is, the rest as
+// a subscript, so that a compound hinge "B_coupler" (the point B between the coupler and another link) reads B
+// with "coupler" under it and a slide "P_ram" P with "ram"; a name without an underscore as it is. `italic`
+// sets the part before the underscore in italics (a point's letter on a drawing). Escaped, braces included
+// (they would open or close a subscript).
+std::string name_markup(std::string_view name, bool italic = false);
+
 }  // namespace equibal::render

@@ -408,6 +408,12 @@ Math Math::sym(std::string_view base, std::string_view subscript) {
     return sub(mi(base), numeric ? mn(subscript) : mi(subscript));
 }
 
+Math Math::named(std::string_view name) {
+    const std::size_t underscore = name.find('_');
+    if (underscore == std::string_view::npos || underscore == 0 || underscore + 1 == name.size()) return mi(name);
+    return sym(name.substr(0, underscore), name.substr(underscore + 1));
+}
+
 std::string Math::mathml() const {
     switch (kind_) {
         case Kind::Identifier: {

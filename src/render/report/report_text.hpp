@@ -50,6 +50,10 @@ public:
 
     // A symbol with a subscript, the common case: sym("Pi", "4") is Pi_4, sym("x", "C", "2") is x_{C_2}.
     static Math sym(std::string_view base, std::string_view subscript);
+    // A name from the input (a joint's) as a symbol: up to its first underscore the base, the rest its
+    // subscript, so that a compound hinge "B_coupler" reads B with "coupler" under it and a slide "P_ram" P
+    // with "ram"; a name without an underscore is mi(name).
+    static Math named(std::string_view name);
 
     Kind kind() const { return kind_; }
     const std::string& value() const { return text_; }  // leaves; fences of Column
