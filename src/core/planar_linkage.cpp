@@ -194,20 +194,19 @@ void PlanarConstraints::evaluate(std::span<const Vector2d> p, double phi, Eigen:
     }
 }
 
-Eigen::VectorXd PlanarConstraints::driver_rate(double phi, double omega) const {
+void PlanarConstraints::driver_rate(double phi, double omega, Eigen::VectorXd& rhs) const {
     // Phi_q dq = -dPhi/dphi omega; only the driver's rows depend on phi: -l (-sin phi, cos phi).
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(equations());
+    rhs.setZero(equations());
     for (int i = 0; i < equations(); ++i) {
         const PlanarConstraint& k = constraints_[static_cast<std::size_t>(i)];
         if (k.kind == PlanarConstraint::Kind::DriverX) rhs(i) = -k.a * omega * std::sin(phi);
         if (k.kind == PlanarConstraint::Kind::DriverY) rhs(i) = k.a * omega * std::cos(phi);
     }
-    return rhs;
 }
 
-Eigen::VectorXd PlanarConstraints::acceleration_rhs(std::span<const Vector2d> v, double phi, double omega) const {
+void PlanarConstraints::acceleration_rhs(std::span<const Vector2d> v, double phi, double omega, Eigen::VectorXd& rhs) const {
     // Eq. 4: Phi_q ddq = -(terms of d^2 Phi / dt^2 that are quadratic in the velocities), with dd(phi) = 0.
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(equations());
+    rhs.setZero(equations());
     for (int i = 0; i < equations(); ++i) {
         const PlanarConstraint& k = constraints_[static_cast<std::size_t>(i)];
         using K = PlanarConstraint::Kind;
@@ -233,20 +232,33 @@ Eigen::VectorXd PlanarConstraints::acceleration_rhs(std::span<const Vector2d> v,
             }
         }
     }
-    return rhs;
 }
 
 namespace {
 
-// Newton-Raphson and the velocity and acceleration solves of one state, continued along the turn.
+// Newton-Raphson and the velocity and acceleration solves of one state, continued along the turn. Every
+// vector and matrix a step needs (the trial coordinates, Phi, its Jacobian and LU factors, the right-hand
+// sides, the points) is sized once here and reused, so that no Newton step allocates.
 class Continuation {
 public:
-    Continuation(const PlanarLinkage& linkage, double omega) : c_(linkage), omega_(omega) {
+    Continuation(const PlanarLinkage& linkage, double omega)
+        : c_(linkage),
+          omega_(omega),
+          trial_(c_.coordinates()),
+          step_(c_.coordinates()),
+          dq_next_(c_.coordinates()),
+          ddq_next_(c_.coordinates()),
+          Phi_(c_.equations()),
+          rhs_(c_.equations()),
+          J_(c_.equations(), c_.coordinates()),
+          lu_(c_.coordinates()) {
         std::vector<Vector2d> pose;
         for (const PlanarPoint& p : linkage.points) pose.push_back(p.position);
-        q_ = c_.coordinates_at(pose);
-        phi_ = c_.crank_angle_at_pose();
-        if (!solve(phi_, q_)) throw std::runtime_error("the drawn pose does not satisfy its own constraints");
+        trial_ = c_.coordinates_at(pose);
+        q_ = dq_ = ddq_ = trial_;
+        c_.positions(trial_, p_);
+        c_.positions(trial_, velocity_);
+        if (!solve(c_.crank_angle_at_pose())) throw std::runtime_error("the drawn pose does not satisfy its own constraints");
     }
 
     const PlanarConstraints& constraints() const { return c_; }
@@ -257,23 +269,20 @@ public:
     // Newton; false where Newton does not converge.
     bool advance(double phi) {
         const double dt = (phi - phi_) / omega_;
-        Eigen::VectorXd q = q_ + dq_ * dt + 0.5 * ddq_ * dt * dt;
-        if (!solve(phi, q)) return false;
-        return true;
+        trial_ = q_ + dq_ * dt + 0.5 * ddq_ * dt * dt;
+        return solve(phi);
     }
 
-    // The state's motion: every point's position, velocity and acceleration, and each slide's direction.
-    PlanarMotionState motion() const {
-        PlanarMotionState m;
+    // The state's motion into m: every point's position, velocity and acceleration, and each slide's direction.
+    void motion(PlanarMotionState& m) const {
         m.crank_angle = phi_;
         c_.positions(q_, m.position);
         c_.positions(dq_, m.velocity);
         c_.positions(ddq_, m.acceleration);
         for (std::size_t p = 0; p < m.position.size(); ++p)
             if (c_.coordinate_of(static_cast<int>(p)) < 0) m.velocity[p] = m.acceleration[p] = Vector2d::Zero();
-        for (int s = 0; s < static_cast<int>(c_.linkage().slides.size()); ++s)
-            m.direction.push_back(c_.line_direction(s, m.position));
-        return m;
+        m.direction.resize(c_.linkage().slides.size());
+        for (std::size_t s = 0; s < m.direction.size(); ++s) m.direction[s] = c_.line_direction(static_cast<int>(s), m.position);
     }
 
     // The conditioning of the row-normalised Jacobian at the current state, and the constraint nearest
@@ -293,40 +302,46 @@ public:
     }
 
 private:
-    bool solve(double phi, Eigen::VectorXd& q) {
+    // Newton from trial_ at crank angle phi, then the velocity and acceleration solves with the converged
+    // Jacobian; the state moves to the solution only where all three succeed.
+    bool solve(double phi) {
         const double converged = 1e-8 * c_.length_scale();
         double last = std::numeric_limits<double>::infinity();
-        Eigen::VectorXd Phi;
         for (int iteration = 0; iteration < 50 && !(last < converged); ++iteration) {
-            c_.positions(q, p_);
-            c_.evaluate(p_, phi, Phi, J_);
-            const Eigen::VectorXd delta = -Eigen::PartialPivLU<Eigen::MatrixXd>(J_).solve(Phi);
-            if (!delta.allFinite()) return false;
-            q += delta;
-            last = delta.lpNorm<Eigen::Infinity>();
+            c_.positions(trial_, p_);
+            c_.evaluate(p_, phi, Phi_, J_);
+            lu_.compute(J_);
+            step_ = lu_.solve(Phi_);  // the Newton step is minus this
+            if (!step_.allFinite()) return false;
+            trial_ -= step_;
+            last = step_.lpNorm<Eigen::Infinity>();
         }
         if (!(last < converged)) return false;
         // Phi_q at the solution; Newton's last step put q at rounding.
-        c_.positions(q, p_);
-        c_.evaluate(p_, phi, Phi, J_);
-        const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J_);
-        Eigen::VectorXd dq = lu.solve(c_.driver_rate(phi, omega_));
-        std::vector<Vector2d> velocity;
-        c_.positions(dq, velocity);
-        for (std::size_t k = 0; k < velocity.size(); ++k)
-            if (c_.coordinate_of(static_cast<int>(k)) < 0) velocity[k] = Vector2d::Zero();
-        Eigen::VectorXd ddq = lu.solve(c_.acceleration_rhs(velocity, phi, omega_));
-        if (!q.allFinite() || !dq.allFinite() || !ddq.allFinite()) return false;
-        q_ = q, dq_ = std::move(dq), ddq_ = std::move(ddq), phi_ = phi;
+        c_.positions(trial_, p_);
+        c_.evaluate(p_, phi, Phi_, J_);
+        lu_.compute(J_);
+        c_.driver_rate(phi, omega_, rhs_);
+        dq_next_ = lu_.solve(rhs_);
+        c_.positions(dq_next_, velocity_);
+        for (std::size_t k = 0; k < velocity_.size(); ++k)
+            if (c_.coordinate_of(static_cast<int>(k)) < 0) velocity_[k] = Vector2d::Zero();
+        c_.acceleration_rhs(velocity_, phi, omega_, rhs_);
+        ddq_next_ = lu_.solve(rhs_);
+        if (!trial_.allFinite() || !dq_next_.allFinite() || !ddq_next_.allFinite()) return false;
+        q_.swap(trial_), dq_.swap(dq_next_), ddq_.swap(ddq_next_), phi_ = phi;
         return true;
     }
 
     PlanarConstraints c_;
     double omega_;
-    Eigen::VectorXd q_, dq_, ddq_;
+    Eigen::VectorXd q_, dq_, ddq_;  // the current state
     double phi_ = 0.0;
+    // A step's workspace.
+    Eigen::VectorXd trial_, step_, dq_next_, ddq_next_, Phi_, rhs_;
     Eigen::MatrixXd J_;
-    std::vector<Vector2d> p_;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+    std::vector<Vector2d> p_, velocity_;
 };
 
 // The widest crank step a prediction is tried over [rad], and the narrowest it is halved to.
@@ -418,7 +433,7 @@ std::vector<PlanarMotionState> planar_sweep(const PlanarLinkage& linkage, std::s
     for (const auto& [ahead, j] : order) {
         if (!continue_to(c, start + ahead))
             throw std::runtime_error("the position analysis did not converge at crank angle " + degrees(start + ahead) + " deg");
-        out[j] = c.motion();
+        c.motion(out[j]);
         out[j].crank_angle = angles[j];
     }
     return out;

@@ -106,9 +106,10 @@ public:
     // Phi and Phi_q at positions p and crank angle phi.
     void evaluate(std::span<const Vector2d> p, double phi, Eigen::VectorXd& Phi, Eigen::MatrixXd& Phi_q) const;
     // The right-hand sides of the velocity equations, Phi_q dq = -(d Phi / d phi) omega (the driver's rows),
-    // and of Eq. 4, Phi_q ddq = -(dPhi_q/dt) dq, at the points' velocities v.
-    Eigen::VectorXd driver_rate(double phi, double omega) const;
-    Eigen::VectorXd acceleration_rhs(std::span<const Vector2d> v, double phi, double omega) const;
+    // and of Eq. 4, Phi_q ddq = -(dPhi_q/dt) dq, at the points' velocities v, into rhs (no allocation once
+    // it has the size).
+    void driver_rate(double phi, double omega, Eigen::VectorXd& rhs) const;
+    void acceleration_rhs(std::span<const Vector2d> v, double phi, double omega, Eigen::VectorXd& rhs) const;
     // A slide's line at positions p: a point of it and its unit direction.
     Vector2d line_point(int slide, std::span<const Vector2d> p) const;
     Vector2d line_direction(int slide, std::span<const Vector2d> p) const;
