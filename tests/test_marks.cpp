@@ -192,6 +192,7 @@ const Colour kBlockColour{0.9, 0.9, 0.9};  // the blocks' grey, in the figures a
 struct SvgMark {
     enum class Kind { Circle, Marker, Triangle, Polygon, Other } kind = Kind::Other;
     std::optional<Colour> fill, stroke;
+    double stroke_width = 0.0;           // [pt]
     Vector2d centre = Vector2d::Zero();  // [pt] of a circle or marker
     double radius = 0.0;                 // [pt]
     std::vector<Vector2d> vertices;      // of a triangle or a polygon of four or more corners [pt]
@@ -248,6 +249,8 @@ SvgMark mark_of(const std::string& style, const std::string& d) {
     SvgMark m;
     m.fill = svg_colour(style, "fill");
     m.stroke = svg_colour(style, "stroke");
+    std::smatch width;
+    if (std::regex_search(style, width, std::regex("(^|;)\\s*stroke-width:([-0-9.e]+)"))) m.stroke_width = std::stod(width[2]);
     m.d = d;
     const std::vector<Subpath> parts = subpaths_of(d);
     if (parts.size() == 1 && parts[0].ops.find_first_not_of('C') == std::string::npos && parts[0].ops.size() >= 2 &&
@@ -293,6 +296,7 @@ std::vector<SvgMark> svg_marks(const std::string& svg) {
         SvgMark m = mark_of((*it)[1], (*it)[2]);
         if (!marks.empty() && !m.fill && m.stroke && !marks.back().stroke && marks.back().d == m.d) {
             marks.back().stroke = m.stroke;
+            marks.back().stroke_width = m.stroke_width;
             continue;
         }
         if (!marks.empty() && m.kind == SvgMark::Kind::Marker && marks.back().kind == SvgMark::Kind::Circle &&
@@ -417,6 +421,19 @@ void check_parts(const Solution& s, const DrawnFigure& drawn, std::size_t j) {
                          inside_convex(m->vertices, block, 0.0);
               }) == 1);
     }
+    // No disc hides a block: a point mass's disc (a circle of neither the linkage's grey, which rings the
+    // joints) whose centre falls on a block lies inside it, its stroke clear of the block's outline.
+    for (const SvgMark* b : blocks)
+        for (const SvgMark& m : drawn.marks) {
+            if (m.kind != SvgMark::Kind::Circle || !m.stroke || same_colour(*m.stroke, kLinkageColour) ||
+                !inside_convex(b->vertices, m.centre, 0.0))
+                continue;
+            INFO("a disc of radius " << m.radius << " pt at (" << m.centre.x() << ", " << m.centre.y() << ") pt on a block");
+            const double reach = m.radius + 0.5 * m.stroke_width + 0.5 * b->stroke_width;
+            CHECK(m.stroke_width > 0.0);
+            CHECK(b->stroke_width > 0.0);
+            CHECK(inside_convex(b->vertices, m.centre, -reach));
+        }
 }
 
 struct DesignStyle {
@@ -712,15 +729,65 @@ TEST_CASE("frames' marks: every point mass, centre of mass, joint and ground piv
     }
 }
 
-TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 and sweeps the stated scale times "
-          "tau, the force's arrow is F_sh at the stated scale, both designs, every example",
+namespace {
+
+// Examples moved away from the origin: every point (and a ground line's point) shifted by `by`. The linkage and
+// its motion are the same; its shaking moment about the origin, the strip's tau_sh, is not the one about its
+// crank pivot.
+std::vector<equibal::test::SolvedExample> shifted_examples(const Vector2d& by) {
+    std::vector<equibal::test::SolvedExample> out;
+    for (const std::string file : {"paper.toml", "four_bar.toml", "shaper.toml", "watt_six_bar.toml"}) {
+        Problem problem = io::read_problem(std::string(EQUIBAL_SOURCE_DIR "/examples/") + file);
+        Mechanism& m = problem.mechanism;
+        if (m.is_planar()) {
+            for (PlanarPoint& p : m.planar().points) p.position += by;
+            for (PlanarSlide& slide : m.planar().slides)
+                if (slide.along == kGroundBody) slide.line_point += by;
+        } else if (m.is_four_bar()) {
+            m.four_bar().crank_pivot += by, m.four_bar().rocker_pivot += by;
+        } else {
+            m.slider_crank().crank_pivot += by, m.slider_crank().slider_line_point += by;
+        }
+        const PreparedProblem prepared = prepare(problem);
+        out.push_back({file + " shifted", describe(prepared, balance(prepared, problem.settings.nu))});
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("frames' loads: the moment's arc about the origin turns counter-clockwise for tau_sh > 0 and sweeps the "
+          "stated scale times the solution's tau_sh, the force's arrow is F_sh at the stated scale, both designs, "
+          "every example and examples moved off the origin",
           "[animation][marks]") {
-    for (const auto& example : solved_examples()) {
+    std::vector<equibal::test::SolvedExample> examples = solved_examples();
+    const std::vector<equibal::test::SolvedExample> shifted = shifted_examples(Vector2d(0.45, -0.3));
+    examples.insert(examples.end(), shifted.begin(), shifted.end());
+    int moved_pivots = 0;
+    for (const auto& example : examples) {
         INFO(example.file);
         const Solution& s = example.solution;
         const AnimationScene scene(s, 72, 1280, 720);
+        const Vector2d origin = Vector2d::Zero();
+        // The moment about the crank pivot differs from tau_sh by more than a drawn pixel of the arc somewhere?
         const Vector2d pivot = s.points[static_cast<std::size_t>(scene.pivot())].positions[0];
-        REQUIRE(s.points[static_cast<std::size_t>(scene.pivot())].fixed);
+        double largest_difference = 0.0;
+        for (const Screw& w : s.initial.shaking) largest_difference = std::max(largest_difference, std::fabs(cross(pivot, Vector2d(w[1], w[2]))));
+        if (largest_difference * scene.moment_scale() * 30 * scene.unit() > 10 * kPixel) ++moved_pivots;
+        // The dial: a full circle about the origin, inside both panels.
+        for (int panel : {kInitialPanel, kBalancedPanel}) {
+            const PixelBox& box = scene.panel(panel);
+            const Vector2d o = xy(scene.to_pixel(panel, origin));
+            const std::vector<gl::Shape> background = panel_shapes(scene.background_shapes(), box);
+            const auto dial = std::find_if(background.begin(), background.end(), [&](const gl::Shape& g) {
+                return g.kind == gl::ShapeKind::arc && std::fabs(g.sweep) > 6.28 && (xy(g.a) - o).norm() < kPixel;
+            });
+            REQUIRE(dial != background.end());
+            CHECK(o.x() - dial->radius >= box.x);
+            CHECK(o.x() + dial->radius <= box.right());
+            CHECK(o.y() - dial->radius >= box.y);
+            CHECK(o.y() + dial->radius <= box.bottom());
+        }
         int counter_clockwise[2] = {0, 0}, clockwise[2] = {0, 0};
         for (int k = 0; k < scene.frames(); ++k) {
             const std::optional<std::size_t> state = state_of_frame(s, scene, k);
@@ -731,9 +798,10 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
                 const DesignSolution& d = panel == kInitialPanel ? s.initial : s.balanced;
                 const Screw& w = d.shaking[*state];
                 const Vector2d force(w[1], w[2]);
-                const double tau = w[0] - cross(pivot, force);  // about the pivot: the moment about O less p x F
+                const double tau = w[0];  // tau_sh, about the origin, as Fig. 3 and the strip plot it
+                CHECK(scene.pose(panel, k).moment == Approx(tau).margin(1e-12 * scene.largest_moment()));
                 const std::vector<gl::Shape> shapes = panel_shapes(all, scene.panel(panel));
-                const Vector2d o = xy(scene.to_pixel(panel, pivot));
+                const Vector2d o = xy(scene.to_pixel(panel, origin));
                 std::vector<const gl::Shape*> arcs, heads, shafts;
                 for (const gl::Shape& g : shapes) {
                     if (!same_rgba(g.fill, kTextColour)) continue;
@@ -746,7 +814,7 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
                         if ((0.5 * (xy(h->b) + xy(h->c)) - base).norm() < kPixel) return h;
                     return nullptr;
                 };
-                // The moment: an arc about the pivot from straight above it, and its head.
+                // The moment: an arc about the origin from straight above it, and its head.
                 const double sweep = tau * scene.moment_scale();  // [rad], counter-clockwise in the world
                 REQUIRE(arcs.size() <= 1);
                 if (std::fabs(sweep) > 1.0) CHECK(arcs.size() == 1);  // a long arc is drawn
@@ -769,7 +837,7 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
                     const double drawn = -(arc.sweep + (arc.sweep < 0 ? -1 : 1) * head_length / arc.radius);
                     CHECK(drawn == Approx(sweep).margin(kPixel / arc.radius));
                 }
-                // The force: a shaft from the pivot and a head whose tip is F_sh at the stated scale.
+                // The force: a shaft from the origin and a head whose tip is F_sh at the stated scale.
                 const Vector2d tip = o + scene.force_scale() * Vector2d(force.x(), -force.y());
                 const gl::Shape* shaft = nullptr;
                 for (const gl::Shape* g : shafts)
@@ -786,6 +854,47 @@ TEST_CASE("frames' loads: the moment's arc turns counter-clockwise for tau > 0 a
         CHECK(counter_clockwise[kInitialPanel] > 0);
         CHECK(clockwise[kInitialPanel] > 0);
     }
+    // The moved examples are the ones where the pivot's moment is not tau_sh.
+    CHECK(moved_pivots >= static_cast<int>(shifted.size()));
+}
+
+TEST_CASE("joint_loads.*: a joint's name with an underscore (a slide P_ram, a compound hinge B_coupler) set as "
+          "the point with the rest as subscript, no raw underscore in any label, every example",
+          "[figures][marks]") {
+    // Every underscore in a label opens a subscript: "_{".
+    auto raw_underscore = [](const std::string& label) {
+        for (std::size_t i = 0; i < label.size(); ++i)
+            if (label[i] == '_' && (i + 1 == label.size() || label[i + 1] != '{')) return true;
+        return false;
+    };
+    int subscripted = 0;
+    for (const auto& example : solved_examples()) {
+        INFO(example.file);
+        const Solution& s = example.solution;
+        for (const Figure& f : solution_figures(s, FigureOptions{})) {
+            if (f.name != "joint_loads") continue;
+            PlotRecorder recorder;
+            svg_bytes(f);
+            std::vector<std::string> labels;
+            for (const DrawnPlot& p : recorder.plots()) {
+                INFO(p.panel_label << " / " << p.y_label);
+                CHECK_FALSE(raw_underscore(p.panel_label));
+                CHECK_FALSE(raw_underscore(p.y_label));
+                labels.push_back(p.y_label);
+            }
+            for (const JointInfo& j : s.joints) {
+                const std::size_t underscore = j.name.find('_');
+                if (j.kind == "motor" || underscore == std::string::npos) continue;
+                const std::string set = j.name.substr(0, underscore) + "_{" + j.name.substr(underscore + 1) + "}";
+                INFO("joint " << j.name);
+                CHECK(std::count_if(labels.begin(), labels.end(), [&](const std::string& l) {
+                          return l.find(" " + set + " ") != std::string::npos;
+                      }) == 1);
+                ++subscripted;
+            }
+        }
+    }
+    CHECK(subscripted >= 3);  // the shaper's two slides, the paper's planar file's slide
 }
 
 TEST_CASE("joint_loads.*: every panel of every example as tall as the presets' (the grid grows by rows, its panels "
