@@ -527,6 +527,36 @@ TEST_CASE("figures' marks: every point mass, link centre of mass, joint and grou
     });
 }
 
+TEST_CASE("figures' marks: the notes of mechanism.* cover no joint, no link and no point mass, for every example",
+          "[figures][marks]") {
+    at_every_example_and_two_poses("mechanism", [](const Solution& s, const DrawnFigure& drawn, std::size_t j) {
+        const Frame& f = drawn.plot.frame;
+        REQUIRE_FALSE(drawn.plot.notes.empty());
+        const Rect& box = drawn.plot.notes_box;
+        auto covered = [&](const Vector2d& world) {
+            const Vector2d p = on_page(f, world);
+            return p.x() > box.x && p.x() < box.right() && p.y() > box.y && p.y() < box.bottom();
+        };
+        for (const NamedPoint& p : s.points) {
+            INFO("joint " << p.name);
+            CHECK_FALSE(covered(p.positions[j]));
+        }
+        // Each link's outline through its joints, in steps of 1/50 of each side.
+        for (const Link& link : s.links) {
+            const std::size_t n = link.joints.size();
+            for (std::size_t k = 0; k + 1 < n || (n > 2 && k < n); ++k) {
+                const Vector2d a = s.point(link.joints[k]).positions[j], b = s.point(link.joints[(k + 1) % n]).positions[j];
+                for (int step = 0; step <= 50; ++step) {
+                    INFO("link " << link.name << ", side " << k << ", step " << step);
+                    CHECK_FALSE(covered(a + (b - a) * (step / 50.0)));
+                }
+            }
+        }
+        for (const DesignSolution* d : {&s.initial, &s.balanced})
+            for (const PointMassTrack& t : d->point_masses) CHECK_FALSE(covered(t.positions[j]));
+    });
+}
+
 TEST_CASE("figures' marks: the mechanism's centre of mass of centre_of_mass.* where the links' masses put it, "
           "over the linkage's joints and pivots, for every example",
           "[figures][marks]") {

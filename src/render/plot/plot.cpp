@@ -208,9 +208,10 @@ double widest_label(cairo_t* cr, const Ticks& t, double size) {
 }
 
 
-// The layout of `plot` in `outer` with `headroom` above the data (fraction of the data range).
+// The layout of `plot` in `outer` with `headroom` above the data and `footroom` below it (fractions of the
+// data range).
 Layout lay_out(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle& style, const Margins& fixed,
-               double headroom) {
+               double headroom, double footroom = 0.0) {
     TextStyle tick_style;
     tick_style.size = style.tick_label_size;
     TextStyle label_style;
@@ -231,7 +232,9 @@ Layout lay_out(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle
         const double pad = 0.04 * std::max(x_hi - x_lo, y_hi - y_lo);
         x_lo -= pad, x_hi += pad, y_lo -= pad, y_hi += pad;
     }
-    y_hi += headroom * (y_hi - y_lo);
+    const double y_range = y_hi - y_lo;
+    y_hi += headroom * y_range;
+    y_lo -= footroom * y_range;
 
     Layout L;
     Margins& m = L.margins;
@@ -615,14 +618,23 @@ PlotRecorder::PlotRecorder() : previous_(recorder) { recorder = this; }
 PlotRecorder::~PlotRecorder() { recorder = previous_; }
 
 Frame draw_plot(cairo_t* cr, const Plot& plot, const Rect& outer, const PlotStyle& style, const Margins& margins) {
-    // Room above the data until the legend and notes cover none of it (an automatic y range only).
+    // Room above the data until the legend and notes cover none of it (an automatic y range only). (With
+    // equal scales, room zooms out both axes: a few steps at most.)
     Layout L = lay_out(cr, plot, outer, style, margins, plot.headroom);
-    // (With equal scales, room above the data zooms out both axes: a few steps at most.)
+    const int steps = plot.equal_scale ? 4 : 12;
     if (!plot.y.fixed)
-        for (int i = 1; i <= (plot.equal_scale ? 4 : 12) && L.covered_points > 0; ++i) {
+        for (int i = 1; i <= steps && L.covered_points > 0; ++i) {
             Layout next = lay_out(cr, plot, outer, style, margins, plot.headroom + 0.05 * i);
             if (next.covered_points < L.covered_points) L = next;
         }
+    // A drawing still covered there (a tall linkage, whose links run through every corner: the shaper's
+    // lever): room below the data too, or a little more above.
+    if (!plot.y.fixed && plot.equal_scale)
+        for (int i = 1; i <= 4 && L.covered_points > 0; ++i)
+            for (const auto& [head, foot] : {std::pair{plot.headroom + 0.05 * (steps + i), 0.0}, std::pair{plot.headroom, 0.05 * i}}) {
+                Layout next = lay_out(cr, plot, outer, style, margins, head, foot);
+                if (next.covered_points < L.covered_points) L = next;
+            }
     const Frame& f = L.frame;
 
     cairo_save(cr);
