@@ -189,6 +189,27 @@ public:
         return out;
     }
 
+    // Link i's angular velocity and acceleration: theta_i' and theta_i''.
+    std::pair<double, double> turning(const State& s, int i) const { return {s.dq(3 * i + 2), s.ddq(3 * i + 2)}; }
+    // A slide's block's velocity and acceleration along its line, relative to the line's carrier: the first two
+    // derivatives of s = u . (P - L), P the block's origin, u and L the line's direction and point, fixed in the
+    // carrier: u' = theta' S u, u'' = theta'' S u - theta'^2 u, L'' = r'' + theta'' S R l0 - theta'^2 R l0.
+    std::pair<double, double> line_rates(const State& s, int slide) const {
+        const Slide& r = slides_[static_cast<std::size_t>(slide)];
+        const Vector2d dP = s.dq.segment<2>(3 * r.block), ddP = s.ddq.segment<2>(3 * r.block);
+        const Vector2d u = direction(s.q, r);
+        if (r.carrier < 0) return {u.dot(dP), u.dot(ddP)};
+        const int c = r.carrier;
+        const double theta = s.q(3 * c + 2), w = s.dq(3 * c + 2), alpha = s.ddq(3 * c + 2);
+        const Vector2d Rl = rotate(theta, r.point_local);
+        const Vector2d L = s.q.segment<2>(3 * c) + Rl;
+        const Vector2d dL = s.dq.segment<2>(3 * c) + w * rotate90(Rl);
+        const Vector2d ddL = s.ddq.segment<2>(3 * c) + alpha * rotate90(Rl) - w * w * Rl;
+        const Vector2d du = w * rotate90(u), ddu = alpha * rotate90(u) - w * w * u;
+        const Vector2d d = s.q.segment<2>(3 * r.block) - L, dd = dP - dL, ddd = ddP - ddL;
+        return {du.dot(d) + u.dot(dd), ddu.dot(d) + 2.0 * du.dot(dd) + u.dot(ddd)};
+    }
+
     const std::vector<Pair>& pairs() const { return pairs_; }
     // Every point's world position in state s (a ground point where it is).
     Vector2d point(const State& s, int p) const {

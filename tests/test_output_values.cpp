@@ -328,18 +328,36 @@ TEST_CASE("figures by value: the force's locus, the centre of mass and the coeff
             for (const json& g : c.results["geometry"][design]["centre_of_mass"]) gx.push_back(g[0]), gy.push_back(g[1]);
             check_xy(com[0], colour, gx, gy);
             const std::vector<DrawnPlot> coefficients = drawn_plots(figure_named(figures, "coefficients"));
-            REQUIRE(coefficients.size() == 3);
+            REQUIRE(coefficients.size() == 4);
             check_xy(coefficients[0], colour, angle, curve(c, design, "force_coefficient"));
             check_xy(coefficients[1], colour, angle, curve(c, design, "torque_coefficient"));
         }
+        // (c) the velocity groups and (d) the acceleration groups: each curve is results.json's group of its
+        // link, in the colour the legend gives that link in both panels.
         const std::vector<DrawnPlot> coefficients = drawn_plots(figure_named(figures, "coefficients"));
-        REQUIRE(coefficients[2].series.size() == 3);
-        for (int k = 0; k < 3; ++k) {
-            const DrawnSeries& drawn = coefficients[2].series[static_cast<std::size_t>(k)];
-            CHECK(drawn.label == "\u03A0_{" + std::to_string(k + 1) + "}");
-            check_xy(coefficients[2], drawn.colour, angle,
-                     c.results["curves"]["dimensionless"]["Pi" + std::to_string(k + 1)].get<std::vector<double>>());
+        const json& groups = c.results["curves"]["kinematic_groups"];
+        std::size_t drawn_count = 0;
+        for (const bool acceleration : {false, true}) {
+            const DrawnPlot& panel = coefficients[acceleration ? 3 : 2];
+            for (const DrawnSeries& drawn : panel.series) {
+                INFO(drawn.label);
+                const auto group = std::find_if(groups.begin(), groups.end(), [&](const json& g) {
+                    const std::string kind = g["kind"];
+                    return drawn.label.rfind(g["link"].get<std::string>(), 0) == 0 &&
+                           (kind.find("acceleration") != std::string::npos) == acceleration;
+                });
+                REQUIRE(group != groups.end());
+                // The legend names the Pi that the group is, as results.json's "paper" says.
+                if (group->contains("paper"))
+                    CHECK(drawn.label.find("\u03A0_{" + (*group)["paper"].get<std::string>().substr(2) + "}") != std::string::npos);
+                check_xy(panel, drawn.colour, angle, (*group)["values"].get<std::vector<double>>());
+                const DrawnPlot& other = coefficients[acceleration ? 2 : 3];
+                CHECK(std::any_of(other.series.begin(), other.series.end(),
+                                  [&](const DrawnSeries& o) { return o.label == drawn.label && same_colour(o.colour, drawn.colour); }));
+                ++drawn_count;
+            }
         }
+        CHECK(drawn_count == groups.size());
     }
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "core/describe.hpp"
 #include "core/model.hpp"
 #include "io/mechanism_file.hpp"
+#include "examples.hpp"
 #include "planar_reference.hpp"
 
 using namespace equibal;
@@ -62,11 +64,63 @@ double largest(const std::vector<double>& v) {
     return m;
 }
 
+// The full set of kinematic groups against the reference's theta', theta'' per link and its blocks' rates
+// along their lines, over omega, omega^2, x omega and x omega^2 (x the distance of the reference points in the
+// reference's own positions): each to 1e-9 of its largest value. The set has every member it should, and the
+// coefficients' Pi1..Pi3 are exactly three of its members.
+void check_kinematic_groups(const Problem& problem, const Solution& s) {
+    const PlanarLinkage l = preset_as_planar(problem.mechanism);
+    const AbsoluteCoordinates reference(l);
+    const double omega = problem.mechanism.omega();
+    std::size_t expected = 2 * l.slides.size();
+    for (std::size_t i = 0; i < l.links.size(); ++i)
+        if (static_cast<int>(i) != l.driver && l.links[i].points.size() >= 2) expected += 2;
+    REQUIRE(s.kinematic_groups.size() == expected);
+    std::vector<std::vector<double>> want(s.kinematic_groups.size());
+    std::optional<AbsoluteCoordinates::State> state;
+    for (int j = 0; j < s.states; ++j) {
+        const double phi = s.crank_angle_deg[static_cast<std::size_t>(j)] * std::numbers::pi / 180.0;
+        state = reference.solve(phi, omega, state);
+        REQUIRE(state);
+        const double x = (reference.point(*state, l.reference_points[1]) - reference.point(*state, l.reference_points[0])).norm();
+        for (std::size_t k = 0; k < s.kinematic_groups.size(); ++k) {
+            const KinematicGroup& g = s.kinematic_groups[k];
+            const auto link = std::find_if(l.links.begin(), l.links.end(), [&](const PlanarLink& q) { return q.name == g.link; });
+            REQUIRE(link != l.links.end());
+            const int i = static_cast<int>(link - l.links.begin());
+            if (g.angular()) {
+                const auto [w, alpha] = reference.turning(*state, i);
+                want[k].push_back(g.acceleration() ? alpha / (omega * omega) : w / omega);
+                continue;
+            }
+            const auto slide = std::find_if(l.slides.begin(), l.slides.end(), [&](const PlanarSlide& q) {
+                return q.block == i && (q.along == kGroundBody ? g.carrier.empty()
+                                                               : l.links[static_cast<std::size_t>(q.along)].name == g.carrier);
+            });
+            REQUIRE(slide != l.slides.end());
+            const auto [v, a] = reference.line_rates(*state, static_cast<int>(slide - l.slides.begin()));
+            want[k].push_back(g.acceleration() ? a / (x * omega * omega) : v / (x * omega));
+        }
+    }
+    for (std::size_t k = 0; k < s.kinematic_groups.size(); ++k) {
+        const KinematicGroup& g = s.kinematic_groups[k];
+        INFO(s.name << ": " << g.name << " (" << g.description << ")");
+        CHECK(error_against({g.name, g.values, want[k]}, 1e-3) <= 1e-9);
+        const auto& c = s.initial.coefficients;
+        for (int pi = 1; pi <= 3; ++pi) {
+            if (g.paper != "Pi" + std::to_string(pi)) continue;
+            for (std::size_t j = 0; j < c.size(); ++j)
+                CHECK(g.values[j] == (pi == 1 ? c[j].Pi1 : pi == 2 ? c[j].Pi2 : c[j].Pi3));
+        }
+    }
+}
+
 // Every series of both designs against the reference, at every state; the solver's power and momentum too.
 void check_against_reference(const Problem& problem, double tolerance = 1e-9) {
     const PreparedProblem p = prepare(problem);
     const BalancingResult r = balance(p, problem.settings.nu);
     const Solution s = describe(p, r);
+    check_kinematic_groups(problem, s);
     const PlanarLinkage l = preset_as_planar(problem.mechanism);
     const AbsoluteCoordinates reference(l);
     const double omega = problem.mechanism.omega();
@@ -199,6 +253,28 @@ TEST_CASE("planar: every load of the examples equals the absolute-coordinate New
                                    "paper.toml", "four_bar.toml", "offset.toml"}) {
         INFO(file);
         check_against_reference(example(file));
+    }
+}
+
+TEST_CASE("planar: every example's kinematic groups equal the reference's; the presets' Pi1..Pi3 are the paper's", "[planar]") {
+    for (const test::SolvedExample& e : test::solved_examples()) {
+        INFO(e.file);
+        check_kinematic_groups(example(e.file), e.solution);
+    }
+    // The paper's groups (Sec. 3.1) and the four-bar's, as the full set's members they are.
+    const std::map<std::string, std::vector<std::string>> paper = {
+        {"paper.toml", {"slider_velocity_along_line", "slider_acceleration_along_line", "coupler_angular_acceleration"}},
+        {"paper_planar.toml", {"slider_velocity_along_line", "slider_acceleration_along_line", "coupler_angular_acceleration"}},
+        {"four_bar.toml", {"rocker_angular_velocity", "rocker_angular_acceleration", "coupler_angular_acceleration"}}};
+    for (const auto& [file, members] : paper) {
+        INFO(file);
+        const auto e = std::find_if(test::solved_examples().begin(), test::solved_examples().end(),
+                                    [&](const test::SolvedExample& x) { return x.file == file; });
+        REQUIRE(e != test::solved_examples().end());
+        std::vector<std::string> named(3);
+        for (const KinematicGroup& g : e->solution.kinematic_groups)
+            if (!g.paper.empty()) named[static_cast<std::size_t>(g.paper.back() - '1')] = g.name;
+        CHECK(named == members);
     }
 }
 

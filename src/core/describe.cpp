@@ -61,6 +61,46 @@ std::vector<DesignVariable> design_of(const LinkageModel& model, const DesignSpa
     return design;
 }
 
+// The full set of kinematic groups, named and said from the model, with their values at every state.
+std::vector<KinematicGroup> kinematic_groups_of(const LinkageModel& model, const KinematicData& data) {
+    using Kind = KinematicGroupModel::Kind;
+    std::vector<KinematicGroup> groups;
+    for (std::size_t k = 0; k < model.kinematic_groups.size(); ++k) {
+        const KinematicGroupModel& g = model.kinematic_groups[k];
+        KinematicGroup out;
+        out.link = model.bodies[static_cast<std::size_t>(g.body)].name;
+        const std::string whose = "the " + out.link + "'s ";
+        std::string line;
+        if (g.guide >= 0) {
+            const GuideModel& guide = model.guides[static_cast<std::size_t>(g.guide)];
+            if (guide.carrier != 0) out.carrier = model.bodies[static_cast<std::size_t>(guide.carrier)].name;
+            line = out.carrier.empty() ? " along its guide"
+                                       : " along the " + out.carrier + "'s line, relative to the " + out.carrier + ",";
+        }
+        switch (g.kind) {
+            case Kind::AngularVelocity:
+                out.kind = "angular_velocity", out.description = whose + "angular velocity over omega";
+                break;
+            case Kind::AngularAcceleration:
+                out.kind = "angular_acceleration", out.description = whose + "angular acceleration over omega^2";
+                break;
+            case Kind::VelocityAlongLine:
+                out.kind = "velocity_along_line", out.description = whose + "velocity" + line + " over x omega";
+                break;
+            case Kind::AccelerationAlongLine:
+                out.kind = "acceleration_along_line", out.description = whose + "acceleration" + line + " over x omega^2";
+                break;
+        }
+        out.name = out.link + "_" + out.kind;
+        for (std::size_t p = 0; p < 3; ++p)
+            if (model.paper_groups[p] == static_cast<int>(k)) out.paper = "Pi" + std::to_string(p + 1);
+        out.values.reserve(static_cast<std::size_t>(data.size()));
+        for (int j = 0; j < data.size(); ++j) out.values.push_back(kinematic_group(model, data, j, g));
+        groups.push_back(std::move(out));
+    }
+    return groups;
+}
+
 // One design's description: its curves, and the geometry and joint loads of every state.
 DesignSolution design_solution(const PreparedProblem& p, const std::string& label, const DesignVector& z,
                                double objective, const Curves& c) {
@@ -202,7 +242,7 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
     s.name = p.problem.mechanism.name;
     s.linkage = model.kind;
     s.parameters = model.parameters(model.mechanism);
-    s.words = model.words(model.mechanism);
+    s.words = model.words(model, data);
     s.nu = r.nu;
     s.states = n;
     s.omega = model.omega;
@@ -227,6 +267,15 @@ Solution describe(const PreparedProblem& p, const BalancingResult& r) {
     }
     s.joints = joints_of(model);
     s.design = design_of(model, p.problem.design, r.no_effect);
+    s.kinematic_groups = kinematic_groups_of(model, data);
+    // A preset says Pi1..Pi3 in the paper's words; any other linkage as the members of the full set they are
+    // (Pi_k = 0 when no member is, say a linkage whose only moving link is its crank).
+    if (s.words.kinematic_groups.empty())
+        for (const char* pi : {"Pi1", "Pi2", "Pi3"}) {
+            const auto member = std::find_if(s.kinematic_groups.begin(), s.kinematic_groups.end(),
+                                             [&](const KinematicGroup& g) { return g.paper == pi; });
+            s.words.kinematic_groups.push_back(member == s.kinematic_groups.end() ? "zero" : member->description);
+        }
 
     s.initial = design_solution(p, "initial", r.z_initial, r.objective_initial, r.initial);
     s.balanced = design_solution(p, "balanced", r.z_balanced, r.objective_balanced, r.balanced);

@@ -66,10 +66,16 @@ KinematicData four_bar_kinematics(const LinkageModel& model, int states) {
     return data;
 }
 
-LinkageWords words_of(const Mechanism& mechanism) {
-    const std::string assembly = mechanism.four_bar().assembly == Assembly::Open ? "open" : "crossed";
-    return {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a rocker $DC$ pivoted to "
-            "the ground at $D$: a four-bar linkage in its " + assembly + " assembly.",
+// A crank-rocker's DC swings; a drag link's (the ground link the shortest) turns fully, as the crank does:
+// said from its motion over the turn.
+LinkageWords words_of(const LinkageModel& model, const KinematicData& data) {
+    const std::string assembly = model.mechanism.four_bar().assembly == Assembly::Open ? "open" : "crossed";
+    const bool drag_link = ground_pivot_motion(model, data, kRocker).turns_fully;
+    return {drag_link ? "A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a second crank $DC$ "
+                        "pivoted to the ground at $D$ (the link the tables call the rocker), which turns fully too: a "
+                        "four-bar drag link (a double crank) in its " + assembly + " assembly."
+                      : "A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a rocker $DC$ pivoted "
+                        "to the ground at $D$: a four-bar linkage in its " + assembly + " assembly.",
             {"x_B", "y_B", "x_C", "y_C", "phi"},
             "the coupler's and the rocker's lengths, $B$ on the crank at the angle",
             "the ground link's length",

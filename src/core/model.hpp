@@ -52,6 +52,16 @@ struct GuideModel {
 
 struct KinematicData;
 
+// One of the kinematic groups of Sec. 3.1, for any linkage: a moving link's angular velocity over omega or
+// its angular acceleration over omega^2 (each link with two or more points but the driver, which turns at
+// omega), or a slide's block's velocity or acceleration along its line, relative to the line's carrier, over
+// x omega or x omega^2 (x of Eq. 6-7 at that state).
+struct KinematicGroupModel {
+    enum class Kind { AngularVelocity, AngularAcceleration, VelocityAlongLine, AccelerationAlongLine } kind;
+    int body = -1;   // the moving body it measures
+    int guide = -1;  // a block's guide (index into LinkageModel::guides); -1 for a link's turning
+};
+
 struct LinkageModel {
     std::string kind;                 // "slider-crank", "four-bar": the linkage's name in words
     std::vector<BodyModel> bodies;    // [0] is the ground; cut k of Davies' network is around body k + 1
@@ -67,6 +77,11 @@ struct LinkageModel {
     double omega = 0.0;               // driver speed [rad/s]
     double total_mass = 0.0;          // m of Eq. 6-7 [kg]
     double triangle_orientation = 0.0;  // of every equimomental triangle in its link frame [rad]
+    // The full set of kinematic groups, body by body, and which of them are the coefficients' Pi1, Pi2 and
+    // Pi3 (-1: none, the group is 0): for the presets the paper's, the slider's or the rocker's and the
+    // coupler's; for a planar file the last link's pair and the first designed link's after the driver.
+    std::vector<KinematicGroupModel> kinematic_groups;
+    std::array<int, 3> paper_groups{-1, -1, -1};
     Mechanism mechanism;              // the input it was built from: the geometry its functions below read
     PlanarLinkage planar;             // the linkage as points, links and slides: what the planar path solves
     // The linkage's own functions: its position analysis (Eq. 3-4) over one turn in `states` crank angles,
@@ -74,7 +89,7 @@ struct LinkageModel {
     // pointers, and the text built only when a solution is described: the model is built on every solve.
     KinematicData (*kinematics)(const LinkageModel& model, int states) = nullptr;
     std::vector<Parameter> (*parameters)(const Mechanism& mechanism) = nullptr;
-    LinkageWords (*words)(const Mechanism& mechanism) = nullptr;
+    LinkageWords (*words)(const LinkageModel& model, const KinematicData& data) = nullptr;
 
     int design_size() const { return static_cast<int>(design.size()); }
 };
@@ -109,12 +124,31 @@ struct KinematicData {
         return {direction.data() + static_cast<std::size_t>(j) * slide_count, static_cast<std::size_t>(slide_count)};
     }
     const Vector2d& position_of(int j, int point) const { return positions(j)[point]; }
+    const Vector2d& velocity_of(int j, int point) const {
+        return velocity[static_cast<std::size_t>(j) * point_count + point];
+    }
     const Vector2d& acceleration_of(int j, int point) const {
         return acceleration[static_cast<std::size_t>(j) * point_count + point];
     }
 };
 
 KinematicData kinematics(const LinkageModel& model, int states);
+
+// The full set of a model's kinematic groups: for each moving body in order, its turning (two or more points,
+// not the driver), then its sliding along each line it is the block of.
+std::vector<KinematicGroupModel> kinematic_group_set(const LinkageModel& model);
+// One group's value at state j, from the point motions: the one place every kinematic group is computed.
+double kinematic_group(const LinkageModel& model, const KinematicData& data, int j, const KinematicGroupModel& group);
+// How a body pivoted to the ground moves over the turn (the direction of its first two points): whether it
+// turns fully (a crank) or swings (a rocker), and the angle it swings through [rad].
+struct GroundPivotMotion {
+    bool turns_fully = false;
+    double swing = 0.0;
+};
+GroundPivotMotion ground_pivot_motion(const LinkageModel& model, const KinematicData& data, int body);
+
+// Pi1, Pi2 and Pi3 at state j as the model's `paper_groups` pick them from the full set (Pi4 = Pi5 = 0).
+DimensionlessState paper_kinematic_groups(const LinkageModel& model, const KinematicData& data, int j);
 
 // A body's motion at state j in natural coordinates (its frame's origin and axis, and their accelerations).
 // Inline: the regressor calls it for every body at every state.

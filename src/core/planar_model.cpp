@@ -4,6 +4,7 @@
 // slide (from the carrying body, the ground or a link, to its block), and the motor on the driver.
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
@@ -54,82 +55,87 @@ std::string points_run(const PlanarLinkage& l, const PlanarLink& link) {
     return run + "$";
 }
 
-// Pi1 and Pi2 follow the last moving link: a block's speed and acceleration along its line over x omega and
-// x omega^2, or a link's angular velocity and acceleration over omega and omega^2. Pi3 is the angular
-// acceleration over omega^2 of the first designed link after the driver. For the slider-crank these are the
-// slider's and the coupler's, for the four-bar the rocker's and the coupler's (the paper's groups).
-int output_link(const PlanarLinkage& l) { return static_cast<int>(l.links.size()) - 1; }
-int second_link(const PlanarLinkage& l) {
-    for (std::size_t i = 0; i < l.links.size(); ++i)
-        if (static_cast<int>(i) != l.driver && l.links[i].designed()) return static_cast<int>(i);
-    return l.driver;
+// "no slide", "one slide", "7 revolute pairs".
+std::string counted(std::size_t n, const std::string& noun) {
+    return n == 0 ? "no " + noun : n == 1 ? "one " + noun : std::to_string(n) + " " + noun + "s";
 }
 
-LinkageWords words_of(const Mechanism& mechanism) {
-    const PlanarLinkage& l = planar_of(mechanism);
+// An angle in degrees with one decimal, "48.3 degrees" (core writes no locale-dependent text).
+std::string degrees(double radians) {
+    const long tenths = std::lround(radians * 1800.0 / std::numbers::pi);
+    return std::to_string(tenths / 10) + "." + std::to_string(tenths % 10) + " degrees";
+}
+
+// A moving link's place in the linkage, from its joints and its motion over the turn: a block on its line;
+// a link pivoted to the ground, a crank when it turns fully and a rocker with its swing otherwise (a plate
+// when it has three or more points); a coupler, or a coupler plate, between moving links.
+std::string link_words(const LinkageModel& model, const KinematicData& data, int i) {
+    const PlanarLinkage& l = model.planar;
+    const PlanarLink& link = l.links[static_cast<std::size_t>(i)];
+    const std::string named = "the " + link.name + " " + points_run(l, link);
+    const bool plate = link.points.size() >= 3;
+    if (const int slide = l.slide_of_block(i); slide >= 0) {
+        const PlanarSlide& s = l.slides[static_cast<std::size_t>(slide)];
+        const std::string line = s.line[0] >= 0 ? " $" + point_name(l, s.line[0]) + point_name(l, s.line[1]) + "$" : "";
+        return named + ", a block sliding " +
+               (s.along == kGroundBody ? "on a guide fixed to the ground along" + (line.empty() ? " its line" : line)
+                                       : "in the " + l.links[static_cast<std::size_t>(s.along)].name + "'s slot along" + line);
+    }
+    const auto pivot = std::find_if(link.points.begin(), link.points.end(),
+                                    [&](int p) { return l.points[static_cast<std::size_t>(p)].ground; });
+    if (pivot == link.points.end()) return named + (plate ? ", a coupler plate" : ", a coupler");
+    const GroundPivotMotion motion = ground_pivot_motion(model, data, i + 1);
+    return named + (plate ? ", a plate" : "") + " pivoted to the ground at $" + point_name(l, *pivot) + "$, " +
+           (motion.turns_fully ? "a crank that turns fully" : "a rocker swinging through " + degrees(motion.swing));
+}
+
+LinkageWords words_of(const LinkageModel& model, const KinematicData& data) {
+    const PlanarLinkage& l = model.planar;
     const PlanarLink& driver = l.links[static_cast<std::size_t>(l.driver)];
-    std::string description = "A planar linkage of " + std::to_string(l.links.size()) + " moving links: the " +
-                              driver.name + " " + points_run(l, driver) + ", driven at constant speed by a motor at $" +
+    std::string description = "A planar linkage of " + counted(l.links.size(), "moving link") + ", " +
+                              counted(static_cast<std::size_t>(planar_revolute_pairs(l)), "revolute pair") + " and " +
+                              counted(l.slides.size(), "slide") + ": the " + driver.name + " " + points_run(l, driver) + ", driven at constant speed by a motor at $" +
                               point_name(l, driver.points[0]) + "$";
-    for (std::size_t i = 0; i < l.links.size(); ++i) {
-        if (static_cast<int>(i) == l.driver) continue;
-        const PlanarLink& link = l.links[i];
-        description += i + 1 == l.links.size() ? " and " : ", ";
-        description += (link.points.size() >= 3 ? "the plate " : link.designed() ? "the link " : "the block ") +
-                       link.name + " " + points_run(l, link);
-    }
-    description += "; " + std::to_string(planar_revolute_pairs(l)) + " revolute pairs and " +
-                   std::to_string(l.slides.size()) + (l.slides.size() == 1 ? " slide." : " slides.");
-    for (const PlanarSlide& s : l.slides) {
-        const PlanarLink& block = l.links[static_cast<std::size_t>(s.block)];
-        description += " The " + block.name + " slides along " +
-                       (s.along == kGroundBody ? std::string("a guide fixed to the ground")
-                                               : "the " + l.links[static_cast<std::size_t>(s.along)].name + "'s line $" +
-                                                     point_name(l, s.line[0]) + point_name(l, s.line[1]) + "$") + ".";
-    }
+    for (int i = 0; i < static_cast<int>(l.links.size()); ++i)
+        if (i != l.driver) description += "; " + link_words(model, data, i);
+    description += ".";
     std::vector<std::string> coordinates;
     for (const PlanarPoint& p : l.points)
         if (!p.ground) coordinates.insert(coordinates.end(), {"x_" + p.name, "y_" + p.name});
     const std::string x = point_name(l, l.reference_points[0]) + point_name(l, l.reference_points[1]);
-    const int out = output_link(l), second = second_link(l);
-    const PlanarLink& output = l.links[static_cast<std::size_t>(out)];
-    const bool block = !output.designed();
-    std::vector<std::string> groups = {
-        block ? "the " + output.name + "'s velocity along its line over x omega" : "the " + output.name + "'s angular velocity over omega",
-        block ? "the " + output.name + "'s acceleration along its line over x omega^2"
-              : "the " + output.name + "'s angular acceleration over omega^2",
-        "the " + l.links[static_cast<std::size_t>(second)].name + "'s angular acceleration over omega^2"};
     return {description,
             coordinates,
-            "each link's rigidity (its length, its further points fixed in its frame), each block on its line keeping "
-            "the line's direction, the " + driver.name + " at the crank angle",
+            "each link's rigidity (its length, its further points fixed in its frame), " +
+                std::string(l.slides.empty() ? "" : l.slides.size() == 1 ? "the block on its line keeping the line's direction, "
+                                                                         : "each block on its line keeping the line's direction, ") +
+                "the " + driver.name + " at the crank angle",
             "the distance $" + x + "$",
             {point_name(l, l.reference_points[0]), point_name(l, l.reference_points[1])},
-            groups};
+            {}};  // Pi1..Pi3 in words: describe() says them as the full set's members they are
 }
 
-// A link's angular velocity and acceleration from its first two points (a constant distance d):
-// omega = (d x d') / |d|^2, alpha = (d x d'') / |d|^2.
-std::pair<double, double> turning(const PlanarMotionState& m, const PlanarLink& link) {
-    const auto i = static_cast<std::size_t>(link.points[0]), k = static_cast<std::size_t>(link.points[1]);
-    const Vector2d d = m.position[k] - m.position[i];
-    return {cross(d, m.velocity[k] - m.velocity[i]) / d.squaredNorm(),
-            cross(d, m.acceleration[k] - m.acceleration[i]) / d.squaredNorm()};
-}
-
-// A block's speed and acceleration along its line, relative to the line's carrier: the derivatives of
-// s = u . (P - L0), u = E / |E| with E = E1 - E0 of constant length, L0 the line's point.
-std::pair<double, double> sliding(const PlanarMotionState& m, const PlanarLinkage& l, int slide) {
-    const PlanarSlide& s = l.slides[static_cast<std::size_t>(slide)];
-    const auto P = static_cast<std::size_t>(l.links[static_cast<std::size_t>(s.block)].points[0]);
-    if (s.along == kGroundBody) return {s.line_direction.dot(m.velocity[P]), s.line_direction.dot(m.acceleration[P])};
-    const auto e0 = static_cast<std::size_t>(s.line[0]), e1 = static_cast<std::size_t>(s.line[1]);
-    const Vector2d E = m.position[e1] - m.position[e0], dE = m.velocity[e1] - m.velocity[e0],
-                   ddE = m.acceleration[e1] - m.acceleration[e0];
-    const Vector2d w = m.position[P] - m.position[e0], dw = m.velocity[P] - m.velocity[e0],
-                   ddw = m.acceleration[P] - m.acceleration[e0];
-    const double length = E.norm();
-    return {(dE.dot(w) + E.dot(dw)) / length, (ddE.dot(w) + 2.0 * dE.dot(dw) + E.dot(ddw)) / length};
+// Which of the full set are Pi1, Pi2 and Pi3: Pi1 and Pi2 follow the last moving link but the driver (a block's sliding
+// along its line, or a link's turning), Pi3 is the angular acceleration of the first designed link after the
+// driver. For the slider-crank these are the slider's and the coupler's, for the four-bar the rocker's and
+// the coupler's: the paper's groups.
+std::array<int, 3> paper_groups_of(const LinkageModel& model) {
+    using Kind = KinematicGroupModel::Kind;
+    const int driver = model.planar.driver + 1;
+    int last = static_cast<int>(model.bodies.size()) - 1;
+    if (last == driver) --last;  // a driver listed last turns at omega: the link before it (none: a lone crank)
+    if (last < 1) return {-1, -1, -1};
+    int second = -1;
+    for (int body = 1; body <= last && second < 0; ++body)
+        if (body != driver && model.bodies[static_cast<std::size_t>(body)].designed()) second = body;
+    const bool block = !model.bodies[static_cast<std::size_t>(last)].designed();
+    auto member = [&](int body, Kind kind) {
+        const auto& set = model.kinematic_groups;
+        const auto at = std::find_if(set.begin(), set.end(), [&](const KinematicGroupModel& g) { return g.body == body && g.kind == kind; });
+        return at == set.end() ? -1 : static_cast<int>(at - set.begin());
+    };
+    return {member(last, block ? Kind::VelocityAlongLine : Kind::AngularVelocity),
+            member(last, block ? Kind::AccelerationAlongLine : Kind::AngularAcceleration),
+            member(second, Kind::AngularAcceleration)};
 }
 
 }  // namespace
@@ -146,8 +152,6 @@ KinematicData planar_kinematics(const LinkageModel& model, int states) {
     data.point_count = static_cast<int>(points);
     data.slide_count = static_cast<int>(l.slides.size());
     data.crank_angle = angles;
-    const int out = output_link(l), second = second_link(l);
-    const int out_slide = l.slide_of_block(out);
     for (const PlanarMotionState& m : motion) {
         data.position.insert(data.position.end(), m.position.begin(), m.position.end());
         data.velocity.insert(data.velocity.end(), m.velocity.begin(), m.velocity.end());
@@ -156,15 +160,9 @@ KinematicData planar_kinematics(const LinkageModel& model, int states) {
         const double x = (m.position[static_cast<std::size_t>(model.characteristic_points[1])] -
                           m.position[static_cast<std::size_t>(model.characteristic_points[0])]).norm();
         data.characteristic_length.push_back(x);
-        const double alpha = turning(m, l.links[static_cast<std::size_t>(second)]).second;
-        if (out_slide >= 0 && !l.links[static_cast<std::size_t>(out)].designed()) {
-            const auto [speed, acceleration] = sliding(m, l, out_slide);
-            data.kinematic_groups.push_back({speed / (x * w), acceleration / (x * w * w), alpha / (w * w), 0.0, 0.0});
-        } else {
-            const auto [speed, acceleration] = turning(m, l.links[static_cast<std::size_t>(out)]);
-            data.kinematic_groups.push_back({speed / w, acceleration / (w * w), alpha / (w * w), 0.0, 0.0});
-        }
     }
+    data.kinematic_groups.reserve(motion.size());
+    for (int j = 0; j < data.size(); ++j) data.kinematic_groups.push_back(paper_kinematic_groups(model, data, j));
     return data;
 }
 
@@ -232,6 +230,8 @@ LinkageModel planar_linkage_model(const PlanarLinkage& l, const Mechanism& mecha
     model.triangle_orientation = mechanism.triangle_orientation;
     model.mechanism = mechanism;
     model.planar = l;
+    model.kinematic_groups = kinematic_group_set(model);
+    model.paper_groups = paper_groups_of(model);
     model.kinematics = planar_kinematics;
     model.parameters = parameters_of;
     model.words = words_of;

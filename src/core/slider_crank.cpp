@@ -67,7 +67,7 @@ KinematicData slider_crank_kinematics(const LinkageModel& model, int states) {
     return data;
 }
 
-LinkageWords words_of(const Mechanism&) {
+LinkageWords words_of(const LinkageModel&, const KinematicData&) {
     return {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a slider at $C$ on a "
             "straight guide (the paper's Fig. 2).",
             {"x_B", "y_B", "x_C", "y_C", "phi"},

@@ -122,6 +122,22 @@ struct DesignSolution {
     double rms_torque_coefficient = 0.0;         // sqrt(mean Pi5^2)
 };
 
+// One kinematic group of Sec. 3.1 at every state: the same for every design. A moving link's angular velocity
+// over omega or angular acceleration over omega^2 (each link with two or more points but the driver), or a
+// slide's block's velocity or acceleration along its line, relative to the line's carrier, over x omega or
+// x omega^2 (x of Eq. 6-7 at that state).
+struct KinematicGroup {
+    std::string name;  // "coupler_angular_velocity": its key in results.json and in Python
+    std::string link;  // the link it measures: "coupler"
+    std::string kind;  // "angular_velocity", "angular_acceleration", "velocity_along_line", "acceleration_along_line"
+    std::string carrier;  // for a block: the link that carries its line, or "" for a line fixed to the ground
+    std::string description;  // words: "the coupler's angular velocity over omega"
+    std::string paper;  // "Pi1", "Pi2" or "Pi3" when the coefficients carry it as that group, else ""
+    std::vector<double> values;  // per state
+    bool angular() const { return kind == "angular_velocity" || kind == "angular_acceleration"; }
+    bool acceleration() const { return kind == "angular_acceleration" || kind == "acceleration_along_line"; }
+};
+
 // The linkage's own words for the reports, so that no writer or renderer knows which linkage it is. In
 // prose, $...$ marks a run of symbols (joint names) to be set as a formula: "a coupler $BC$".
 struct LinkageWords {
@@ -131,6 +147,7 @@ struct LinkageWords {
     std::string characteristic_length;     // what x of Eq. 6-7 is, in words: "the slider's distance"
     std::vector<std::string> characteristic_points;  // the two points x is the distance between: {"O", "C"}
     std::vector<std::string> kinematic_groups;  // what Pi1, Pi2 and Pi3 are, in words: "the slider's velocity ..."
+                                                // (a planar file's: its members' of Solution::kinematic_groups)
 };
 
 struct Solution {
@@ -150,6 +167,8 @@ struct Solution {
     std::vector<Guide> guides;
     std::vector<JointInfo> joints;
     std::vector<DesignVariable> design;
+    // The full set of kinematic groups, link by link; Pi1..Pi3 of the coefficients are three of them.
+    std::vector<KinematicGroup> kinematic_groups;
 
     DesignSolution initial, balanced;
     // Peak, RMS and change of every series (the shaking screw, |F_sh|, the motor torque, every joint),

@@ -130,6 +130,19 @@ json kinematic_coefficients_json(const DesignSolution& d) {
             {"Pi3", per_state(c, [](const DimensionlessState& x) { return x.Pi3; })}};
 }
 
+// The full set of kinematic groups by name: what each measures (a block's line carried by "ground" or a
+// link), which of Pi1..Pi3 it is (the key only when it is one), its values.
+json kinematic_groups_json(const Solution& s) {
+    json groups = json::object();
+    for (const KinematicGroup& g : s.kinematic_groups) {
+        json group = {{"link", g.link}, {"kind", g.kind}, {"description", g.description}, {"values", g.values}};
+        if (!g.angular()) group["carrier"] = g.carrier.empty() ? "ground" : g.carrier;
+        if (!g.paper.empty()) group["paper"] = g.paper;
+        groups[g.name] = std::move(group);
+    }
+    return groups;
+}
+
 // "O ground on crank (fx, fy); ...": which body acts on which, and in which components.
 std::string joints_convention(const Solution& s) {
     std::string text = "the action of the first body on the second:";
@@ -255,6 +268,7 @@ std::string results_json(const Solution& s) {
           {"initial", curves_json(s, s.initial)},
           {"balanced", curves_json(s, s.balanced)},
           {"dimensionless", kinematic_coefficients_json(s.initial)},
+          {"kinematic_groups", kinematic_groups_json(s)},
           {"joints_convention", joints_convention(s)}}},
         {"geometry", geometry_json(s)},
     };

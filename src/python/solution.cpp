@@ -392,6 +392,27 @@ py::dict dimensionless(const S& self) {
     return d;
 }
 
+py::dict kinematic_groups(const S& self) {
+    py::dict d;
+    for (const KinematicGroup& g : of(self).kinematic_groups) d[py::str(g.name)] = array(g.values);
+    return d;
+}
+
+// What each group is, as results.json's curves.kinematic_groups says it beside its values.
+py::dict kinematic_group_info(const S& self) {
+    py::dict d;
+    for (const KinematicGroup& g : of(self).kinematic_groups) {
+        py::dict info;
+        info["link"] = g.link;
+        info["kind"] = g.kind;
+        info["description"] = g.description;
+        if (!g.angular()) info["carrier"] = g.carrier.empty() ? std::string("ground") : g.carrier;
+        if (!g.paper.empty()) info["paper"] = g.paper;
+        d[py::str(g.name)] = info;
+    }
+    return d;
+}
+
 py::dict figures(const S& self, const py::kwargs& options) {
     const cli::PlotOptions plot = parse(arguments("plot", "unused", options, {"size", "pose"})).plot;
     std::vector<render::Figure> made;
@@ -574,6 +595,17 @@ in one transaction; in a notebook a Solution shows the report's summary with Fig
         .def_property_readonly("crank_angle_deg", [](const S& s) { return array(of(s).crank_angle_deg); },
                                "The driver's angle per state [deg].")
         .def_property_readonly("dimensionless", &dimensionless, "Pi1, Pi2, Pi3 per state (the kinematics' groups).")
+        .def_property_readonly("kinematic_groups", &kinematic_groups,
+                               "Every kinematic group of Sec. 3.1 per state, by name (results.json's "
+                               "curves.kinematic_groups): '<link>_angular_velocity' (omega_i / omega) and "
+                               "'<link>_angular_acceleration' (alpha_i / omega^2) for each moving link with two or "
+                               "more points but the driver; '<block>_velocity_along_line' (v / (x omega)) and "
+                               "'<block>_acceleration_along_line' (a / (x omega^2)) for each slide's block, along its "
+                               "line relative to the line's carrier. Pi1..Pi3 (dimensionless) are three of them.")
+        .def_property_readonly("kinematic_group_info", &kinematic_group_info,
+                               "What each of kinematic_groups is, by the same names: its 'link', 'kind' and "
+                               "'description'; a block's 'carrier' (the link that carries its line, or 'ground'); "
+                               "'paper' ('Pi1', 'Pi2' or 'Pi3') on the three that dimensionless holds.")
         .def_property_readonly(
             "joint_components",
             [](const S& s) {

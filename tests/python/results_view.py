@@ -40,6 +40,10 @@ def geometry(sol):
     return g
 
 
+def kinematic_groups(sol):
+    return {name: {**sol.kinematic_group_info[name], "values": values} for name, values in sol.kinematic_groups.items()}
+
+
 def results_view(sol):
     """Everything results.json holds, read from the Solution's attributes (its strings included)."""
     return listed({
@@ -49,7 +53,8 @@ def results_view(sol):
         "bounds": sol.bounds, "reduction_percent": sol.reduction_percent, "summary": sol.summary,
         "no_effect": sol.no_effect, "optimizer": sol.optimizer, "mechanism": sol.mechanism,
         "curves": {"crank_angle_deg": sol.crank_angle_deg, "initial": curves(sol, sol.initial),
-                   "balanced": curves(sol, sol.balanced), "dimensionless": sol.dimensionless},
+                   "balanced": curves(sol, sol.balanced), "dimensionless": sol.dimensionless,
+                   "kinematic_groups": kinematic_groups(sol)},
         "geometry": geometry(sol),
     })
 

@@ -740,47 +740,71 @@ std::vector<Figure> joint_loads_figures(const Solution& s, const Layout& layout)
     return figures;
 }
 
-// The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and Pi1..Pi3 (kinematic,
-// the same for both designs).
+// The dimensionless coefficients of Sec. 3.1: Pi4 and Pi5 of both designs, and every kinematic group (the
+// same for both designs): (c) the velocity groups, each link's angular velocity over omega and each block's
+// velocity along its line over x omega, (d) the acceleration groups likewise. A link has one colour and dash
+// in both panels, named in the legend with the Pi1..Pi3 it carries (a block that also turns, twice: its
+// turning and its sliding).
 std::vector<Figure> coefficients_figures(const Solution& s, const Layout& layout) {
     const auto& [options, style, wide, narrow, row_height, panel_height] = layout;
     std::vector<Figure> figures;
-    auto coefficient = [&](const DesignSolution& d, int which) {
-        std::vector<double> values;
-        for (const DimensionlessState& c : d.coefficients)
-            values.push_back(which == 1 ? c.Pi1 : which == 2 ? c.Pi2 : which == 3 ? c.Pi3 : which == 4 ? c.Pi4 : c.Pi5);
-        return values;
-    };
     std::vector<Plot> panels;
     for (int which : {4, 5}) {
         Plot p;
         p.x = crank_angle_axis();
         p.y.label = kPiSym + "_{" + std::to_string(which) + "} " +
                     (which == 4 ? "(force coefficient)" : "(torque coefficient)");
-        for (const DesignLook& look : designs_of(s)) p.series.push_back(curve(s.crank_angle_deg, coefficient(*look.design, which), look, false));
+        for (const DesignLook& look : designs_of(s)) {
+            std::vector<double> values;
+            for (const DimensionlessState& c : look.design->coefficients) values.push_back(which == 4 ? c.Pi4 : c.Pi5);
+            p.series.push_back(curve(s.crank_angle_deg, values, look, false));
+        }
         p.legend = false;
         panels.push_back(std::move(p));
     }
-    Plot kinematic;
-    kinematic.x = crank_angle_axis();
-    kinematic.y.label = "Kinematic groups";
-    for (int which = 1; which <= 3; ++which) {
-        Series c;
-        c.label = kPiSym + "_{" + std::to_string(which) + "}";
-        c.x = s.crank_angle_deg;
-        c.y = coefficient(s.initial, which);
-        c.colour = kSeriesColours[static_cast<std::size_t>(which - 1)];
-        c.dash = kSeriesDashes[static_cast<std::size_t>(which - 1)];
-        kinematic.series.push_back(std::move(c));
-    }
-    // Three curves fill the panel: their legend joins the designs' in the row above the panels.
-    kinematic.legend = false;
+    // The legend's name of a group's curve: its link's, and how it moves when the link both turns and slides.
+    auto curve_name = [&](const KinematicGroup& g) {
+        const bool both = std::any_of(s.kinematic_groups.begin(), s.kinematic_groups.end(),
+                                      [&](const KinematicGroup& o) { return o.link == g.link && o.angular() != g.angular(); });
+        return both ? g.link + (g.angular() ? " (turning)" : " (sliding)") : g.link;
+    };
+    std::vector<string> names;
+    for (const KinematicGroup& g : s.kinematic_groups)
+        if (std::find(names.begin(), names.end(), curve_name(g)) == names.end()) names.push_back(curve_name(g));
+    // The legend's label: the name and the coefficients' Pi1..Pi3 among its curves, "slider (Pi1, Pi2)".
+    auto label_of = [&](const string& name) {
+        string pis;
+        for (const KinematicGroup& g : s.kinematic_groups)
+            if (curve_name(g) == name && !g.paper.empty()) pis += (pis.empty() ? "" : ", ") + kPiSym + "_{" + g.paper.substr(2) + "}";
+        return pis.empty() ? name : name + " (" + pis + ")";
+    };
+    const string omega(greek::kOmega);
     std::vector<LegendEntry> legend = design_legend(s);
-    for (const LegendEntry& e : legend_entries(kinematic.series)) legend.push_back(e);
-    panels.push_back(std::move(kinematic));
+    for (bool acceleration : {false, true}) {
+        Plot p;
+        p.x = crank_angle_axis();
+        p.y.label = acceleration ? string(greek::kAlpha) + "_{<i>i</i>}/" + omega + "^{2} and <i>a</i>/(<i>x</i>" + omega + "^{2})"
+                                 : omega + "_{<i>i</i>}/" + omega + " and <i>v</i>/(<i>x</i>" + omega + ")";
+        for (const KinematicGroup& g : s.kinematic_groups) {
+            if (g.acceleration() != acceleration) continue;
+            const auto k = static_cast<std::size_t>(std::find(names.begin(), names.end(), curve_name(g)) - names.begin());
+            Series c;
+            c.label = label_of(curve_name(g));
+            c.x = s.crank_angle_deg;
+            c.y = g.values;
+            c.colour = kSeriesColours[k % kSeriesColours.size()];
+            c.dash = kSeriesDashes[k % kSeriesDashes.size()];
+            p.series.push_back(std::move(c));
+        }
+        // The curves fill the panel: their legend joins the designs' in the row above the panels.
+        p.legend = false;
+        if (!acceleration)
+            for (const LegendEntry& e : legend_entries(p.series)) legend.push_back(e);
+        panels.push_back(std::move(p));
+    }
     for (std::size_t k = 0; k < panels.size(); ++k) panels[k].panel_label = string("(") + static_cast<char>('a' + k) + ")";
     figures.push_back(panel_grid("coefficients", "Dimensionless coefficients over the cycle", wide, row_height,
-                                 std::move(panels), 3, style, std::move(legend)));
+                                 std::move(panels), 4, style, std::move(legend)));
     return figures;
 }
 

@@ -46,9 +46,12 @@ inline Colour text_colour(Colour c) {
 
 inline constexpr Colour kInitialColour = okabe_ito::kVermillion;
 inline constexpr Colour kBalancedColour = okabe_ito::kBlue;
-// Further series (e.g. Pi1..Pi3, which do not depend on the design), in this order.
-inline constexpr std::array<Colour, 3> kSeriesColours = {okabe_ito::kBlack, okabe_ito::kBluishGreen,
-                                                         okabe_ito::kReddishPurple};
+// Further series (e.g. the kinematic groups, which do not depend on the design), in this order: the palette's
+// colours but the designs' and the yellow (too light on white), each series k with colour k mod 5 and dash
+// k mod 3, so that fifteen series stay apart.
+inline constexpr std::array<Colour, 5> kSeriesColours = {okabe_ito::kBlack, okabe_ito::kBluishGreen,
+                                                         okabe_ito::kReddishPurple, okabe_ito::kOrange,
+                                                         okabe_ito::kSkyBlue};
 // The linkage itself when drawn under the data (links, joints, the slide guide).
 inline constexpr Colour kLinkageColour{0.35, 0.35, 0.35};
 inline constexpr Colour kBarColour{0.72, 0.72, 0.72};    // a link's bar
@@ -94,6 +97,7 @@ inline constexpr double kSubscriptScale = 0.7; // a subscript's size relative to
 // typesets them; capitals (Pi) upright from Latin Modern Roman, as LaTeX's \Pi.
 namespace greek {
 inline constexpr std::string_view kTau = "\U0001D70F";     // tau (torque)
+inline constexpr std::string_view kAlpha = "\U0001D6FC";   // alpha (a link's angular acceleration)
 inline constexpr std::string_view kTheta = "\U0001D703";   // theta
 inline constexpr std::string_view kOmega = "\U0001D714";   // omega
 inline constexpr std::string_view kNu = "\U0001D708";      // nu (the weight of Eq. 8)
