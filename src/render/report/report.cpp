@@ -226,7 +226,11 @@ Table parameter_table(const Solution& s) {
     std::vector<const Parameter*> derived;
     for (const Parameter& p : s.parameters)
         if (p.derived) derived.push_back(&p);
-    t.caption.text("Table 1. The mechanism: lengths, masses, speed").text(s.guides.empty() ? "" : " and slide line");
+    // A slide line given by a point and a direction (a preset's) has them among the inputs; a planar file's
+    // lines run through its points.
+    const bool line_directions = std::any_of(s.parameters.begin(), s.parameters.end(),
+                                             [](const Parameter& p) { return p.unit == "1" && p.values.size() == 2; });
+    t.caption.text("Table 1. The mechanism: lengths, masses, speed").text(line_directions ? " and slide line" : "");
     if (!derived.empty()) {
         t.caption.text(" (the inputs; ");
         for (std::size_t k = 0; k < derived.size(); ++k) {
@@ -257,6 +261,123 @@ Table parameter_table(const Solution& s) {
                                  Rich(unit_text(p.unit))}));
     }
     return t;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The kinematic groups (Sec. 3.1 for any linkage), said from Solution::kinematic_groups
+
+// The driven link's name, from the motor's joint.
+string driver_of(const Solution& s) {
+    const JointInfo* motor = motor_of(s);
+    return motor ? motor->to : string();
+}
+
+// "the coupler's, the rocker's and the output's" of names.
+Rich possessive_list(const std::vector<string>& names) {
+    Rich r;
+    for (std::size_t i = 0; i < names.size(); ++i) r.text((i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + ("the " + names[i] + "'s"));
+    return r;
+}
+
+// "along its guide fixed to the ground", "along the lever's line (relative to the lever)".
+string line_words(const KinematicGroup& g) {
+    return g.carrier.empty() ? "along its guide fixed to the ground"
+                             : "along the " + g.carrier + "'s line (relative to the " + g.carrier + ")";
+}
+
+// One group as a phrase with its formula: "the rocker's angular velocity over omega".
+Rich group_phrase(const KinematicGroup& g) {
+    Rich r;
+    r.text("the " + g.link + "'s ");
+    if (g.angular()) {
+        r.text(g.acceleration() ? "angular acceleration over " : "angular velocity over ")
+            .math(g.acceleration() ? squared(omega()) : omega());
+    } else {
+        r.text((g.acceleration() ? "acceleration " : "velocity ") + line_words(g) + " over ")
+            .math(M::row({M::mi("x"), g.acceleration() ? squared(omega()) : omega()}));
+    }
+    return r;
+}
+
+// The links whose turning the full set has, and the groups of blocks' sliding (their velocity's member).
+std::vector<string> turning_links(const Solution& s) {
+    std::vector<string> links;
+    for (const KinematicGroup& g : s.kinematic_groups)
+        if (g.angular() && !g.acceleration()) links.push_back(g.link);
+    return links;
+}
+std::vector<const KinematicGroup*> sliding_blocks(const Solution& s) {
+    std::vector<const KinematicGroup*> blocks;
+    for (const KinematicGroup& g : s.kinematic_groups)
+        if (!g.angular() && !g.acceleration()) blocks.push_back(&g);
+    return blocks;
+}
+
+// "Pi1 is the slider's velocity ..., Pi2 ... and Pi3 ...", or why a Pi_k is zero.
+Rich paper_groups_sentence(const Solution& s) {
+    Rich r;
+    for (int k = 1; k <= 3; ++k) {
+        const string key = "Pi" + std::to_string(k);
+        const auto g = std::find_if(s.kinematic_groups.begin(), s.kinematic_groups.end(),
+                                    [&](const KinematicGroup& x) { return x.paper == key; });
+        r.text(k == 1 ? "" : k == 3 ? " and " : ", ").math(Pi(k)).text(" is ");
+        if (g == s.kinematic_groups.end()) r.text("zero");  // no member is it (the coefficients carry 0)
+        else r.append(group_phrase(*g));
+    }
+    return r;
+}
+
+// Sec. 3.1's paragraph on the groups of the motion itself.
+Rich kinematic_groups_text(const Solution& s) {
+    Rich r;
+    r.bold("Kinematic groups.").text(" The motion gives further groups, the same for both designs");
+    const std::vector<string> turning = turning_links(s);
+    const std::vector<const KinematicGroup*> blocks = sliding_blocks(s);
+    if (turning.empty() && blocks.empty())
+        return r.text(": none here, for the " + driver_of(s) + " turns at ").math(omega()).text(" and no other link moves.");
+    r.text(": ");
+    if (!turning.empty()) {
+        r.text("the angular velocity over ")
+            .math(omega())
+            .text(" and the angular acceleration over ")
+            .math(squared(omega()))
+            .text(" of each moving link but the " + driver_of(s) + " (which turns at ")
+            .math(omega())
+            .text("), here ")
+            .append(possessive_list(turning));
+        r.text(blocks.empty() ? "" : "; and ");
+    }
+    if (!blocks.empty()) {
+        r.text("the velocity and the acceleration of each slide's block along its line, relative to the line's carrier, over ")
+            .math(M::row({M::mi("x"), omega()}))
+            .text(" and ")
+            .math(M::row({M::mi("x"), squared(omega())}))
+            .text(", here ");
+        for (std::size_t i = 0; i < blocks.size(); ++i)
+            r.text((i == 0 ? "" : i + 1 == blocks.size() ? " and " : ", ") + ("the " + blocks[i]->link + "'s " + line_words(*blocks[i])));
+    }
+    return r.text(". Three of them are the coefficients' ")
+        .math(Pi(1))
+        .text(", ")
+        .math(Pi(2))
+        .text(" and ")
+        .math(Pi(3))
+        .text(": ")
+        .append(paper_groups_sentence(s))
+        .text(". The figure of the dimensionless coefficients plots them all.");
+}
+
+// The caption's "the coupler's and the rocker's turning and the slider's sliding along its guide (Pi1 ...)".
+Rich kinematic_groups_caption(const Solution& s) {
+    const std::vector<string> turning = turning_links(s);
+    const std::vector<const KinematicGroup*> blocks = sliding_blocks(s);
+    Rich r;
+    if (turning.empty() && blocks.empty()) return r.text("no link (none moves but the " + driver_of(s) + ", at ").math(omega()).text(")");
+    if (!turning.empty()) r.append(possessive_list(turning)).text(" turning");
+    if (!turning.empty() && !blocks.empty()) r.text(" and ");
+    for (std::size_t i = 0; i < blocks.size(); ++i)
+        r.text((i == 0 ? "" : i + 1 == blocks.size() ? " and " : ", ") + ("the " + blocks[i]->link + "'s sliding " + line_words(*blocks[i])));
+    return r.text(" (").append(paper_groups_sentence(s)).text(")");
 }
 
 std::vector<Block> method_text(const Solution& s) {
@@ -370,9 +491,11 @@ std::vector<Block> method_text(const Solution& s) {
             .text(" The torque and the force have different units, so they are compared through Buckingham's \u03C0 "
                   "theorem, with the total moving mass ")
             .math(M::mi("m"))
-            .text(", the crank speed ")
+            .text(", the " + driver_of(s) + "'s speed ")
             .math(omega())
-            .text(" and " + s.words.characteristic_length + " ")
+            .text(" and ")
+            .append(linkage_prose(s.words.characteristic_length))
+            .text(" ")
             .math(M::row({M::mi("x"), M::mo("="), M::mo("|"), M::mi(s.words.characteristic_points.at(0)),
                           M::mi(s.words.characteristic_points.at(1)), M::mo("|")}))
             .text(" at each state as the repeating variables:")));
@@ -385,6 +508,7 @@ std::vector<Block> method_text(const Solution& s) {
         M::row({Pi(5), M::mo("="), M::frac(tau_sh(), M::row({M::mi("m"), squared(M::mi("x")), squared(omega())})),
                 M::text("(torque coefficient)")}),
         "7"));
+    b.push_back(paragraph(kinematic_groups_text(s)));
 
     // Eq. 8 and the nu of this run.
     const string nu_text = input_number(s.nu), one_minus = input_number(1.0 - s.nu);
@@ -442,8 +566,9 @@ std::vector<Block> method_text(const Solution& s) {
     return b;
 }
 
-// Why a variable has no effect, in terms the reader can check: the cases that occur for a slider-crank
-// driven at constant speed, and the general statement otherwise.
+// Why a variable has no effect, in terms the reader can check: the cases that occur for any linkage whose
+// driver turns at constant speed (its radius; its centre of mass about a pivot at the origin when only the
+// moment counts; any radius when only the force counts), and the general statement otherwise.
 Rich no_effect_reason(const Solution& s, const DesignVariable& v) {
     const JointInfo* motor = motor_of(s);
     const bool driven = motor != nullptr && motor->to == v.link;
@@ -612,10 +737,12 @@ Rich remaining_force(const Solution& s) {
         return Rich("No shaking force is left: both its components are zero to rounding in the balanced design.");
     const bool along_x = x.balanced.peak >= y.balanced.peak;
     const SeriesSummary& q = along_x ? x : y;
-    bool along_slide = false;
+    // A block on a guide fixed to the ground along that axis: its mass reciprocates with it.
+    const Guide* along_slide = nullptr;
     for (const Guide& g : s.guides)
-        along_slide = along_slide || (g.fixed() && (along_x ? std::abs(g.direction.x()) >= std::abs(g.direction.y())
-                                                            : std::abs(g.direction.y()) > std::abs(g.direction.x())));
+        if (along_slide == nullptr && g.fixed() &&
+            (along_x ? std::abs(g.direction.x()) >= std::abs(g.direction.y()) : std::abs(g.direction.y()) > std::abs(g.direction.x())))
+            along_slide = &g;
     Rich r;
     r.text("The larger part of the shaking force left is ")
         .append(force_along(along_x ? "x" : "y"))
@@ -630,10 +757,9 @@ Rich remaining_force(const Solution& s) {
         r.text(q.peak_change.trend == Trend::Rise ? ": balancing for this " : ")");
         if (q.peak_change.trend == Trend::Rise) r.math(nu()).text(" raised it)");
     }
-    if (along_slide && q.peak_change.trend != Trend::Rise)
-        r.text(
-            ", along the slide: redistributing mass within the links can move their centres of mass but not the "
-            "mass that reciprocates with the slider.");
+    if (along_slide != nullptr && q.peak_change.trend != Trend::Rise)
+        r.text(", along the " + along_slide->link + "'s guide: redistributing mass within the links can move their "
+               "centres of mass but not the mass that reciprocates with the " + along_slide->link + ".");
     else
         r.text(".");
     return r;
@@ -687,6 +813,14 @@ FigureItem fig3_item(const Solution& s) {
     return {"fig3", std::move(c)};
 }
 
+// What panel (b) of the coefficients shows: flat at zero where the balanced moment is rounding, else the
+// moment left.
+Rich torque_coefficient_note(const Solution& s) {
+    const SeriesSummary& t = s.summary.torque;
+    if (t.rounding(t.balanced.peak)) return Rich("(b) is flat at zero: the balanced design cancels the shaking moment.");
+    return Rich("(b) is not flat: the balanced design leaves a shaking moment, its peak ").append(change_phrase(t.peak_change)).text(".");
+}
+
 std::vector<FigureItem> other_figure_items(const Solution& s) {
     std::vector<FigureItem> out;
     const bool x_dominates = s.summary.force_x.balanced.peak >= s.summary.force_y.balanced.peak;
@@ -711,13 +845,11 @@ std::vector<FigureItem> other_figure_items(const Solution& s) {
                        .math(Pi(4))
                        .text(" and (b) ")
                        .math(Pi(5))
-                       .text(" of both designs at every state, whose squares Eq. 8 sums; (c) the kinematic groups ")
-                       .math(Pi(1))
-                       .text(", ")
-                       .math(Pi(2))
-                       .text(" and ")
-                       .math(Pi(3))
-                       .text(", the same for both designs. Look for (b) flat at zero when the moment is balanced.")});
+                       .text(" of both designs at every state, whose squares Eq. 8 sums; (c) the velocity and (d) the "
+                             "acceleration groups of ")
+                       .append(kinematic_groups_caption(s))
+                       .text(", the same for both designs. ")
+                       .append(torque_coefficient_note(s))});
     return out;
 }
 
@@ -1087,7 +1219,7 @@ Rich joint_loads_caption(const Solution& s) {
         else if (j.kind == "prismatic") prismatics.push_back(j.name);
     Rich r("The force magnitude at the joint");
     r.text(revolutes.size() == 1 ? " " : "s ").append(symbol_list(revolutes));
-    if (!prismatics.empty()) r.text(" and on the slide");
+    if (!prismatics.empty()) r.text(prismatics.size() == 1 ? " and on the slide " : " and on the slides ").append(symbol_list(prismatics));
     return r.text(" over one turn, with each peak's change. Look for the joints whose balanced curve lies above the "
                   "initial one.");
 }
@@ -1104,10 +1236,20 @@ Report build_report(const ReportInputs& in) {
     r.highlights = highlights_of(s);
 
     r.mechanism = {"mechanism", "The mechanism", {}};
-    r.mechanism.text.push_back(paragraph(
-        linkage_prose(s.words.description)
-            .text(" Table 1 lists the inputs; the drawing shows the linkage with the point masses of both designs, "
-                  "three per link (Sec. 2).")));
+    // The point masses drawn: three per designed link, and one at each block that has a mass.
+    std::vector<string> point_blocks;
+    bool all_designed = true;
+    for (const Link& link : s.links) {
+        all_designed = all_designed && link.design_block >= 0;
+        if (link.design_block < 0 && link.mass > 0.0) point_blocks.push_back(link.name);
+    }
+    Rich masses = linkage_prose(s.words.description)
+                      .text(" Table 1 lists the inputs; the drawing shows the linkage with the point masses of both "
+                            "designs, three per ")
+                      .text(all_designed ? "link (Sec. 2)." : point_blocks.empty() ? "designed link (Sec. 2)." : "designed link (Sec. 2), and ");
+    if (!point_blocks.empty())
+        masses.append(possessive_list(point_blocks)).text(point_blocks.size() == 1 ? " mass at its point." : " masses at their points.");
+    r.mechanism.text.push_back(paragraph(std::move(masses)));
     r.parameters = parameter_table(s);
     r.mechanism_figure = {"mechanism",
                           Rich()
@@ -1174,7 +1316,7 @@ Report build_report(const ReportInputs& in) {
     r.load_figures = {
         {"joint_loads", joint_loads_caption(s)},
         {"motor_torque", Rich()
-                             .text("The torque the motor gives to keep the crank's speed constant, ")
+                             .text("The torque the motor gives to keep the " + driver_of(s) + "'s speed constant, ")
                              .math(M::sub(M::mi("tau"), M::mi("m")))
                              .text(". Look for the change of its peak, which sizes the motor.")}};
 
