@@ -358,6 +358,13 @@ TEST_CASE("figures by value: the force's locus, the centre of mass and the coeff
             }
         }
         CHECK(drawn_count == groups.size());
+        // Each axis names the kinds of group it plots: turning (omega_i), sliding (v / x omega), or both.
+        bool turning = false, sliding = false;
+        for (const json& g : groups) (g.contains("carrier") ? sliding : turning) = true;
+        for (const DrawnPlot* panel : {&coefficients[2], &coefficients[3]}) {
+            CHECK((panel->y_label.find("<i>i</i>") != std::string::npos) == turning);
+            CHECK((panel->y_label.find("<i>x</i>") != std::string::npos) == sliding);
+        }
     }
 }
 

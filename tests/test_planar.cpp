@@ -256,7 +256,7 @@ TEST_CASE("planar: every load of the examples equals the absolute-coordinate New
     }
 }
 
-TEST_CASE("planar: every example's kinematic groups equal the reference's; the presets' Pi1..Pi3 are the paper's", "[planar]") {
+TEST_CASE("planar: every example's kinematic groups equal the reference's, and the presets' Pi1..Pi3 are the paper's", "[planar]") {
     for (const test::SolvedExample& e : test::solved_examples()) {
         INFO(e.file);
         check_kinematic_groups(example(e.file), e.solution);

@@ -216,7 +216,7 @@ TEST_CASE("report sentences: the kinematic groups said link by link, Pi1..Pi3 as
     }
 }
 
-TEST_CASE("report sentences: a lone crank has no kinematic groups; a Pi that no member is, zero", "[report][planar]") {
+TEST_CASE("report sentences: a lone crank has no kinematic groups, and a Pi that no member is is zero", "[report][planar]") {
     const Solution& lone = named("lone");
     CHECK(lone.kinematic_groups.empty());
     const Report r = report_of(lone);
@@ -326,4 +326,23 @@ TEST_CASE("report sentences: point masses, slides and the force left, from the l
     }
     CHECK_THAT(section_text(report_of(named("shaper")).shaking), Contains("reciprocates with the ram."));
     CHECK_THAT(section_text(report_of(named("paper")).shaking), Contains("reciprocates with the slider."));
+}
+
+TEST_CASE("report sentences: the loads table's note on slides and the certificate's unit of length by name", "[report][planar]") {
+    for (const Solution& s : solutions()) {
+        INFO(s.name);
+        const Report r = report_of(s);
+        std::string notes;
+        for (const Rich& n : r.loads_table.notes) notes += plain(n);
+        CHECK((notes.find("the slide's couple is left out") != std::string::npos) == (s.guides.size() == 1));
+        CHECK((notes.find("the slides' couples are left out") != std::string::npos) == (s.guides.size() > 1));
+        // The optimiser measures the design in the presets' coupler length, in a planar file's longest link's.
+        const Link* longest = &s.links.front();
+        for (const Link& link : s.links)
+            if (link.length > longest->length) longest = &link;
+        const std::string unit = s.linkage == "planar linkage" ? longest->name + " length" : "coupler length";
+        if (s.optimizer.global.find("KKT") != std::string::npos)
+            CHECK_THAT(s.optimizer.global, Contains("f / f(z0) per " + unit + ")"));
+    }
+    CHECK_THAT(named("shaper").optimizer.global, Contains("per lever length"));
 }

@@ -109,6 +109,7 @@ LinkageModel four_bar_model(const Mechanism& mechanism) {
         model.bodies[static_cast<std::size_t>(body)].length_symbol = "l_" + std::to_string(body);
     }
     model.design_length = f.coupler_length;
+    model.design_length_name = "coupler length";
     model.kinematics = four_bar_kinematics;
     model.parameters = parameters_of;
     model.words = words_of;

@@ -73,6 +73,7 @@ struct LinkageModel {
     int motor_unknown = -1;           // index of the motor's torque on the driven body among the unknowns
     std::array<int, 2> characteristic_points{};  // x of Eq. 6-7 is the distance between these two points
     double design_length = 0.0;       // the length the optimiser measures design variables in [m]
+    std::string design_length_name;   // what it is, in words: "coupler length" (a preset's), "lever length"
     std::vector<DesignVariable> design;  // one per entry of z: names, units, links and roles (bounds unset)
     double omega = 0.0;               // driver speed [rad/s]
     double total_mass = 0.0;          // m of Eq. 6-7 [kg]

@@ -426,12 +426,12 @@ Optimum optimize(const ObjectiveForm& form, const LinkageModel& model, const Des
         }
         const double g = scaled_projected_gradient(w);
         if (!(g <= kKktTolerance)) {
-            why_not = fmt_number("the projected gradient of f / f(z0) per coupler length is ", g) +
+            why_not = fmt_number("the projected gradient of f / f(z0) per " + model.design_length_name + " is ", g) +
                       fmt_number(", above ", kKktTolerance);
             return "";
         }
         return fmt_number("certified: KKT point (projected gradient ", g) +
-               " of f / f(z0) per coupler length) with no radius at its upper bound (convex relaxation)";
+               " of f / f(z0) per " + model.design_length_name + ") with no radius at its upper bound (convex relaxation)";
     };
 
     if (n == 0) {

@@ -181,7 +181,10 @@ LinkageModel planar_linkage_model(const PlanarLinkage& l, const Mechanism& mecha
             body.design_block = block;
             body.length_symbol = "l_" + link.name;
             block += 3;
-            longest = std::max(longest, body.length);
+            if (body.length > longest) {  // the longest link: what the optimiser measures in
+                longest = body.length;
+                model.design_length_name = link.name + " length";
+            }
         }
         model.bodies.push_back(std::move(body));
     }

@@ -107,6 +107,7 @@ LinkageModel slider_crank_model(const Mechanism& mechanism) {
     model.guides[0].offset_from = kO;
     model.guides[0].offset_symbol = "e";
     model.design_length = m.coupler_length;
+    model.design_length_name = "coupler length";
     model.kinematics = slider_crank_kinematics;
     model.parameters = parameters_of;
     model.words = words_of;

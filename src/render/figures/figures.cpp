@@ -783,8 +783,15 @@ std::vector<Figure> coefficients_figures(const Solution& s, const Layout& layout
     for (bool acceleration : {false, true}) {
         Plot p;
         p.x = crank_angle_axis();
-        p.y.label = acceleration ? string(greek::kAlpha) + "_{<i>i</i>}/" + omega + "^{2} and <i>a</i>/(<i>x</i>" + omega + "^{2})"
-                                 : omega + "_{<i>i</i>}/" + omega + " and <i>v</i>/(<i>x</i>" + omega + ")";
+        // The axis names the kinds of group it has: the links' turning, the blocks' sliding, or both.
+        const bool turning = std::any_of(s.kinematic_groups.begin(), s.kinematic_groups.end(), [](const KinematicGroup& g) { return g.angular(); });
+        const bool sliding = std::any_of(s.kinematic_groups.begin(), s.kinematic_groups.end(), [](const KinematicGroup& g) { return !g.angular(); });
+        const string turning_label = acceleration ? string(greek::kAlpha) + "_{<i>i</i>}/" + omega + "^{2}" : omega + "_{<i>i</i>}/" + omega;
+        const string sliding_label = acceleration ? "<i>a</i>/(<i>x</i>" + omega + "^{2})" : "<i>v</i>/(<i>x</i>" + omega + ")";
+        p.y.label = turning && sliding ? turning_label + " and " + sliding_label
+                    : sliding          ? sliding_label
+                    : turning          ? turning_label
+                                       : string(acceleration ? "Acceleration groups (none)" : "Velocity groups (none)");
         for (const KinematicGroup& g : s.kinematic_groups) {
             if (g.acceleration() != acceleration) continue;
             const auto k = static_cast<std::size_t>(std::find(names.begin(), names.end(), curve_name(g)) - names.begin());

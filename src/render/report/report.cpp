@@ -272,10 +272,13 @@ string driver_of(const Solution& s) {
     return motor ? motor->to : string();
 }
 
+// What goes before item i of n in "a, b and c".
+string list_separator(std::size_t i, std::size_t n) { return i == 0 ? "" : i + 1 == n ? " and " : ", "; }
+
 // "the coupler's, the rocker's and the output's" of names.
 Rich possessive_list(const std::vector<string>& names) {
     Rich r;
-    for (std::size_t i = 0; i < names.size(); ++i) r.text((i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + ("the " + names[i] + "'s"));
+    for (std::size_t i = 0; i < names.size(); ++i) r.text(list_separator(i, names.size()) + "the " + names[i] + "'s");
     return r;
 }
 
@@ -354,7 +357,7 @@ Rich kinematic_groups_text(const Solution& s) {
             .math(M::row({M::mi("x"), squared(omega())}))
             .text(", here ");
         for (std::size_t i = 0; i < blocks.size(); ++i)
-            r.text((i == 0 ? "" : i + 1 == blocks.size() ? " and " : ", ") + ("the " + blocks[i]->link + "'s " + line_words(*blocks[i])));
+            r.text(list_separator(i, blocks.size()) + "the " + blocks[i]->link + "'s " + line_words(*blocks[i]));
     }
     return r.text(". Three of them are the coefficients' ")
         .math(Pi(1))
@@ -376,7 +379,7 @@ Rich kinematic_groups_caption(const Solution& s) {
     if (!turning.empty()) r.append(possessive_list(turning)).text(" turning");
     if (!turning.empty() && !blocks.empty()) r.text(" and ");
     for (std::size_t i = 0; i < blocks.size(); ++i)
-        r.text((i == 0 ? "" : i + 1 == blocks.size() ? " and " : ", ") + ("the " + blocks[i]->link + "'s sliding " + line_words(*blocks[i])));
+        r.text(list_separator(i, blocks.size()) + "the " + blocks[i]->link + "'s sliding " + line_words(*blocks[i]));
     return r.text(" (").append(paper_groups_sentence(s)).text(")");
 }
 
@@ -1059,10 +1062,12 @@ Table loads_table(const Solution& s) {
                                  value_of(q, q.balanced.rms), change_cell(q.rms_change),
                                  Rich().number(unit_text(q.unit))}));
     }
-    const bool slides = std::any_of(s.joints.begin(), s.joints.end(), [](const JointInfo& j) { return j.kind == "prismatic"; });
-    t.notes.push_back(Rich(slides ? "Each load is the action of the first body on the second; the slide's couple is left "
-                                    "out (its force is normal to the slide). Changes and "
-                                  : "Each load is the action of the first body on the second. Changes and ")
+    const auto slides = std::count_if(s.joints.begin(), s.joints.end(), [](const JointInfo& j) { return j.kind == "prismatic"; });
+    t.notes.push_back(Rich(slides == 1 ? "Each load is the action of the first body on the second; the slide's couple is left "
+                                         "out (its force is normal to the slide). Changes and "
+                           : slides > 1 ? "Each load is the action of the first body on the second; the slides' couples are "
+                                          "left out (each force is normal to its slide). Changes and "
+                                        : "Each load is the action of the first body on the second. Changes and ")
                           .append(approx_zero())
                           .text(" as in Table 3."));
     return t;
