@@ -236,7 +236,11 @@ TEST_CASE("report sentences: the driver by its name, in Sec. 3.1 and the motor t
     const Report r = report_of(s);
     CHECK_THAT(caption_of(r, "motor_torque"), Contains("keep the input's speed constant"));
     CHECK_THAT(paragraph_starting(r.method, "Dimensionless coefficients"), Contains("the input's speed"));
-    std::string all = section_text(r.mechanism) + section_text(r.method) + caption_of(r, "motor_torque");
+    // Table 1's speed rows.
+    std::string table;
+    for (const Table::Row& row : r.parameters.rows) table += plain(row.cells[1]) + "\n";
+    CHECK_THAT(table, Contains("input speed\n") && Contains("input angular speed\n"));
+    std::string all = table + section_text(r.mechanism) + section_text(r.method) + caption_of(r, "motor_torque");
     CHECK(all.find("crank's") == std::string::npos);
     CHECK_THAT(section_text(r.mechanism), Contains("the input OA, driven at constant speed"));
 }

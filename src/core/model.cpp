@@ -111,8 +111,12 @@ Screw body_inertial_screw(const LinkageModel& model, const KinematicData& data, 
 }
 
 std::vector<Parameter> speed_parameters(const Mechanism& mechanism) {
-    return {{"speed_rpm", "n", "crank speed", "rpm", {mechanism.speed_rpm}},
-            {"omega_rad_per_s", "omega", "crank angular speed", "rad/s", {mechanism.omega()}, true}};
+    // The driven link by its name: a preset's crank, a planar file's driver.
+    const std::string driver = mechanism.is_planar()
+                                   ? mechanism.planar().links[static_cast<std::size_t>(mechanism.planar().driver)].name
+                                   : "crank";
+    return {{"speed_rpm", "n", driver + " speed", "rpm", {mechanism.speed_rpm}},
+            {"omega_rad_per_s", "omega", driver + " angular speed", "rad/s", {mechanism.omega()}, true}};
 }
 
 std::vector<Parameter> total_mass_and_triangle_parameters(const Mechanism& mechanism) {
