@@ -223,6 +223,8 @@ TEST_CASE("report sentences: a lone crank has no kinematic groups, and a Pi that
     CHECK_THAT(paragraph_starting(r.method, "Kinematic groups."), Contains(": none here, for the crank turns at"));
     CHECK_THAT(caption_of(r, "coefficients"), Contains("groups of no link (none moves but the crank, at"));
     for (const DimensionlessState& c : lone.initial.coefficients) CHECK((c.Pi1 == 0.0 && c.Pi2 == 0.0 && c.Pi3 == 0.0));
+    CHECK_THAT(section_text(r.design), Contains("The three variables of Eq. 1 set the one link's inertia;"));
+    CHECK_THAT(section_text(report_of(named("shaper")).design), Contains("The nine variables of Eq. 1 set the three links' inertia;"));
     // A Pi that no member is (made so by hand: Pi3's mark taken off the four-bar's coupler) is said to be zero.
     Solution f = named("four_bar");
     for (KinematicGroup& g : f.kinematic_groups)

@@ -1273,8 +1273,8 @@ Report build_report(const ReportInputs& in) {
     for (const Link& link : s.links) designed_links += link.design_block >= 0 ? 1 : 0;
     r.design.text.push_back(paragraph(
         Rich().text("The " + count_in_words(s.design.size()) + " variables of Eq. 1 set the " +
-                    count_in_words(designed_links) +
-                    " links' inertia; their bounds and initial guess are the inputs, in the form of the paper's "
+                    (designed_links == 1 ? string("one link's") : count_in_words(designed_links) + " links'") +
+                    " inertia; their bounds and initial guess are the inputs, in the form of the paper's "
                     "Table 2. The optimiser (its record is Table 6) moves only the variables that have an effect.")));
     r.design_table = design_table(s, in.paper_case);
 
