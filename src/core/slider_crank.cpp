@@ -67,7 +67,7 @@ KinematicData slider_crank_kinematics(const LinkageModel& model, int states) {
     return data;
 }
 
-LinkageWords words_of(const Mechanism&) {
+LinkageWords words_of(const LinkageModel&, const KinematicData&) {
     return {"A crank $OB$ driven at constant speed by a motor at $O$, a coupler $BC$ and a slider at $C$ on a "
             "straight guide (the paper's Fig. 2).",
             {"x_B", "y_B", "x_C", "y_C", "phi"},
@@ -107,6 +107,7 @@ LinkageModel slider_crank_model(const Mechanism& mechanism) {
     model.guides[0].offset_from = kO;
     model.guides[0].offset_symbol = "e";
     model.design_length = m.coupler_length;
+    model.design_length_name = "coupler length";
     model.kinematics = slider_crank_kinematics;
     model.parameters = parameters_of;
     model.words = words_of;
