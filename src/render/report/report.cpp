@@ -72,7 +72,7 @@ Rich linkage_prose(const string& text) {
 // "A, B and C" of formulas.
 Rich symbol_list(const std::vector<string>& names) {
     Rich r;
-    for (std::size_t i = 0; i < names.size(); ++i) r.text(i == 0 ? "" : i + 1 == names.size() ? " and " : ", ").math(M::mi(names[i]));
+    for (std::size_t i = 0; i < names.size(); ++i) r.text(i == 0 ? "" : i + 1 == names.size() ? " and " : ", ").math(M::named(names[i]));
     return r;
 }
 
@@ -1055,7 +1055,7 @@ Table loads_table(const Solution& s) {
     for (std::size_t k = 0; k < s.joints.size(); ++k) {
         const JointInfo& j = s.joints[k];
         const SeriesSummary& q = s.summary.joints[k];
-        Rich name = Rich().math(M::mi(j.name));
+        Rich name = Rich().math(M::named(j.name));
         name.text(j.kind == "motor" ? " (motor)" : j.kind == "prismatic" ? " (slide)" : "");
         t.rows.push_back(row_of({name, Rich(j.from + " on " + j.to), value_of(q, q.initial.peak),
                                  value_of(q, q.balanced.peak), change_cell(q.peak_change), value_of(q, q.initial.rms),
@@ -1075,7 +1075,7 @@ Table loads_table(const Solution& s) {
 
 // "O (ground on crank, −65.93 %)": a joint and its change, for the sentences.
 Rich joint_change(const JointInfo& j, const Change& c) {
-    return Rich().math(M::mi(j.name)).text(" (" + j.from + " on " + j.to + ", ").append(change_cell(c)).text(")");
+    return Rich().math(M::named(j.name)).text(" (" + j.from + " on " + j.to + ", ").append(change_cell(c)).text(")");
 }
 
 // "A, B and C" of joint changes.
@@ -1128,7 +1128,7 @@ std::vector<Block> loads_text(const Solution& s) {
     if (!same.empty()) {
         Rich r(same.size() == 1 ? "The peak at " : "The peaks at ");
         for (std::size_t i = 0; i < same.size(); ++i)
-            r.text(i == 0 ? "" : i + 1 == same.size() ? " and " : ", ").math(M::mi(s.joints[same[i]].name));
+            r.text(i == 0 ? "" : i + 1 == same.size() ? " and " : ", ").math(M::named(s.joints[same[i]].name));
         sentences.push_back(r.text(same.size() == 1 ? " is unchanged." : " are unchanged."));
     }
     if (!rises.empty()) sentences.push_back(Rich("Bearings are rated for the balanced peaks of Table 5, not the initial ones."));
