@@ -444,6 +444,9 @@ TEST_CASE("planar: every refusal of a planar file, one line each", "[planar]") {
                Catch::Contains("slide[1].block: the block's first point S is"));
     CHECK_THAT(refusal(edited(shaper, "G2 = [0.4, 0.25]", "G2 = [-0.4, 0.25]")),
                Catch::Contains("slide[1].line: the line runs through two coincident points"));
+    // The design's reach in the optimiser's unit, the longest link's (the lever's 0.5 m), named as such.
+    CHECK_THAT(refusal(edited(shaper, "upper = [0.1, 0.1, 0.1, 0.5,", "upper = [0.1, 0.1, 0.1, 6e8,")),
+               Catch::Contains("design.upper[3] (r2): must be within 1e+09 lever lengths of 0 (|z| <= 5e+08 m)"));
     // Coupler and rocker folded onto the ground line at the drawn pose: the constraints are degenerate.
     CHECK_THAT(refusal(planar_four_bar({0.05, 0.0}, {0.35, 0.0}, 0.2)), Catch::Contains("redundant or inconsistent"));
     // Non-Grashof (0.15 + 0.12 + ... ): the crank cannot pass half a turn.

@@ -789,22 +789,25 @@ void read_mass(const Reader& reader, const toml::table& root, Mechanism& mechani
     m.slider_mass = slider.value;
 }
 
-void read_design(const Reader& reader, const toml::table& root, int size, double coupler_length, DesignSpace& space) {
+// `length` is the optimiser's unit of length (the coupler's, or a planar file's longest link's), named in
+// messages as `lengths_name` ("coupler lengths", "lever lengths").
+void read_design(const Reader& reader, const toml::table& root, int size, double length, std::string_view lengths_name,
+                 DesignSpace& space) {
     const toml::table* t = reader.table(root, "design", true);
     const Read<DesignVector> initial = reader.design(t, "initial", size);
     const Read<DesignVector> lower = reader.design(t, "lower", size);
     const Read<DesignVector> upper = reader.design(t, "upper", size);
 
-    // The optimiser works in coupler lengths (core/optimize.hpp) and finds the same optimum to rounding in
-    // boxes up to 1e10 of them; beyond 1e9, pi = m (r^2 + ...) would hold more than 18 decades of a box.
-    const double reach = kMaxDesignReach * coupler_length;
+    // The optimiser works in that unit (core/optimize.hpp) and finds the same optimum to rounding in boxes
+    // up to 1e10 of them; beyond 1e9, pi = m (r^2 + ...) would hold more than 18 decades of a box.
+    const double reach = kMaxDesignReach * length;
     for (const auto* read : {&initial, &lower, &upper}) {
         const std::string_view leaf = read == &initial ? "initial" : read == &lower ? "lower" : "upper";
         for (int i = 0; i < size; ++i)
             if (!(std::abs(read->value(i)) <= reach))
                 reader.fail(Reader::element(read->node, i), Reader::design_key(leaf, i),
-                            fmt::format("must be within {:g} coupler lengths of 0 (|z| <= {:g} m), got {}",
-                                        kMaxDesignReach, reach, read->value(i)));
+                            fmt::format("must be within {:g} {} of 0 (|z| <= {:g} m), got {}", kMaxDesignReach,
+                                        lengths_name, reach, read->value(i)));
     }
     for (int i = 0; i < size; ++i) {
         const std::string key = Reader::design_key("lower", i);
@@ -931,12 +934,16 @@ Problem problem_from_table(const toml::table& root, const std::string& source, c
     if (&schema == &kPlanarSchema) {
         read_planar(reader, root, problem);
         double longest = 0.0;  // the design's length scale: the longest designed link
+        std::string longest_name;
         const PlanarLinkage& l = problem.mechanism.planar();
-        for (const PlanarLink& link : l.links)
-            if (link.designed())
-                longest = std::max(longest, (l.points[static_cast<std::size_t>(link.points[1])].position -
-                                             l.points[static_cast<std::size_t>(link.points[0])].position).norm());
-        read_design(reader, root, design_size(problem.mechanism), longest, problem.design);
+        for (const PlanarLink& link : l.links) {
+            if (!link.designed()) continue;
+            const double length = (l.points[static_cast<std::size_t>(link.points[1])].position -
+                                   l.points[static_cast<std::size_t>(link.points[0])].position).norm();
+            if (length > longest) longest = length, longest_name = link.name;
+        }
+        read_design(reader, root, design_size(problem.mechanism), longest, escaped(longest_name) + " lengths",
+                    problem.design);
         read_balancing(reader, root, problem.settings);
         return problem;
     }
@@ -945,7 +952,7 @@ Problem problem_from_table(const toml::table& root, const std::string& source, c
     read_mass(reader, root, problem.mechanism);
     const double coupler_length = problem.mechanism.is_four_bar() ? problem.mechanism.four_bar().coupler_length
                                                                   : problem.mechanism.slider_crank().coupler_length;
-    read_design(reader, root, design_size(problem.mechanism), coupler_length, problem.design);
+    read_design(reader, root, design_size(problem.mechanism), coupler_length, "coupler lengths", problem.design);
     read_balancing(reader, root, problem.settings);
     return problem;
 }
