@@ -283,8 +283,9 @@ TEST_CASE("report sentences: a planar linkage's links as what they are, a rocker
             INFO(link.name);
             const auto guide = std::find_if(s.guides.begin(), s.guides.end(), [&](const Guide& g) { return g.link == link.name; });
             if (guide != s.guides.end()) {
-                CHECK_THAT(text, Contains("a block sliding " + std::string(guide->fixed() ? "on a guide fixed to the ground"
-                                                                                          : "in the " + guide->carrier + "'s slot")));
+                CHECK_THAT(text, Contains("the " + link.name + " " + link.joints.at(0) + ", sliding " +
+                                          std::string(guide->fixed() ? "on a guide fixed to the ground"
+                                                                     : "in the " + guide->carrier + "'s slot")));
                 continue;
             }
             const auto pivot = std::find_if(link.joints.begin(), link.joints.end(), [&](const std::string& p) { return s.point(p).fixed; });

@@ -77,7 +77,7 @@ std::string link_words(const LinkageModel& model, const KinematicData& data, int
     if (const int slide = l.slide_of_block(i); slide >= 0) {
         const PlanarSlide& s = l.slides[static_cast<std::size_t>(slide)];
         const std::string line = s.line[0] >= 0 ? " $" + point_name(l, s.line[0]) + point_name(l, s.line[1]) + "$" : "";
-        return named + ", a block sliding " +
+        return named + ", sliding " +
                (s.along == kGroundBody ? "on a guide fixed to the ground along" + (line.empty() ? " its line" : line)
                                        : "in the " + l.links[static_cast<std::size_t>(s.along)].name + "'s slot along" + line);
     }
