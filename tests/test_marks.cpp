@@ -177,11 +177,19 @@ int moving_guides(const Solution& s) {
     return static_cast<int>(std::count_if(s.guides.begin(), s.guides.end(), [](const Guide& g) { return !g.fixed(); }));
 }
 
-// How many of the points (the fixed ones only, when asked) are where q is at state j: points that coincide
+// A ground pivot: a fixed point that some link names among its joints. A fixed point no link names (a planar
+// file's guide points G1, G2) only gives a guide its line and must not be drawn as a pivot.
+bool pivoted(const Solution& s, const NamedPoint& q) {
+    return q.fixed && std::any_of(s.links.begin(), s.links.end(), [&](const Link& l) {
+               return std::find(l.joints.begin(), l.joints.end(), q.name) != l.joints.end();
+           });
+}
+
+// How many of the points (the ground pivots only, when asked) are where q is at state j: points that coincide
 // (the paper's planar file puts a slide line's point on the crank pivot) are drawn ring over ring.
-int coincident(const Solution& s, const NamedPoint& q, std::size_t j, bool fixed_only) {
+int coincident(const Solution& s, const NamedPoint& q, std::size_t j, bool pivots_only) {
     return static_cast<int>(std::count_if(s.points.begin(), s.points.end(), [&](const NamedPoint& p) {
-        return (!fixed_only || p.fixed) && (p.positions[j] - q.positions[j]).norm() < 1e-12;
+        return (!pivots_only || pivoted(s, p)) && (p.positions[j] - q.positions[j]).norm() < 1e-12;
     }));
 }
 
@@ -371,7 +379,7 @@ void check_joints(const Solution& s, const DrawnFigure& drawn, std::size_t j) {
                 ++triangles;
         }
         CHECK(rings == coincident(s, q, j, false));
-        CHECK(triangles == (q.fixed ? coincident(s, q, j, true) : 0));
+        CHECK(triangles == coincident(s, q, j, true));  // a triangle for each ground pivot here, none else
     }
 }
 
@@ -681,7 +689,7 @@ TEST_CASE("frames' marks: every point mass, centre of mass, joint and ground piv
             const std::vector<gl::Shape> background = panel_shapes(scene.background_shapes(), scene.panel(panel));
             for (const NamedPoint& q : s.points) {
                 if (!q.fixed) continue;
-                INFO("ground pivot " << q.name << ", panel " << panel);
+                INFO("ground point " << q.name << ", panel " << panel);
                 const Vector2d at = xy(scene.to_pixel(panel, q.positions[0]));
                 CHECK(std::count_if(background.begin(), background.end(), [&](const gl::Shape& g) {
                           return g.kind == gl::ShapeKind::triangle && same_rgba(g.outline, kLinkageColour) &&

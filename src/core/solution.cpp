@@ -19,4 +19,12 @@ int Solution::link_index(const std::string& name) const { return index_of(links,
 int Solution::point_index(const std::string& name) const { return index_of(points, name, "point"); }
 int Solution::joint_index(const std::string& name) const { return index_of(joints, name, "joint"); }
 
+bool Solution::is_ground_pivot(const NamedPoint& p) const {
+    if (!p.fixed) return false;
+    for (const Link& link : links)
+        for (const std::string& joint : link.joints)
+            if (joint == p.name) return true;
+    return false;
+}
+
 }  // namespace equibal

@@ -181,6 +181,9 @@ struct Solution {
     int point_index(const std::string& name) const;
     int joint_index(const std::string& name) const;
     const NamedPoint& point(const std::string& name) const { return points[point_index(name)]; }
+    // A ground point that a link is pivoted at (a revolute pair with the base). A ground point that only
+    // gives a fixed guide its line (a planar file's "G1", "G2") is none: it is drawn as a point, not a pivot.
+    bool is_ground_pivot(const NamedPoint& p) const;
 };
 
 }  // namespace equibal

@@ -72,7 +72,7 @@ AnimationScene::AnimationScene(const Solution& solution, int frames, int width, 
     if (width < 64 || height < 64) throw std::invalid_argument("a frame needs at least 64 x 64 pixels");
     const Solution& s = solution_;
     if (s.crank_angle_deg.size() < 2) throw std::invalid_argument("the solution has fewer than 2 states");
-    const auto fixed = std::find_if(s.points.begin(), s.points.end(), [](const NamedPoint& p) { return p.fixed; });
+    const auto fixed = std::find_if(s.points.begin(), s.points.end(), [&](const NamedPoint& p) { return s.is_ground_pivot(p); });
     if (fixed == s.points.end()) throw std::invalid_argument("the solution has no ground pivot");
     pivot_ = static_cast<int>(fixed - s.points.begin());
     if (s.initial.point_masses.empty() || s.balanced.point_masses.empty())
@@ -264,9 +264,10 @@ void AnimationScene::add_background(gl::ShapeList& shapes, int panel) const {
                         tint(kLinkageColour, 0.6)));
     }
 
-    // Every ground pivot: a triangle under it on a hatched base.
+    // Every ground pivot: a triangle under it on a hatched base (a ground point that only gives a guide its
+    // line is no pivot: it is not drawn).
     for (const NamedPoint& p : s.points) {
-        if (!p.fixed) continue;
+        if (!s.is_ground_pivot(p)) continue;
         const gl::Point o = px(p.positions.front());
         add(gl::triangle(o, offset(o, 9 * u, 15 * u), offset(o, -9 * u, 15 * u), rgba(kPartFill), 1.2f * uf,
                          rgba(kLinkageColour)));

@@ -202,7 +202,7 @@ struct Pose {
     struct Joint {
         string name;
         Vector2d at;
-        bool fixed;
+        bool pivot;  // a ground pivot (Solution::is_ground_pivot), drawn on a triangle
     };
     struct Bar {
         int a, b;       // indices into joints
@@ -241,7 +241,7 @@ struct Pose {
 Pose pose_of(const Solution& s, int j) {
     Pose p;
     auto joint_index = [&](const string& name) { return s.point_index(name); };
-    for (const NamedPoint& q : s.points) p.joints.push_back({q.name, q.positions[static_cast<std::size_t>(j)], q.fixed});
+    for (const NamedPoint& q : s.points) p.joints.push_back({q.name, q.positions[static_cast<std::size_t>(j)], s.is_ground_pivot(q)});
     for (const Link& l : s.links)
         if (l.joints.size() == 2) p.bars.push_back({joint_index(l.joints[0]), joint_index(l.joints[1]), l.length_symbol});
     const std::vector<Vector2d> at = pose_at_state(s, static_cast<std::size_t>(j));
@@ -396,9 +396,9 @@ void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
         cairo_stroke(cr);
     }
 
-    // Every fixed joint on a small triangle; every joint a ring.
+    // Every ground pivot on a small triangle; every point a ring.
     for (const Pose::Joint& q : p.joints) {
-        if (!q.fixed) continue;
+        if (!q.pivot) continue;
         const double ox = f.px(q.at.x()), oy = f.py(q.at.y());
         cairo_move_to(cr, ox, oy);
         cairo_line_to(cr, ox + 4.0, oy + 7.0);
@@ -459,7 +459,7 @@ void label_joints(cairo_t* cr, const Frame& f, const Pose& p, const PlotStyle& s
         }
         text.h = reach_right >= 0.0 ? HAlign::Right : HAlign::Left;
         text.v = VAlign::Bottom;
-        const double dx = q.fixed ? 3.0 : 2.5, dy = q.fixed ? 1.5 : 2.0;
+        const double dx = q.pivot ? 3.0 : 2.5, dy = q.pivot ? 1.5 : 2.0;
         draw_text(cr, label, reach_right >= 0.0 ? x - dx : x + dx, y - dy, text);
     }
 }
