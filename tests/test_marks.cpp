@@ -541,6 +541,9 @@ TEST_CASE("figures' marks: the notes of mechanism.* cover no joint, no link and 
         const Frame& f = drawn.plot.frame;
         REQUIRE_FALSE(drawn.plot.notes.empty());
         const Rect& box = drawn.plot.notes_box;
+        // Inside the axes (a six-bar's one line of four lengths ran over the y tick labels).
+        CHECK(box.x >= f.box.x);
+        CHECK(box.right() <= f.box.right());
         auto covered = [&](const Vector2d& world) {
             const Vector2d p = on_page(f, world);
             return p.x() > box.x && p.x() < box.right() && p.y() > box.y && p.y() < box.bottom();

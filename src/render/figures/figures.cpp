@@ -902,19 +902,25 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
     p.series.push_back(com);
     p.legend_above = true;
     // The links' lengths and the guides' offsets (signed: the point left of the guide's direction positive).
-    string dimensions;
+    std::vector<string> dimensions;
     for (const Pose::Bar& b : pose.bars) {
         if (b.symbol.empty()) continue;
         const double length = (pose.joints[static_cast<std::size_t>(b.a)].at - pose.joints[static_cast<std::size_t>(b.b)].at).norm();
-        dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(b.symbol) + " = " + significant(length) + " m";
+        dimensions.push_back(symbol_markup(b.symbol) + " = " + significant(length) + " m");
     }
     for (const Pose::Guide& g : pose.guides) {
         if (g.offset_from < 0 || g.offset_symbol.empty()) continue;
         const double offset = cross(g.direction, pose.joints[static_cast<std::size_t>(g.offset_from)].at - g.point);
-        dimensions += (dimensions.empty() ? "" : ", ") + symbol_markup(g.offset_symbol) +
-                      (std::abs(offset) < 1e-12 ? string(" = 0") : " = " + significant(offset) + " m");
+        dimensions.push_back(symbol_markup(g.offset_symbol) +
+                             (std::abs(offset) < 1e-12 ? string(" = 0") : " = " + significant(offset) + " m"));
     }
-    p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass", dimensions};
+    p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass"};
+    // Three dimensions a line, so that a six-bar's notes stay inside the axes.
+    for (std::size_t k = 0; k < dimensions.size(); k += 3) {
+        string line;
+        for (std::size_t i = k; i < std::min(k + 3, dimensions.size()); ++i) line += (i == k ? "" : ", ") + dimensions[i];
+        p.notes.push_back(line);
+    }
     p.keep_clear = linkage_points(pose);
     for (const Vector2d& q : padded) p.keep_clear.emplace_back(q.x(), q.y());
     for (const DesignLook& look : designs_of(s))
