@@ -421,12 +421,6 @@ void draw_linkage(cairo_t* cr, const Frame& f, const Pose& p) {
     }
 }
 
-// "l_1" (a description's symbol) as markup: <i>l</i>_{1}.
-string symbol_markup(const string& symbol) {
-    const std::size_t underscore = symbol.find('_');
-    if (underscore == string::npos) return "<i>" + symbol + "</i>";
-    return "<i>" + symbol.substr(0, underscore) + "</i>_{" + symbol.substr(underscore + 1) + "}";
-}
 
 // Labels of the joints: a joint on a block above the block; any other above it, on the side of the page
 // away from its links (left when its links run to the right), clear of its ring and of a ground triangle.
@@ -824,12 +818,12 @@ std::vector<Figure> coefficients_figures(const Solution& s, const Layout& layout
     };
     const string omega(greek::kOmega);
     std::vector<LegendEntry> legend = design_legend(s);
+    // The axes name the kinds of group there are: the links' turning, the blocks' sliding, or both.
+    const bool turning = std::any_of(s.kinematic_groups.begin(), s.kinematic_groups.end(), [](const KinematicGroup& g) { return g.angular(); });
+    const bool sliding = std::any_of(s.kinematic_groups.begin(), s.kinematic_groups.end(), [](const KinematicGroup& g) { return !g.angular(); });
     for (bool acceleration : {false, true}) {
         Plot p;
         p.x = crank_angle_axis();
-        // The axis names the kinds of group it has: the links' turning, the blocks' sliding, or both.
-        const bool turning = std::any_of(s.kinematic_groups.begin(), s.kinematic_groups.end(), [](const KinematicGroup& g) { return g.angular(); });
-        const bool sliding = std::any_of(s.kinematic_groups.begin(), s.kinematic_groups.end(), [](const KinematicGroup& g) { return !g.angular(); });
         const string turning_label = acceleration ? string(greek::kAlpha) + "_{<i>i</i>}/" + omega + "^{2}" : omega + "_{<i>i</i>}/" + omega;
         const string sliding_label = acceleration ? "<i>a</i>/(<i>x</i>" + omega + "^{2})" : "<i>v</i>/(<i>x</i>" + omega + ")";
         p.y.label = turning && sliding ? turning_label + " and " + sliding_label
@@ -906,12 +900,12 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
     for (const Pose::Bar& b : pose.bars) {
         if (b.symbol.empty()) continue;
         const double length = (pose.joints[static_cast<std::size_t>(b.a)].at - pose.joints[static_cast<std::size_t>(b.b)].at).norm();
-        dimensions.push_back(symbol_markup(b.symbol) + " = " + significant(length) + " m");
+        dimensions.push_back(name_markup(b.symbol, true) + " = " + significant(length) + " m");
     }
     for (const Pose::Guide& g : pose.guides) {
         if (g.offset_from < 0 || g.offset_symbol.empty()) continue;
         const double offset = cross(g.direction, pose.joints[static_cast<std::size_t>(g.offset_from)].at - g.point);
-        dimensions.push_back(symbol_markup(g.offset_symbol) +
+        dimensions.push_back(name_markup(g.offset_symbol, true) +
                              (std::abs(offset) < 1e-12 ? string(" = 0") : " = " + significant(offset) + " m"));
     }
     p.notes = {"linkage at " + pose_note + ", disc area " + string("\u221D") + " mass"};
@@ -974,13 +968,13 @@ std::vector<Figure> mechanism_figures(const Solution& s, const Layout& layout) {
         for (const Pose::Bar& b : pose.bars)
             if (!b.symbol.empty())
                 label_link(cr, f, pose.joints[static_cast<std::size_t>(b.a)].at, pose.joints[static_cast<std::size_t>(b.b)].at,
-                           symbol_markup(b.symbol), style);
+                           name_markup(b.symbol, true), style);
         for (const Pose::Guide& g : pose.guides) {
             if (g.offset_from < 0) continue;
             const Vector2d& from = pose.joints[static_cast<std::size_t>(g.offset_from)].at;
             const Vector2d foot = g.point + g.direction * g.direction.dot(from - g.point);
             if ((foot - from).norm() * f.scale_x() > 6.0)
-                dimension(cr, f, foot, from, 14.0, symbol_markup(g.offset_symbol), style);
+                dimension(cr, f, foot, from, 14.0, name_markup(g.offset_symbol, true), style);
         }
     };
     const double height = equal_scale_height(p, narrow, style, 0.45, 1.0);

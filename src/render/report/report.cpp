@@ -69,10 +69,13 @@ Rich linkage_prose(const string& text) {
     return r;
 }
 
+// What goes before item i of n in "a, b and c".
+string list_separator(std::size_t i, std::size_t n) { return i == 0 ? "" : i + 1 == n ? " and " : ", "; }
+
 // "A, B and C" of formulas.
 Rich symbol_list(const std::vector<string>& names) {
     Rich r;
-    for (std::size_t i = 0; i < names.size(); ++i) r.text(i == 0 ? "" : i + 1 == names.size() ? " and " : ", ").math(M::named(names[i]));
+    for (std::size_t i = 0; i < names.size(); ++i) r.text(list_separator(i, names.size())).math(M::named(names[i]));
     return r;
 }
 
@@ -271,9 +274,6 @@ string driver_of(const Solution& s) {
     const JointInfo* motor = motor_of(s);
     return motor ? motor->to : string();
 }
-
-// What goes before item i of n in "a, b and c".
-string list_separator(std::size_t i, std::size_t n) { return i == 0 ? "" : i + 1 == n ? " and " : ", "; }
 
 // "the coupler's, the rocker's and the output's" of names.
 Rich possessive_list(const std::vector<string>& names) {
@@ -1128,7 +1128,7 @@ std::vector<Block> loads_text(const Solution& s) {
     if (!same.empty()) {
         Rich r(same.size() == 1 ? "The peak at " : "The peaks at ");
         for (std::size_t i = 0; i < same.size(); ++i)
-            r.text(i == 0 ? "" : i + 1 == same.size() ? " and " : ", ").math(M::named(s.joints[same[i]].name));
+            r.text(list_separator(i, same.size())).math(M::named(s.joints[same[i]].name));
         sentences.push_back(r.text(same.size() == 1 ? " is unchanged." : " are unchanged."));
     }
     if (!rises.empty()) sentences.push_back(Rich("Bearings are rated for the balanced peaks of Table 5, not the initial ones."));
